@@ -1,0 +1,10 @@
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// A spherical cap on a particle: `axis` is the unit vector from the particle centre to the cap pole
+/// (for a bridge A–B, the cap on A points towards B), `theta` its half-angle in radians (0 < θ < π).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Cap {
+    pub axis: DVec3,
+    pub theta: f64,
+}

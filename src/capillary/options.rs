@@ -1,0 +1,74 @@
+use serde::{Deserialize, Serialize};
+
+/// How the per-particle integrals over the wetted interface are evaluated (SPEC 3.6 / 3.6b).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Integration {
+    /// Fibonacci-lattice point sums (the paper's method).
+    #[default]
+    Lattice,
+    /// Closed-form arc integrals over the boundary of the union of caps.
+    Exact,
+}
+
+/// What to do with an isolated bridge that has no toroidal root (SPEC 3.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NoToroidalRoot {
+    /// The bridge has ruptured: no caps (model `ruptured`).
+    #[default]
+    Drop,
+    /// Keep the hemisphere caps (model `hemisphere_fallback`).
+    Hemisphere,
+}
+
+/// Which cap's tangent a contact-line point takes when it lies in the rim band of several caps (SPEC 3.5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LineCap {
+    /// The cap the point lies deepest in (largest θ_k − α_k); the reference data calls it `max`.
+    #[default]
+    Deepest,
+    /// The cap whose rim is nearest (smallest |θ_k − α_k|).
+    Nearest,
+    /// The lowest cap index.
+    First,
+}
+
+/// Whether the lattice's capillary torque is applied to the particles (SPEC 3.6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TorqueMode {
+    /// The exact torque is zero; the lattice torque is only reported.
+    #[default]
+    None,
+    /// Apply the lattice torque (the paper lets F_γ drive rotation).
+    Lattice,
+}
+
+/// Options of the capillary model (SPEC 3.7 table, section `[capillary]`), SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CapillaryOptions {
+    /// γ in N/m.
+    pub surface_tension: f64,
+    /// Number of lattice points P = 2N + 1 (odd, ≥ 101).
+    pub lattice: usize,
+    pub integration: Integration,
+    pub no_toroidal_root: NoToroidalRoot,
+    pub line_cap: LineCap,
+    pub torque: TorqueMode,
+}
+
+impl Default for CapillaryOptions {
+    fn default() -> Self {
+        Self {
+            surface_tension: 0.0728,
+            lattice: 4001,
+            integration: Integration::Lattice,
+            no_toroidal_root: NoToroidalRoot::Drop,
+            line_cap: LineCap::Deepest,
+            torque: TorqueMode::None,
+        }
+    }
+}

@@ -1,0 +1,82 @@
+//! Command-line interface. Each subcommand lives in its own file; errors from bad input exit with code 2
+//! (nothing written), other failures with code 1.
+
+mod capillary_cmd;
+mod pm_cmd;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// A bad input, refused before any work starts (exit code 2).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct Refused(pub String);
+
+/// Wrap an input error so that the program exits with code 2.
+pub fn refuse(e: impl std::fmt::Display) -> anyhow::Error {
+    anyhow::Error::new(Refused(e.to_string()))
+}
+
+#[derive(Parser)]
+#[command(
+    name = "unsatdem",
+    version,
+    about = "DEM of unsaturated granular soil with capillary forces"
+)]
+struct Cli {
+    /// Worker threads (default: all cores).
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Capillary forces of a packing at one suction (SPEC 3).
+    Capillary(capillary_cmd::Args),
+    /// Pore-morphology drainage curve (water retention) of a packing (SPEC 4).
+    Pm(pm_cmd::Args),
+}
+
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn")),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            eprintln!("error: --threads 0: must be at least 1");
+            return ExitCode::from(2);
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .expect("thread pool is built once");
+    }
+    let result = match cli.command {
+        Command::Capillary(a) => capillary_cmd::run(a),
+        Command::Pm(a) => pm_cmd::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            if e.chain().any(|c| c.downcast_ref::<Refused>().is_some()) {
+                ExitCode::from(2)
+            } else {
+                ExitCode::FAILURE
+            }
+        }
+    }
+}

@@ -1,0 +1,8 @@
+//! `unsatdem pm` (to be built in its issue).
+
+#[derive(clap::Args)]
+pub struct Args {}
+
+pub fn run(_args: Args) -> anyhow::Result<()> {
+    anyhow::bail!("`pm` is not built yet")
+}

@@ -1,0 +1,220 @@
+//! The packing CSV: header `x,y,z,radius` (metres; `r` is accepted for `radius`), `#` comment lines,
+//! and an optional `# box x0,y0,z0,x1,y1,z1` comment that records the sample walls.
+
+use super::{Aabb, Packing, pairs_within};
+use glam::DVec3;
+use std::fmt::Write as _;
+use std::path::Path;
+
+#[derive(Debug, thiserror::Error)]
+pub enum PackingError {
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("line {line}: {reason}")]
+    Line { line: usize, reason: String },
+    #[error("no header line `x,y,z,radius` found")]
+    NoHeader,
+    #[error("header lacks column `{0}` (expected x,y,z,radius)")]
+    MissingColumn(&'static str),
+    #[error("no spheres")]
+    Empty,
+    #[error(
+        "line {line_a} and line {line_b}: one sphere lies inside the other (centre distance {d:e} m, radii {ra:e} m and {rb:e} m)"
+    )]
+    Nested {
+        line_a: usize,
+        line_b: usize,
+        d: f64,
+        ra: f64,
+        rb: f64,
+    },
+}
+
+/// Read and validate a packing file.
+pub fn read_packing(path: &Path) -> Result<Packing, PackingError> {
+    let text = std::fs::read_to_string(path).map_err(|source| PackingError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    read_packing_str(&text)
+}
+
+/// Parse and validate packing text (see the module doc for the format).
+pub fn read_packing_str(text: &str) -> Result<Packing, PackingError> {
+    let mut cols: Option<[usize; 4]> = None;
+    let mut ncols = 0;
+    let mut bounds = None;
+    let mut centres = Vec::new();
+    let mut radii = Vec::new();
+    let mut lines = Vec::new();
+    for (k, raw) in text.lines().enumerate() {
+        let line_no = k + 1;
+        let line = raw.trim();
+        if line.is_empty() {
+            continue;
+        }
+        if let Some(comment) = line.strip_prefix('#') {
+            if let Some(b) = comment.trim().strip_prefix("box") {
+                bounds = Some(parse_box(b, line_no)?);
+            }
+            continue;
+        }
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let Some(c) = cols else {
+            let find = |names: &[&str]| fields.iter().position(|f| names.contains(f));
+            let get =
+                |names: &[&str], n: &'static str| find(names).ok_or(PackingError::MissingColumn(n));
+            if fields.iter().all(|f| f.parse::<f64>().is_ok()) {
+                return Err(PackingError::NoHeader);
+            }
+            cols = Some([
+                get(&["x"], "x")?,
+                get(&["y"], "y")?,
+                get(&["z"], "z")?,
+                get(&["radius", "r"], "radius")?,
+            ]);
+            ncols = fields.len();
+            continue;
+        };
+        if fields.len() != ncols {
+            return Err(PackingError::Line {
+                line: line_no,
+                reason: format!("{} fields, header has {ncols}", fields.len()),
+            });
+        }
+        let mut v = [0.0; 4];
+        for (slot, &ci) in v.iter_mut().zip(&c) {
+            *slot = fields[ci].parse::<f64>().map_err(|_| PackingError::Line {
+                line: line_no,
+                reason: format!("`{}` is not a number", fields[ci]),
+            })?;
+            if !slot.is_finite() {
+                return Err(PackingError::Line {
+                    line: line_no,
+                    reason: format!("non-finite value `{}`", fields[ci]),
+                });
+            }
+        }
+        if v[3] <= 0.0 {
+            return Err(PackingError::Line {
+                line: line_no,
+                reason: format!("radius {} must be positive", v[3]),
+            });
+        }
+        centres.push(DVec3::new(v[0], v[1], v[2]));
+        radii.push(v[3]);
+        lines.push(line_no);
+    }
+    if cols.is_none() {
+        return Err(PackingError::NoHeader);
+    }
+    if radii.is_empty() {
+        return Err(PackingError::Empty);
+    }
+    for (i, j) in pairs_within(&centres, &radii, 0.0).iter() {
+        let d = (centres[j] - centres[i]).length();
+        if d <= (radii[i] - radii[j]).abs() {
+            return Err(PackingError::Nested {
+                line_a: lines[i],
+                line_b: lines[j],
+                d,
+                ra: radii[i],
+                rb: radii[j],
+            });
+        }
+    }
+    Ok(Packing {
+        centres,
+        radii,
+        bounds,
+    })
+}
+
+fn parse_box(text: &str, line: usize) -> Result<Aabb, PackingError> {
+    let v: Result<Vec<f64>, _> = text.split(',').map(|s| s.trim().parse::<f64>()).collect();
+    match v {
+        Ok(v) if v.len() == 6 && v.iter().all(|x| x.is_finite()) => {
+            let b = Aabb::new(DVec3::new(v[0], v[1], v[2]), DVec3::new(v[3], v[4], v[5]));
+            if b.is_valid() {
+                Ok(b)
+            } else {
+                Err(PackingError::Line {
+                    line,
+                    reason: "box has hi <= lo".into(),
+                })
+            }
+        }
+        _ => Err(PackingError::Line {
+            line,
+            reason: "`# box` needs six numbers x0,y0,z0,x1,y1,z1".into(),
+        }),
+    }
+}
+
+/// Packing CSV text with full (round-trip) precision.
+pub fn packing_csv_string(p: &Packing, comment: &str) -> String {
+    let mut s = String::with_capacity(p.len() * 96 + 128);
+    for c in comment.lines() {
+        let _ = writeln!(s, "# {c}");
+    }
+    if let Some(b) = p.bounds {
+        let _ = writeln!(
+            s,
+            "# box {:e},{:e},{:e},{:e},{:e},{:e}",
+            b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z
+        );
+    }
+    s.push_str("x,y,z,radius\n");
+    for (c, r) in p.centres.iter().zip(&p.radii) {
+        let _ = writeln!(s, "{:e},{:e},{:e},{:e}", c.x, c.y, c.z, r);
+    }
+    s
+}
+
+/// Write a packing atomically.
+pub fn write_packing(path: &Path, p: &Packing, comment: &str) -> std::io::Result<()> {
+    crate::output::write_atomic(path, packing_csv_string(p, comment).as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trips_bitwise() {
+        let p = Packing {
+            centres: vec![DVec3::new(0.1, 1.0 / 3.0, -2e-7), DVec3::new(1.0, 2.0, 3.0)],
+            radii: vec![1e-5 / 3.0, 7.1e-6],
+            bounds: Some(Aabb::new(DVec3::ZERO, DVec3::splat(4.0))),
+        };
+        let q = read_packing_str(&packing_csv_string(&p, "test")).unwrap();
+        assert_eq!(p, q);
+    }
+
+    #[test]
+    fn refuses_bad_rows_with_their_line() {
+        let e = read_packing_str("x,y,z,radius\n0,0,0,1\n1,1,1,-1\n").unwrap_err();
+        assert!(matches!(e, PackingError::Line { line: 3, .. }), "{e}");
+        let e = read_packing_str("x,y,z,radius\n# c\n0,0,NaN,1\n").unwrap_err();
+        assert!(matches!(e, PackingError::Line { line: 3, .. }), "{e}");
+        let e = read_packing_str("x,y,radius\n0,0,1\n").unwrap_err();
+        assert!(matches!(e, PackingError::MissingColumn("z")), "{e}");
+        let e = read_packing_str("x,y,z,radius\n0,0,0,3\n0.5,0,0,1\n").unwrap_err();
+        assert!(
+            matches!(
+                e,
+                PackingError::Nested {
+                    line_a: 2,
+                    line_b: 3,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        // Overlap without containment is a valid packing.
+        assert!(read_packing_str("x,y,z,radius\n0,0,0,1\n1.5,0,0,1\n").is_ok());
+    }
+}
