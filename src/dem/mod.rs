@@ -1,2 +1,15 @@
 //! The DEM engine (SPEC 2): particles as structure of arrays, contacts with tangential history, walls
 //! with servo control, neighbour lists and leapfrog integration.
+
+mod contacts;
+mod law;
+mod pair_force;
+mod particles;
+mod walls;
+mod world;
+
+pub use contacts::{Contacts, PairOut, PairState};
+pub use law::{ContactLaw, Global, PairLaw, RadiusScaled};
+pub use particles::Particles;
+pub use walls::{WallControl, WallLoad, Walls};
+pub use world::{CHUNK, DemError, MAX_TIMESTEP_FACTOR, StepStats, WallLaw, World, timestep_scale};

@@ -1,0 +1,141 @@
+//! Six rigid, frictionless, axis-aligned walls and their control (SPEC 2.3). Wall `2·a` is the lower wall
+//! of axis a, wall `2·a + 1` the upper one. Stresses are positive in compression.
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// How a wall pair moves.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "snake_case")]
+pub enum WallControl {
+    Fixed,
+    /// Servo to a target pair-mean stress (Pa).
+    Stress { target: f64 },
+    /// Constant engineering strain rate (1/s, positive in compression) of the pair's separation `length0`.
+    Strain { rate: f64, length0: f64 },
+}
+
+/// Forces measured on the walls during one step.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct WallLoad {
+    /// Normal force on each wall (N), compression positive.
+    pub force: [f64; 6],
+    /// Number of particle contacts on each wall.
+    pub contacts: [u32; 6],
+    /// Sum of the contact stiffnesses on each wall (N/m).
+    pub stiffness: [f64; 6],
+}
+
+impl WallLoad {
+    pub fn add(&mut self, other: &WallLoad) {
+        for w in 0..6 {
+            self.force[w] += other.force[w];
+            self.contacts[w] += other.contacts[w];
+            self.stiffness[w] += other.stiffness[w];
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Walls {
+    /// Lower wall positions.
+    pub lo: DVec3,
+    /// Upper wall positions.
+    pub hi: DVec3,
+    pub control: [WallControl; 3],
+    /// Servo β (SPEC 2.3).
+    pub servo_gain: f64,
+    /// Largest wall displacement per step (m).
+    pub max_step: f64,
+    /// Stiffness assumed for a pair without contacts (N/m).
+    pub default_stiffness: f64,
+    /// Inward velocity of each wall of a pair in the last step (m/s).
+    pub velocity: [f64; 3],
+    /// Loads of the last step.
+    pub load: WallLoad,
+}
+
+impl Walls {
+    pub fn new(lo: DVec3, hi: DVec3, default_stiffness: f64, max_step: f64) -> Self {
+        Self {
+            lo,
+            hi,
+            control: [WallControl::Fixed; 3],
+            servo_gain: 0.5,
+            max_step,
+            default_stiffness,
+            velocity: [0.0; 3],
+            load: WallLoad::default(),
+        }
+    }
+
+    pub fn size(&self) -> DVec3 {
+        self.hi - self.lo
+    }
+
+    pub fn volume(&self) -> f64 {
+        let s = self.size();
+        s.x * s.y * s.z
+    }
+
+    /// Current area of the walls normal to `axis`.
+    pub fn area(&self, axis: usize) -> f64 {
+        let s = self.size();
+        match axis {
+            0 => s.y * s.z,
+            1 => s.x * s.z,
+            _ => s.x * s.y,
+        }
+    }
+
+    /// Normal stress of wall `w` in the last step.
+    pub fn stress(&self, w: usize) -> f64 {
+        self.load.force[w] / self.area(w / 2)
+    }
+
+    pub fn stresses(&self) -> [f64; 6] {
+        std::array::from_fn(|w| self.stress(w))
+    }
+
+    /// Pair-mean stress of `axis`.
+    pub fn pair_stress(&self, axis: usize) -> f64 {
+        0.5 * (self.stress(2 * axis) + self.stress(2 * axis + 1))
+    }
+
+    /// (σ₊ − σ₋)/σ̄ of a pair (SPEC 2.3): how unevenly the two walls carry the load.
+    pub fn pair_imbalance(&self, axis: usize) -> f64 {
+        let mean = self.pair_stress(axis);
+        if mean == 0.0 {
+            0.0
+        } else {
+            (self.stress(2 * axis + 1) - self.stress(2 * axis)) / mean
+        }
+    }
+
+    /// Move every wall for one step from the loads just measured (SPEC 2.3).
+    pub fn advance(&mut self, dt: f64) {
+        for axis in 0..3 {
+            let v = match self.control[axis] {
+                WallControl::Fixed => 0.0,
+                WallControl::Strain { rate, length0 } => 0.5 * rate * length0,
+                WallControl::Stress { target } => {
+                    let (a, b) = (2 * axis, 2 * axis + 1);
+                    let n_w = self.load.contacts[a] + self.load.contacts[b];
+                    let k_w = if n_w > 0 {
+                        (self.load.stiffness[a] + self.load.stiffness[b]) / n_w as f64
+                    } else {
+                        self.default_stiffness
+                    };
+                    // SPEC 2.3: v = g·(σ_target − σ̄_pair), g = β·A/(k_w·N_w·dt), N_w ≥ 1.
+                    let g = self.servo_gain * self.area(axis) / (k_w * n_w.max(1) as f64 * dt);
+                    let v = g * (target - self.pair_stress(axis));
+                    let vmax = self.max_step / dt;
+                    v.clamp(-vmax, vmax)
+                }
+            };
+            self.velocity[axis] = v;
+            self.lo[axis] += v * dt;
+            self.hi[axis] -= v * dt;
+        }
+    }
+}
