@@ -1,0 +1,509 @@
+//! The scenario file: sections, fields and defaults. Every field has a default (see
+//! `scenarios/reference.toml`); unknown fields are refused. Quantities accept unit strings.
+
+use crate::capillary::{Integration, LineCap, NoToroidalRoot, TorqueMode};
+use crate::units::{Density, Length, Pressure, Rate, Stiffness, SurfaceTension, Time};
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    /// A short name for reports.
+    pub name: String,
+    pub sample: Sample,
+    pub material: Material,
+    pub dem: Dem,
+    pub capillary: Capillary,
+    pub pm: Pm,
+    pub output: Output,
+    /// The protocol: stages run in order.
+    pub stages: Vec<Stage>,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Self {
+            name: "unnamed".into(),
+            sample: Sample::default(),
+            material: Material::default(),
+            dem: Dem::default(),
+            capillary: Capillary::default(),
+            pm: Pm::default(),
+            output: Output::default(),
+            stages: vec![Stage::Prepare(Prepare::default())],
+        }
+    }
+}
+
+/// The particles (SPEC 5.1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Sample {
+    /// Number of spheres.
+    pub n: usize,
+    /// Particle-size distribution: (diameter, percent passing by mass), diameters increasing.
+    pub psd: Vec<(Length, f64)>,
+    pub seed: u64,
+    /// Porosity of the random cloud the spheres are placed in before compression.
+    pub initial_porosity: f64,
+    /// Restart from the final checkpoint of an earlier run folder (complete state).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub from: Option<String>,
+    /// Take positions, radii and box from a packing CSV (geometry only, re-equilibrated).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub packing: Option<String>,
+}
+
+impl Default for Sample {
+    fn default() -> Self {
+        Self {
+            n: 1000,
+            // SPEC 5.1 default: linear in mass from 0 % at D_min to 100 % at D_max (a silt).
+            psd: vec![(Length(11.7e-6), 0.0), (Length(34.5e-6), 100.0)],
+            seed: 1,
+            initial_porosity: 0.9,
+            from: None,
+            packing: None,
+        }
+    }
+}
+
+/// Contact law selector.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LawKind {
+    /// K_n = k_r·R* (SPEC 2.2).
+    #[default]
+    RadiusScaled,
+    /// One K_n and K_t for every pair, with mass-proportional viscous damping (as LAMMPS/LIGGGHTS).
+    Global,
+}
+
+/// Solid and contact properties (SPEC 2.1–2.4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Material {
+    pub solid_density: Density,
+    /// Density scaling factor for quasi-static DEM (reported in every output).
+    pub density_scaling: f64,
+    pub contact_law: LawKind,
+    /// k_r = K_n/R.
+    pub kn_over_r: Pressure,
+    /// K_s/K_n.
+    pub ks_over_kn: f64,
+    /// Inter-particle friction μ (stages may override it).
+    pub friction: f64,
+    /// Local damping α (stages may override it).
+    pub damping: f64,
+    /// Optional viscous normal damping ratio ζ (radius_scaled law).
+    pub normal_damping_ratio: f64,
+    /// Global law only: K_n, K_t, γ_n, γ_t.
+    pub kn: Stiffness,
+    pub kt: Stiffness,
+    pub gamma_n: Rate,
+    pub gamma_t: Rate,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Self {
+            solid_density: Density(2710.0),
+            density_scaling: 1e6,
+            contact_law: LawKind::RadiusScaled,
+            kn_over_r: Pressure(1.5e8),
+            ks_over_kn: 2.0 / 3.0,
+            friction: 0.5,
+            damping: 0.7,
+            normal_damping_ratio: 0.0,
+            kn: Stiffness(1725.0),
+            kt: Stiffness(1150.0),
+            gamma_n: Rate(0.0),
+            gamma_t: Rate(0.0),
+        }
+    }
+}
+
+/// Axis names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    X,
+    #[default]
+    Y,
+    Z,
+}
+
+impl Axis {
+    pub fn index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }
+    }
+}
+
+/// Integration and neighbour search (SPEC 2.3–2.5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Dem {
+    /// c in dt = c·sqrt(m(R_min)/(k_r·R_max)); refused above 0.5.
+    pub timestep_factor: f64,
+    /// Explicit time step instead of the factor (refused above 0.5 times the scale).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub timestep: Option<Time>,
+    /// Verlet skin as a fraction of R_min.
+    pub skin: f64,
+    /// Servo gain β.
+    pub servo_gain: f64,
+    /// Largest servo wall displacement per step, as a fraction of R_min.
+    pub max_wall_step: f64,
+    /// Steps between checks of the stop criteria.
+    pub check_every: u64,
+    /// Triaxial loading axis, from which angular distributions measure θ.
+    pub loading_axis: Axis,
+    /// Reorder particles along a space-filling curve at set-up (faster; changes particle numbering).
+    pub sort_particles: bool,
+}
+
+impl Default for Dem {
+    fn default() -> Self {
+        Self {
+            timestep_factor: 0.2,
+            timestep: None,
+            skin: 0.3,
+            servo_gain: 0.5,
+            max_wall_step: 1e-3,
+            check_every: 100,
+            loading_axis: Axis::Y,
+            sort_particles: true,
+        }
+    }
+}
+
+/// When capillary forces are recomputed (SPEC 3.7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum UpdateMode {
+    #[default]
+    Interval,
+    Adaptive,
+}
+
+/// The `[capillary]` section (SPEC 3.7 table).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Capillary {
+    /// Suction held by stages that do not set their own (0 = saturated: no capillary force).
+    pub suction: Pressure,
+    pub surface_tension: SurfaceTension,
+    pub lattice: usize,
+    pub integration: Integration,
+    pub no_toroidal_root: NoToroidalRoot,
+    pub line_cap: LineCap,
+    pub torque: TorqueMode,
+    pub update: UpdateMode,
+    pub update_interval: u64,
+    pub adaptive_fraction: f64,
+}
+
+impl Default for Capillary {
+    fn default() -> Self {
+        Self {
+            suction: Pressure(0.0),
+            surface_tension: SurfaceTension(0.0728),
+            lattice: 4001,
+            integration: Integration::Lattice,
+            no_toroidal_root: NoToroidalRoot::Drop,
+            line_cap: LineCap::Deepest,
+            torque: TorqueMode::None,
+            update: UpdateMode::Interval,
+            update_interval: 10_000,
+            adaptive_fraction: 0.05,
+        }
+    }
+}
+
+/// Box faces of the pore-morphology grid (SPEC 4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PmWalls {
+    #[default]
+    Solid,
+    Open,
+}
+
+/// The `[pm]` section: the pore-morphology method used for Sr at suction steps (SPEC 4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Pm {
+    /// Compute Sr at every suction step.
+    pub enabled: bool,
+    /// Voxel size; default R_min/6.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub voxel: Option<Length>,
+    pub walls: PmWalls,
+    /// `"none"` or `"faces=x-,x+,..."` (gas inlets for access limitation).
+    pub access: String,
+}
+
+impl Default for Pm {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            voxel: None,
+            walls: PmWalls::Solid,
+            access: "none".into(),
+        }
+    }
+}
+
+/// What is written and how often.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Output {
+    /// Steps between rows of `series.csv`.
+    pub series_every: u64,
+    /// Steps between checkpoints (0 = only at stage ends).
+    pub checkpoint_every: u64,
+    /// Write VTK files at snapshots.
+    pub vtk: bool,
+    /// Include the wetted caps as surfaces in the VTK output.
+    pub vtk_caps: bool,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Self {
+            series_every: 1000,
+            checkpoint_every: 100_000,
+            vtk: true,
+            vtk_caps: false,
+        }
+    }
+}
+
+/// One stage of the protocol (SPEC 5.5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum Stage {
+    Prepare(Prepare),
+    Consolidate(Consolidate),
+    Desaturation(Desaturation),
+    Triaxial(Triaxial),
+}
+
+impl Stage {
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Stage::Prepare(_) => "prepare",
+            Stage::Consolidate(_) => "consolidate",
+            Stage::Desaturation(_) => "desaturation",
+            Stage::Triaxial(_) => "triaxial",
+        }
+    }
+}
+
+/// Stop criteria shared by equilibrium stages (SPEC 5.2, 3.7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Equilibrium {
+    pub stress_tolerance: f64,
+    pub ufr_tolerance: f64,
+    pub max_steps: u64,
+}
+
+macro_rules! stop_criteria {
+    ($($t:ty),*) => {$(
+        impl $t {
+            pub fn stop(&self) -> Equilibrium {
+                Equilibrium {
+                    stress_tolerance: self.stress_tolerance,
+                    ufr_tolerance: self.ufr_tolerance,
+                    max_steps: self.max_steps,
+                }
+            }
+        }
+    )*};
+}
+stop_criteria!(Prepare, Consolidate, Desaturation, Triaxial);
+
+/// Isotropic compression from the random cloud (SPEC 5.2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Prepare {
+    pub pressure: Pressure,
+    /// μ of stage 1 (0.001 → dense, 1.0 → loose).
+    pub friction_prep: f64,
+    /// μ of stage 2 (default: the material's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+    /// Local damping α (default: the material's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// Find friction_prep by bisection so that the sample reaches this void ratio.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_void_ratio: Option<f64>,
+    /// Relative tolerance of every stress-controlled pair's mean stress.
+    pub stress_tolerance: f64,
+    /// Unbalanced force ratio below which the state is quasi-static.
+    pub ufr_tolerance: f64,
+    /// Give up (with an error) after this many steps.
+    pub max_steps: u64,
+}
+
+impl Default for Prepare {
+    fn default() -> Self {
+        Self {
+            pressure: Pressure(10e3),
+            friction_prep: 0.001,
+            friction: None,
+            damping: None,
+            target_void_ratio: None,
+            stress_tolerance: 0.01,
+            ufr_tolerance: 1e-3,
+            max_steps: 5_000_000,
+        }
+    }
+}
+
+/// Isotropic (re)consolidation to a pressure at the material's friction.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Consolidate {
+    pub pressure: Pressure,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// Relative tolerance of every stress-controlled pair's mean stress.
+    pub stress_tolerance: f64,
+    /// Unbalanced force ratio below which the state is quasi-static.
+    pub ufr_tolerance: f64,
+    /// Give up (with an error) after this many steps.
+    pub max_steps: u64,
+}
+
+impl Default for Consolidate {
+    fn default() -> Self {
+        Self {
+            pressure: Pressure(100e3),
+            friction: None,
+            damping: None,
+            stress_tolerance: 0.01,
+            ufr_tolerance: 1e-3,
+            max_steps: 5_000_000,
+        }
+    }
+}
+
+/// The paper's drying steps (Table 4).
+pub fn paper_suctions() -> Vec<Pressure> {
+    [
+        0, 10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 200, 300, 400, 500, 600, 700, 800, 900,
+    ]
+    .iter()
+    .map(|&k| Pressure(k as f64 * 1e3))
+    .collect()
+}
+
+/// Desaturation (drying) test at constant net stress (SPEC 5.3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Desaturation {
+    pub net_stress: Pressure,
+    /// Suction steps, in order (drying, wetting or cycles).
+    pub suctions: Vec<Pressure>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// Write a snapshot (packing, forces, VTK) at every suction step.
+    pub snapshots: bool,
+    /// Relative tolerance of every stress-controlled pair's mean stress.
+    pub stress_tolerance: f64,
+    /// Unbalanced force ratio below which the state is quasi-static.
+    pub ufr_tolerance: f64,
+    /// Give up (with an error) after this many steps.
+    pub max_steps: u64,
+}
+
+impl Default for Desaturation {
+    fn default() -> Self {
+        Self {
+            net_stress: Pressure(100e3),
+            suctions: paper_suctions(),
+            friction: None,
+            damping: None,
+            snapshots: true,
+            stress_tolerance: 0.01,
+            ufr_tolerance: 1e-3,
+            max_steps: 5_000_000,
+        }
+    }
+}
+
+/// How the suction reaches its test value before shearing (SPEC 5.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SuctionPath {
+    /// Along the desaturation steps up to s, equilibrating at each.
+    #[default]
+    Steps,
+    /// Straight to s.
+    Jump,
+}
+
+/// Suction-controlled drained triaxial compression (SPEC 5.4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Triaxial {
+    /// Net confining stress on the lateral pairs.
+    pub sigma3: Pressure,
+    pub suction: Pressure,
+    pub suction_path: SuctionPath,
+    /// Loading axis (default: `dem.loading_axis`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub axis: Option<Axis>,
+    /// Axial strain per step (default 0.2 % per 10,000 steps).
+    pub strain_per_step: f64,
+    /// Axial strain rate instead of `strain_per_step`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub strain_rate: Option<Rate>,
+    pub target_axial_strain: f64,
+    /// Steps between rows of `series.csv` during shear (default: `output.series_every`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub record_every: Option<u64>,
+    /// Axial strains at which snapshots are written.
+    pub snapshots: Vec<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// Equilibrium criteria of the suction path before shearing: relative tolerance of every stress-controlled pair's mean stress.
+    pub stress_tolerance: f64,
+    /// Unbalanced force ratio below which the state is quasi-static.
+    pub ufr_tolerance: f64,
+    /// Give up (with an error) after this many steps.
+    pub max_steps: u64,
+}
+
+impl Default for Triaxial {
+    fn default() -> Self {
+        Self {
+            sigma3: Pressure(100e3),
+            suction: Pressure(0.0),
+            suction_path: SuctionPath::Steps,
+            axis: None,
+            strain_per_step: 0.002 / 10_000.0,
+            strain_rate: None,
+            target_axial_strain: 0.2,
+            record_every: None,
+            snapshots: vec![0.0, 0.02, 0.2],
+            friction: None,
+            damping: None,
+            stress_tolerance: 0.01,
+            ufr_tolerance: 1e-3,
+            max_steps: 5_000_000,
+        }
+    }
+}

@@ -1,0 +1,81 @@
+//! Scenario parsing and refusal (SPEC 7): units at the edges, defaults, unknown fields and impossible values.
+
+use unsatdem::scenario::{Scenario, ScenarioError, Stage};
+
+fn parse(text: &str) -> Result<Scenario, ScenarioError> {
+    Scenario::from_toml(text, "test.toml")
+}
+
+#[test]
+fn empty_file_is_the_documented_default() {
+    let s = parse("").unwrap();
+    assert_eq!(s, Scenario::default());
+}
+
+#[test]
+fn unit_strings_are_read_in_si() {
+    let s = parse(
+        r#"
+        [sample]
+        n = 300
+        psd = [["11.7 um", 0], ["20um", 40], ["34.5 µm", 100]]
+        [material]
+        solid_density = "2710 kg/m3"
+        kn_over_r = "150 MPa"
+        [[stages]]
+        type = "prepare"
+        pressure = "10 kPa"
+        [[stages]]
+        type = "triaxial"
+        sigma3 = "50kPa"
+        suction = "40 kPa"
+        "#,
+    )
+    .unwrap();
+    assert_eq!(s.sample.n, 300);
+    assert!((s.sample.psd[1].0.0 - 20e-6).abs() < 1e-20);
+    assert_eq!(s.material.kn_over_r.0, 1.5e8);
+    match &s.stages[1] {
+        Stage::Triaxial(t) => {
+            assert_eq!(t.sigma3.0, 5e4);
+            assert_eq!(t.suction.0, 4e4);
+        }
+        other => panic!("{other:?}"),
+    }
+    // The resolved scenario reads back to the same values.
+    assert_eq!(parse(&s.to_toml()).unwrap(), s);
+}
+
+fn refused(text: &str, field: &str) {
+    let e = parse(text).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains(field), "message {msg:?} should name {field:?}");
+}
+
+#[test]
+fn impossible_values_are_refused_naming_the_field() {
+    refused("[sample]\nn = 0", "sample.n");
+    refused("[sample]\npsd = [[\"-1 um\", 0], [\"30 um\", 100]]", "sample.psd[0].diameter");
+    refused("[sample]\npsd = [[\"40 um\", 0], [\"30 um\", 100]]", "sample.psd");
+    refused("[sample]\npsd = [[\"10 um\", 0], [\"20 um\", 60], [\"30 um\", 50], [\"40 um\", 100]]", "sample.psd[2].percent");
+    refused("[material]\nfriction = -0.1", "material.friction");
+    refused("[dem]\ntimestep_factor = 0.6", "dem.timestep_factor");
+    refused("[dem]\ntimestep = \"1 s\"", "dem.timestep");
+    refused("[capillary]\nupdate_interval = 0", "capillary.update_interval");
+    refused("[[stages]]\ntype = \"triaxial\"\nsigma3 = 0", "stages[0].sigma3");
+    refused("[[stages]]\ntype = \"triaxial\"\ntarget_axial_strain = -0.1", "stages[0].target_axial_strain");
+    refused("[[stages]]\ntype = \"triaxial\"\nsuction = \"-5 kPa\"", "stages[0].suction");
+    refused("[capillary]\nsuction = \"-5 kPa\"", "capillary.suction");
+    refused("[[stages]]\ntype = \"desaturation\"\nsuctions = [\"10 kPa\", \"-1 kPa\"]", "stages[0].suctions[1]");
+}
+
+#[test]
+fn unknown_fields_wrong_types_and_units_are_refused() {
+    refused("[sample]\nnn = 3", "nn");
+    refused("[[stages]]\ntype = \"prepare\"\npresure = \"10 kPa\"", "presure");
+    refused("[[stages]]\ntype = \"shear\"", "shear");
+    refused("[material]\nfriction = \"a lot\"", "material.friction");
+    refused("[material]\nkn_over_r = \"150 MPaa\"", "material.kn_over_r");
+    refused("[dem]\nloading_axis = \"w\"", "dem.loading_axis");
+    refused("[capillary]\nline_cap = \"max\"", "capillary.line_cap");
+}
