@@ -18,3 +18,9 @@ pub mod units;
 
 /// Program version, for summaries and job identities.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// Commit the program was built from ("unknown" outside a git checkout).
+pub const COMMIT: &str = env!("UNSATDEM_COMMIT");
+
+/// Cargo build profile ("release", "debug").
+pub const PROFILE: &str = env!("UNSATDEM_PROFILE");

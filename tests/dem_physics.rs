@@ -23,9 +23,21 @@ fn world(pos: Vec<DVec3>, radius: Vec<f64>, mu: f64, c: f64, walls: Option<Walls
     );
     let l = law(mu);
     let dt = c * timestep_scale(&l, RHO, rmin, rmax);
-    let walls = walls.unwrap_or_else(|| Walls::new(DVec3::splat(-1.0), DVec3::splat(1.0), KR * 2e-5, 1e-9));
-    let wl = WallLaw { kn_over_r: KR, kn: 0.0 };
-    World::new(Particles::new(pos, radius, RHO), walls, l, wl, dt, 0.0, 0.3 * rmin)
+    let walls =
+        walls.unwrap_or_else(|| Walls::new(DVec3::splat(-1.0), DVec3::splat(1.0), KR * 2e-5, 1e-9));
+    let wl = WallLaw {
+        kn_over_r: KR,
+        kn: 0.0,
+    };
+    World::new(
+        Particles::new(pos, radius, RHO),
+        walls,
+        l,
+        wl,
+        dt,
+        0.0,
+        0.3 * rmin,
+    )
 }
 
 #[test]
@@ -33,7 +45,10 @@ fn head_on_collision_duration_and_restitution() {
     let r = 1e-5;
     let v0 = 0.01;
     let mut w = world(
-        vec![DVec3::new(-r - 2e-8, 0.0, 0.0), DVec3::new(r + 2e-8, 0.0, 0.0)],
+        vec![
+            DVec3::new(-r - 2e-8, 0.0, 0.0),
+            DVec3::new(r + 2e-8, 0.0, 0.0),
+        ],
         vec![r, r],
         0.5,
         0.02,
@@ -62,9 +77,16 @@ fn head_on_collision_duration_and_restitution() {
     let m = w.particles.mass[0];
     let kn = KR * r; // R* = 2R·R/(2R) = R
     let expected = std::f64::consts::PI * (0.5 * m / kn).sqrt();
-    assert!((duration / expected - 1.0).abs() < 0.01, "duration {duration:e} vs {expected:e}");
+    assert!(
+        (duration / expected - 1.0).abs() < 0.01,
+        "duration {duration:e} vs {expected:e}"
+    );
     let v_after = (w.particles.vel[1] - w.particles.vel[0]).x;
-    assert!((v_after / (2.0 * v0) - 1.0).abs() < 1e-3, "restitution {}", v_after / (2.0 * v0));
+    assert!(
+        (v_after / (2.0 * v0) - 1.0).abs() < 1e-3,
+        "restitution {}",
+        v_after / (2.0 * v0)
+    );
 }
 
 /// E at integer step n: spring energy at x^n and kinetic energy of (v^{n−1/2} + v^{n+1/2})/2.
@@ -76,8 +98,13 @@ fn energy_drift(c: f64, steps: usize) -> f64 {
     let mut radius = Vec::new();
     while pos.len() < 60 {
         let r = rng.random_range(6e-6..1.2e-5);
-        let x = DVec3::new(rng.random(), rng.random(), rng.random()) * (side - 2.0 * r) + DVec3::splat(r);
-        if pos.iter().zip(&radius).all(|(p, &q): (&DVec3, &f64)| (*p - x).length() > r + q) {
+        let x = DVec3::new(rng.random(), rng.random(), rng.random()) * (side - 2.0 * r)
+            + DVec3::splat(r);
+        if pos
+            .iter()
+            .zip(&radius)
+            .all(|(p, &q): (&DVec3, &f64)| (*p - x).length() > r + q)
+        {
             pos.push(x);
             radius.push(r);
         }
@@ -93,7 +120,10 @@ fn energy_drift(c: f64, steps: usize) -> f64 {
         let before = w.particles.vel.clone();
         w.step().unwrap();
         let ke: f64 = (0..n)
-            .map(|i| 0.5 * w.particles.mass[i] * (0.5 * (before[i] + w.particles.vel[i])).length_squared())
+            .map(|i| {
+                0.5 * w.particles.mass[i]
+                    * (0.5 * (before[i] + w.particles.vel[i])).length_squared()
+            })
             .sum();
         pe + ke
     };
@@ -121,7 +151,13 @@ fn no_secular_energy_drift_without_damping_or_friction() {
 fn tangential_pull(ratio: f64, settle: u64, window: u64) -> (f64, f64, f64) {
     let r = 1e-5;
     let mu = 0.5;
-    let mut w = world(vec![DVec3::ZERO, DVec3::new(2.0 * r - 1e-7, 0.0, 0.0)], vec![r, r], mu, 0.1, None);
+    let mut w = world(
+        vec![DVec3::ZERO, DVec3::new(2.0 * r - 1e-7, 0.0, 0.0)],
+        vec![r, r],
+        mu,
+        0.1,
+        None,
+    );
     w.damping = 0.7;
     let f_n = KR * r * 1e-7;
     let f_t = ratio * mu * f_n;
@@ -136,24 +172,46 @@ fn tangential_pull(ratio: f64, settle: u64, window: u64) -> (f64, f64, f64) {
     let y0 = w.particles.pos[1].y - w.particles.pos[0].y;
     w.run(window).unwrap();
     let creep = (w.particles.pos[1].y - w.particles.pos[0].y) - y0;
-    (st.shear.length() / (mu * normal_force), (st.shear + pull_t).length() / pull_t.length(), creep)
+    (
+        st.shear.length() / (mu * normal_force),
+        (st.shear + pull_t).length() / pull_t.length(),
+        creep,
+    )
 }
 
 #[test]
 fn coulomb_sticks_below_and_slides_at_the_limit() {
     let (ratio, balance, creep) = tangential_pull(0.8, 20_000, 2_000);
     assert!(ratio < 0.9, "sticking contact below the cone: {ratio}");
-    assert!(balance < 1e-6, "sticking spring carries the pull: residual {balance:e}");
-    assert!(creep.abs() < 1e-12, "sticking contact creeps by {creep:e} m");
+    assert!(
+        balance < 1e-6,
+        "sticking spring carries the pull: residual {balance:e}"
+    );
+    assert!(
+        creep.abs() < 1e-12,
+        "sticking contact creeps by {creep:e} m"
+    );
     let (ratio, _, creep) = tangential_pull(1.5, 60, 20);
-    assert!((ratio - 1.0).abs() < 1e-9, "sliding: |F_t| / μ|F_n| = {ratio}");
-    assert!(creep > 1e-9, "sliding contact must slide, moved {creep:e} m");
+    assert!(
+        (ratio - 1.0).abs() < 1e-9,
+        "sliding: |F_t| / μ|F_n| = {ratio}"
+    );
+    assert!(
+        creep > 1e-9,
+        "sliding contact must slide, moved {creep:e} m"
+    );
 }
 
 #[test]
 fn tangential_spring_is_objective_under_rigid_rotation() {
     let r = 1e-5;
-    let mut w = world(vec![DVec3::ZERO, DVec3::new(2.0 * r - 1e-7, 0.0, 0.0)], vec![r, r], 0.5, 0.1, None);
+    let mut w = world(
+        vec![DVec3::ZERO, DVec3::new(2.0 * r - 1e-7, 0.0, 0.0)],
+        vec![r, r],
+        0.5,
+        0.1,
+        None,
+    );
     w.particles.inv_mass = vec![0.0, 0.0];
     w.particles.inv_inertia = vec![0.0, 0.0];
     // Load the spring: B slides along y relative to A for a few steps.
@@ -166,11 +224,15 @@ fn tangential_spring_is_objective_under_rigid_rotation() {
     let x0 = w.particles.pos.clone();
     let c = 0.5 * (x0[0] + x0[1]);
     let steps = 1000;
-    let omega = DVec3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2 / (steps as f64 * w.dt));
+    let omega = DVec3::new(
+        0.0,
+        0.0,
+        std::f64::consts::FRAC_PI_2 / (steps as f64 * w.dt),
+    );
     for k in 0..steps {
         let q = glam::DQuat::from_axis_angle(DVec3::Z, omega.z * w.dt * k as f64);
-        for i in 0..2 {
-            let p = q * (x0[i] - c) + c;
+        for (i, x) in x0.iter().enumerate() {
+            let p = q * (*x - c) + c;
             w.particles.pos[i] = p;
             w.particles.vel[i] = omega.cross(p - c);
             w.particles.omega[i] = omega;
@@ -179,10 +241,18 @@ fn tangential_spring_is_objective_under_rigid_rotation() {
     }
     let ft = w.contacts.pairs[0].shear;
     let n = w.contacts.pairs[0].normal;
-    assert!((ft.length() / ft0.length() - 1.0).abs() < 1e-6, "|F_t| changed: {} → {}", ft0.length(), ft.length());
+    assert!(
+        (ft.length() / ft0.length() - 1.0).abs() < 1e-6,
+        "|F_t| changed: {} → {}",
+        ft0.length(),
+        ft.length()
+    );
     assert!(ft.dot(n).abs() < 1e-6 * ft.length(), "F_t not ⊥ n");
     let turned = glam::DQuat::from_rotation_arc(n0, n) * ft0;
-    assert!((ft - turned).length() < 1e-5 * ft0.length(), "F_t did not turn with the pair: {ft0:?} -> {ft:?}, expected {turned:?}");
+    assert!(
+        (ft - turned).length() < 1e-5 * ft0.length(),
+        "F_t did not turn with the pair: {ft0:?} -> {ft:?}, expected {turned:?}"
+    );
 }
 
 #[test]
@@ -190,7 +260,13 @@ fn sphere_pressed_on_a_wall() {
     let r = 8e-6;
     let delta = 3e-8;
     let walls = Walls::new(DVec3::splat(-1e-4), DVec3::splat(1e-4), KR * 2.0 * r, 1e-9);
-    let mut w = world(vec![DVec3::new(-1e-4 + r - delta, 0.0, 0.0)], vec![r], 0.5, 0.1, Some(walls));
+    let mut w = world(
+        vec![DVec3::new(-1e-4 + r - delta, 0.0, 0.0)],
+        vec![r],
+        0.5,
+        0.1,
+        Some(walls),
+    );
     w.particles.inv_mass = vec![0.0];
     w.step().unwrap();
     let expected = KR * 2.0 * r * delta;

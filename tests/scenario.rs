@@ -55,24 +55,51 @@ fn refused(text: &str, field: &str) {
 #[test]
 fn impossible_values_are_refused_naming_the_field() {
     refused("[sample]\nn = 0", "sample.n");
-    refused("[sample]\npsd = [[\"-1 um\", 0], [\"30 um\", 100]]", "sample.psd[0].diameter");
-    refused("[sample]\npsd = [[\"40 um\", 0], [\"30 um\", 100]]", "sample.psd");
-    refused("[sample]\npsd = [[\"10 um\", 0], [\"20 um\", 60], [\"30 um\", 50], [\"40 um\", 100]]", "sample.psd[2].percent");
+    refused(
+        "[sample]\npsd = [[\"-1 um\", 0], [\"30 um\", 100]]",
+        "sample.psd[0].diameter",
+    );
+    refused(
+        "[sample]\npsd = [[\"40 um\", 0], [\"30 um\", 100]]",
+        "sample.psd",
+    );
+    refused(
+        "[sample]\npsd = [[\"10 um\", 0], [\"20 um\", 60], [\"30 um\", 50], [\"40 um\", 100]]",
+        "sample.psd[2].percent",
+    );
     refused("[material]\nfriction = -0.1", "material.friction");
     refused("[dem]\ntimestep_factor = 0.6", "dem.timestep_factor");
     refused("[dem]\ntimestep = \"1 s\"", "dem.timestep");
-    refused("[capillary]\nupdate_interval = 0", "capillary.update_interval");
-    refused("[[stages]]\ntype = \"triaxial\"\nsigma3 = 0", "stages[0].sigma3");
-    refused("[[stages]]\ntype = \"triaxial\"\ntarget_axial_strain = -0.1", "stages[0].target_axial_strain");
-    refused("[[stages]]\ntype = \"triaxial\"\nsuction = \"-5 kPa\"", "stages[0].suction");
+    refused(
+        "[capillary]\nupdate_interval = 0",
+        "capillary.update_interval",
+    );
+    refused(
+        "[[stages]]\ntype = \"triaxial\"\nsigma3 = 0",
+        "stages[0].sigma3",
+    );
+    refused(
+        "[[stages]]\ntype = \"triaxial\"\ntarget_axial_strain = -0.1",
+        "stages[0].target_axial_strain",
+    );
+    refused(
+        "[[stages]]\ntype = \"triaxial\"\nsuction = \"-5 kPa\"",
+        "stages[0].suction",
+    );
     refused("[capillary]\nsuction = \"-5 kPa\"", "capillary.suction");
-    refused("[[stages]]\ntype = \"desaturation\"\nsuctions = [\"10 kPa\", \"-1 kPa\"]", "stages[0].suctions[1]");
+    refused(
+        "[[stages]]\ntype = \"desaturation\"\nsuctions = [\"10 kPa\", \"-1 kPa\"]",
+        "stages[0].suctions[1]",
+    );
 }
 
 #[test]
 fn unknown_fields_wrong_types_and_units_are_refused() {
     refused("[sample]\nnn = 3", "nn");
-    refused("[[stages]]\ntype = \"prepare\"\npresure = \"10 kPa\"", "presure");
+    refused(
+        "[[stages]]\ntype = \"prepare\"\npresure = \"10 kPa\"",
+        "presure",
+    );
     refused("[[stages]]\ntype = \"shear\"", "shear");
     refused("[material]\nfriction = \"a lot\"", "material.friction");
     refused("[material]\nkn_over_r = \"150 MPaa\"", "material.kn_over_r");

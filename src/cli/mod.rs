@@ -3,6 +3,8 @@
 
 mod capillary_cmd;
 mod pm_cmd;
+mod progress;
+mod run_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -33,6 +35,14 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run the embedded default scenario (a small sample, a few minutes on two cores).
+    Demo(run_cmd::DemoArgs),
+    /// Run a scenario file.
+    Run(run_cmd::RunArgs),
+    /// Continue an interrupted run from its last checkpoint.
+    Resume(run_cmd::ResumeArgs),
+    /// Validate a scenario file and print it fully resolved.
+    Check(run_cmd::CheckArgs),
     /// Capillary forces of a packing at one suction (SPEC 3).
     Capillary(capillary_cmd::Args),
     /// Pore-morphology drainage curve (water retention) of a packing (SPEC 4).
@@ -65,6 +75,10 @@ pub fn main() -> ExitCode {
             .expect("thread pool is built once");
     }
     let result = match cli.command {
+        Command::Demo(a) => run_cmd::demo(a),
+        Command::Run(a) => run_cmd::run(a),
+        Command::Resume(a) => run_cmd::resume(a),
+        Command::Check(a) => run_cmd::check(a),
         Command::Capillary(a) => capillary_cmd::run(a),
         Command::Pm(a) => pm_cmd::run(a),
     };

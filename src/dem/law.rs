@@ -82,7 +82,7 @@ impl PairLaw for Global {
 
 /// The laws the world knows; the step dispatches once per step to the kernel monomorphised for the law.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "law", rename_all = "snake_case")]
+#[serde(rename_all = "snake_case")]
 pub enum ContactLaw {
     RadiusScaled(RadiusScaled),
     Global(Global),

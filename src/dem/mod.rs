@@ -5,6 +5,7 @@ mod contacts;
 mod law;
 mod pair_force;
 mod particles;
+mod snapshot;
 mod walls;
 mod world;
 

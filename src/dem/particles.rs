@@ -29,7 +29,10 @@ impl Particles {
         let n = pos.len();
         assert_eq!(radius.len(), n);
         // SPEC 2.1: m = ρ·4/3·π·R³, I = 2/5·m·R².
-        let mass: Vec<f64> = radius.iter().map(|r| density * 4.0 / 3.0 * PI * r * r * r).collect();
+        let mass: Vec<f64> = radius
+            .iter()
+            .map(|r| density * 4.0 / 3.0 * PI * r * r * r)
+            .collect();
         let inv_mass = mass.iter().map(|m| 1.0 / m).collect();
         let inv_inertia = mass
             .iter()

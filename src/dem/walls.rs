@@ -6,13 +6,18 @@ use serde::{Deserialize, Serialize};
 
 /// How a wall pair moves.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "mode", rename_all = "snake_case")]
+#[serde(rename_all = "snake_case")]
 pub enum WallControl {
     Fixed,
     /// Servo to a target pair-mean stress (Pa).
-    Stress { target: f64 },
+    Stress {
+        target: f64,
+    },
     /// Constant engineering strain rate (1/s, positive in compression) of the pair's separation `length0`.
-    Strain { rate: f64, length0: f64 },
+    Strain {
+        rate: f64,
+        length0: f64,
+    },
 }
 
 /// Forces measured on the walls during one step.

@@ -150,7 +150,12 @@ impl World {
     pub fn normal_spring_energy(&self) -> f64 {
         let p = &self.particles;
         let mut e = 0.0;
-        for (i, j) in self.contacts.pairs.iter().map(|s| (s.i as usize, s.j as usize)) {
+        for (i, j) in self
+            .contacts
+            .pairs
+            .iter()
+            .map(|s| (s.i as usize, s.j as usize))
+        {
             let overlap = p.radius[i] + p.radius[j] - (p.pos[j] - p.pos[i]).length();
             if overlap > 0.0 {
                 let kn = match self.law {
@@ -185,7 +190,8 @@ impl World {
     pub fn step(&mut self) -> Result<(), DemError> {
         let n = self.particles.len();
         if self.needs_rebuild || self.contacts.row_start.len() != n + 1 {
-            self.contacts.rebuild(&self.particles.pos, &self.particles.radius);
+            self.contacts
+                .rebuild(&self.particles.pos, &self.particles.radius);
             self.needs_rebuild = false;
             self.rebuilds += 1;
         } else if !self.contacts.is_indexed(n) {
@@ -338,8 +344,11 @@ impl World {
                             sums.runaway = Some((g, "moves more than 0.1·R_min in one step"));
                         }
                     }
-                    sums.ke += 0.5 * mass[g] * v.length_squared() + 0.5 * w.length_squared() / inv_i[g];
-                    sums.max_disp2 = sums.max_disp2.max((x - contacts.ref_pos[g]).length_squared());
+                    sums.ke +=
+                        0.5 * mass[g] * v.length_squared() + 0.5 * w.length_squared() / inv_i[g];
+                    sums.max_disp2 = sums
+                        .max_disp2
+                        .max((x - contacts.ref_pos[g]).length_squared());
                 }
             });
     }

@@ -1,2 +1,10 @@
 //! Laboratory protocols (SPEC 5): sample generation, isotropic compression, desaturation, triaxial tests
 //! and campaigns, as small state machines over the DEM world.
+
+pub mod generate;
+pub mod run;
+pub mod series;
+pub mod setup;
+pub mod stage;
+
+pub use run::{Run, RunError, RunIo};

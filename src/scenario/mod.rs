@@ -63,7 +63,11 @@ impl Scenario {
 }
 
 impl ScenarioError {
-    pub(crate) fn invalid(field: impl Into<String>, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
+    pub(crate) fn invalid(
+        field: impl Into<String>,
+        value: impl std::fmt::Display,
+        reason: impl Into<String>,
+    ) -> Self {
         ScenarioError::Invalid {
             origin: String::new(),
             field: field.into(),

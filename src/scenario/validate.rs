@@ -9,7 +9,11 @@ fn positive(field: &str, v: f64) -> Check {
     if v > 0.0 && v.is_finite() {
         Ok(())
     } else {
-        Err(ScenarioError::invalid(field, v, "must be positive and finite"))
+        Err(ScenarioError::invalid(
+            field,
+            v,
+            "must be positive and finite",
+        ))
     }
 }
 
@@ -17,7 +21,11 @@ fn non_negative(field: &str, v: f64) -> Check {
     if v >= 0.0 && v.is_finite() {
         Ok(())
     } else {
-        Err(ScenarioError::invalid(field, v, "must be non-negative and finite"))
+        Err(ScenarioError::invalid(
+            field,
+            v,
+            "must be non-negative and finite",
+        ))
     }
 }
 
@@ -33,7 +41,12 @@ fn in_range(field: &str, v: f64, lo: f64, hi: f64, what: &str) -> Check {
 pub fn timestep_bound_scale(s: &Scenario) -> f64 {
     let r_min = s.sample.psd.first().map_or(0.0, |p| p.0.0) / 2.0;
     let r_max = s.sample.psd.last().map_or(0.0, |p| p.0.0) / 2.0;
-    timestep_scale(&contact_law(s), s.material.solid_density.0 * s.material.density_scaling, r_min, r_max)
+    timestep_scale(
+        &contact_law(s),
+        s.material.solid_density.0 * s.material.density_scaling,
+        r_min,
+        r_max,
+    )
 }
 
 /// The contact law the scenario describes.
@@ -61,14 +74,20 @@ fn friction(field: &str, v: Option<f64>) -> Check {
 }
 
 fn damping(field: &str, v: Option<f64>) -> Check {
-    v.map_or(Ok(()), |a| in_range(field, a, 0.0, 0.99, "must lie in [0, 0.99]"))
+    v.map_or(Ok(()), |a| {
+        in_range(field, a, 0.0, 0.99, "must lie in [0, 0.99]")
+    })
 }
 
 fn equilibrium(prefix: &str, tol: f64, ufr: f64, max_steps: u64) -> Check {
     positive(&format!("{prefix}.stress_tolerance"), tol)?;
     positive(&format!("{prefix}.ufr_tolerance"), ufr)?;
     if max_steps == 0 {
-        return Err(ScenarioError::invalid(format!("{prefix}.max_steps"), 0, "must be at least 1"));
+        return Err(ScenarioError::invalid(
+            format!("{prefix}.max_steps"),
+            0,
+            "must be at least 1",
+        ));
     }
     Ok(())
 }
@@ -88,11 +107,21 @@ impl Scenario {
             ));
         }
         if s.psd.len() < 2 {
-            return Err(ScenarioError::invalid("sample.psd", s.psd.len(), "needs at least two (diameter, percent) rows"));
+            return Err(ScenarioError::invalid(
+                "sample.psd",
+                s.psd.len(),
+                "needs at least two (diameter, percent) rows",
+            ));
         }
         for (k, (d, pct)) in s.psd.iter().enumerate() {
             positive(&format!("sample.psd[{k}].diameter"), d.0)?;
-            in_range(&format!("sample.psd[{k}].percent"), *pct, 0.0, 100.0, "percent passing must lie in [0, 100]")?;
+            in_range(
+                &format!("sample.psd[{k}].percent"),
+                *pct,
+                0.0,
+                100.0,
+                "percent passing must lie in [0, 100]",
+            )?;
         }
         let (d_min, d_max) = (s.psd[0].0.0, s.psd[s.psd.len() - 1].0.0);
         if d_min > d_max {
@@ -125,7 +154,13 @@ impl Scenario {
                 "must run from 0 % at D_min to 100 % at D_max",
             ));
         }
-        in_range("sample.initial_porosity", s.initial_porosity, 0.5, 0.99, "must lie in [0.5, 0.99] (a loose cloud)")?;
+        in_range(
+            "sample.initial_porosity",
+            s.initial_porosity,
+            0.5,
+            0.99,
+            "must lie in [0.5, 0.99] (a loose cloud)",
+        )?;
 
         let m = &self.material;
         positive("material.solid_density", m.solid_density.0)?;
@@ -168,17 +203,29 @@ impl Scenario {
         positive("dem.servo_gain", d.servo_gain)?;
         positive("dem.max_wall_step", d.max_wall_step)?;
         if d.check_every == 0 {
-            return Err(ScenarioError::invalid("dem.check_every", 0, "must be at least 1"));
+            return Err(ScenarioError::invalid(
+                "dem.check_every",
+                0,
+                "must be at least 1",
+            ));
         }
 
         let c = &self.capillary;
         non_negative("capillary.suction", c.suction.0)?;
         positive("capillary.surface_tension", c.surface_tension.0)?;
-        if c.lattice < 101 || c.lattice % 2 == 0 {
-            return Err(ScenarioError::invalid("capillary.lattice", c.lattice, "must be odd and at least 101"));
+        if c.lattice < 101 || c.lattice.is_multiple_of(2) {
+            return Err(ScenarioError::invalid(
+                "capillary.lattice",
+                c.lattice,
+                "must be odd and at least 101",
+            ));
         }
         if c.update_interval == 0 {
-            return Err(ScenarioError::invalid("capillary.update_interval", 0, "must be at least 1"));
+            return Err(ScenarioError::invalid(
+                "capillary.update_interval",
+                0,
+                "must be at least 1",
+            ));
         }
         positive("capillary.adaptive_fraction", c.adaptive_fraction)?;
 
@@ -188,17 +235,29 @@ impl Scenario {
         let access = self.pm.access.as_str();
         if access != "none" {
             let faces = access.strip_prefix("faces=").ok_or_else(|| {
-                ScenarioError::invalid("pm.access", format!("{access:?}"), "must be \"none\" or \"faces=x-,x+,...\"")
+                ScenarioError::invalid(
+                    "pm.access",
+                    format!("{access:?}"),
+                    "must be \"none\" or \"faces=x-,x+,...\"",
+                )
             })?;
             for f in faces.split(',') {
                 if !["x-", "x+", "y-", "y+", "z-", "z+"].contains(&f.trim()) {
-                    return Err(ScenarioError::invalid("pm.access", format!("{access:?}"), format!("unknown face `{f}`")));
+                    return Err(ScenarioError::invalid(
+                        "pm.access",
+                        format!("{access:?}"),
+                        format!("unknown face `{f}`"),
+                    ));
                 }
             }
         }
 
         if self.stages.is_empty() {
-            return Err(ScenarioError::invalid("stages", "[]", "at least one stage is needed"));
+            return Err(ScenarioError::invalid(
+                "stages",
+                "[]",
+                "at least one stage is needed",
+            ));
         }
         for (k, stage) in self.stages.iter().enumerate() {
             let p = format!("stages[{k}]");
@@ -222,7 +281,11 @@ impl Scenario {
                 Stage::Desaturation(st) => {
                     positive(&format!("{p}.net_stress"), st.net_stress.0)?;
                     if st.suctions.is_empty() {
-                        return Err(ScenarioError::invalid(format!("{p}.suctions"), "[]", "needs at least one suction"));
+                        return Err(ScenarioError::invalid(
+                            format!("{p}.suctions"),
+                            "[]",
+                            "needs at least one suction",
+                        ));
                     }
                     for (i, s) in st.suctions.iter().enumerate() {
                         non_negative(&format!("{p}.suctions[{i}]"), s.0)?;
@@ -238,12 +301,28 @@ impl Scenario {
                     if let Some(r) = st.strain_rate {
                         positive(&format!("{p}.strain_rate"), r.0)?;
                     }
-                    in_range(&format!("{p}.target_axial_strain"), st.target_axial_strain, f64::MIN_POSITIVE, 0.6, "must lie in (0, 0.6]")?;
+                    in_range(
+                        &format!("{p}.target_axial_strain"),
+                        st.target_axial_strain,
+                        f64::MIN_POSITIVE,
+                        0.6,
+                        "must lie in (0, 0.6]",
+                    )?;
                     if st.record_every == Some(0) {
-                        return Err(ScenarioError::invalid(format!("{p}.record_every"), 0, "must be at least 1"));
+                        return Err(ScenarioError::invalid(
+                            format!("{p}.record_every"),
+                            0,
+                            "must be at least 1",
+                        ));
                     }
                     for (i, e) in st.snapshots.iter().enumerate() {
-                        in_range(&format!("{p}.snapshots[{i}]"), *e, 0.0, st.target_axial_strain, "must lie in [0, target_axial_strain]")?;
+                        in_range(
+                            &format!("{p}.snapshots[{i}]"),
+                            *e,
+                            0.0,
+                            st.target_axial_strain,
+                            "must lie in [0, target_axial_strain]",
+                        )?;
                     }
                     friction(&format!("{p}.friction"), st.friction)?;
                     damping(&format!("{p}.damping"), st.damping)?;
@@ -252,7 +331,11 @@ impl Scenario {
             }
         }
         if self.output.series_every == 0 {
-            return Err(ScenarioError::invalid("output.series_every", 0, "must be at least 1"));
+            return Err(ScenarioError::invalid(
+                "output.series_every",
+                0,
+                "must be at least 1",
+            ));
         }
         Ok(())
     }

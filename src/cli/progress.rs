@@ -1,0 +1,73 @@
+//! Progress display of a run: a bar on a terminal (stage, stress, steps/s, time left), nothing otherwise.
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::time::Instant;
+use unsatdem::lab::{Run, RunError, RunIo};
+use unsatdem::output::run_dir::RunDir;
+
+pub struct Progress {
+    dir: RunDir,
+    bar: ProgressBar,
+    started: Instant,
+    first_step: u64,
+}
+
+impl Progress {
+    pub fn new(dir: RunDir, run: &Run) -> Self {
+        let bar = ProgressBar::with_draw_target(
+            Some(run.scenario.stages.len() as u64),
+            ProgressDrawTarget::stderr(),
+        );
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} stage {pos}/{len} {msg}")
+                .expect("valid template"),
+        );
+        bar.set_position(run.stage as u64);
+        Self {
+            dir,
+            bar,
+            started: Instant::now(),
+            first_step: run.world.step,
+        }
+    }
+
+    pub fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+impl RunIo for Progress {
+    fn checkpoint(&mut self, run: &Run) -> Result<(), RunError> {
+        self.dir.checkpoint(run)
+    }
+
+    fn stage_end(&mut self, run: &Run, stage: usize) -> Result<(), RunError> {
+        self.dir.stage_end(run, stage)
+    }
+
+    fn progress(&mut self, run: &Run) {
+        if self.bar.is_hidden() {
+            return;
+        }
+        let w = &run.world;
+        let rate =
+            (w.step - self.first_step) as f64 / self.started.elapsed().as_secs_f64().max(1e-9);
+        let kind = run
+            .scenario
+            .stages
+            .get(run.stage)
+            .map_or("done", |s| s.kind());
+        self.bar.set_position(run.stage as u64);
+        self.bar.set_message(format!(
+            "{kind}: step {} σ = {:.3e}/{:.3e}/{:.3e} Pa, e = {:.4}, UFR {:.2e}, {:.0} steps/s",
+            w.step,
+            w.walls.pair_stress(0),
+            w.walls.pair_stress(1),
+            w.walls.pair_stress(2),
+            run.void_ratio(),
+            w.stats.ufr(w.len()),
+            rate
+        ));
+        self.bar.tick();
+    }
+}

@@ -1,0 +1,163 @@
+//! A run: the scenario's stages driven over one DEM world, step by step, as small state machines. The whole
+//! `Run` is the checkpoint: resuming it gives bitwise the result of an uninterrupted run.
+
+use super::series::SeriesRow;
+use super::stage::{StageState, StageSummary};
+use crate::dem::{DemError, World};
+use crate::scenario::Scenario;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Dem(#[from] DemError),
+    #[error(
+        "stage {stage} ({kind}) did not reach its stop criteria within {steps} steps ({detail})"
+    )]
+    NotConverged {
+        stage: usize,
+        kind: &'static str,
+        steps: u64,
+        detail: String,
+    },
+    #[error("output: {0}")]
+    Io(#[from] std::io::Error),
+    #[error("{0}")]
+    Other(String),
+}
+
+/// What a run needs from the outside world: files and a progress display.
+pub trait RunIo {
+    /// Persist the complete state.
+    fn checkpoint(&mut self, run: &Run) -> Result<(), RunError>;
+    /// A stage has ended: write its results.
+    fn stage_end(&mut self, run: &Run, stage: usize) -> Result<(), RunError>;
+    /// A row was added to the series.
+    fn series_row(&mut self, _run: &Run) -> Result<(), RunError> {
+        Ok(())
+    }
+    /// Called after every check of the stop criteria.
+    fn progress(&mut self, _run: &Run) {}
+}
+
+/// Keep the scenario as TOML text inside the binary checkpoint (its unit fields need a self-describing format).
+mod scenario_as_toml {
+    use crate::scenario::Scenario;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(s: &Scenario, ser: S) -> Result<S::Ok, S::Error> {
+        ser.serialize_str(&s.to_toml())
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(de: D) -> Result<Scenario, D::Error> {
+        let text = String::deserialize(de)?;
+        Scenario::from_toml(&text, "checkpoint").map_err(serde::de::Error::custom)
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Run {
+    #[serde(with = "scenario_as_toml")]
+    pub scenario: Scenario,
+    pub world: World,
+    /// Index of the current stage.
+    pub stage: usize,
+    pub state: StageState,
+    pub series: Vec<SeriesRow>,
+    pub summaries: Vec<StageSummary>,
+    /// Box volume at the start of the current stage (reference of the volumetric strain).
+    pub volume_ref: f64,
+    /// Σ 4/3·π·R³.
+    pub solid_volume: f64,
+    pub finished: bool,
+    /// Wall-clock seconds spent stepping, over all sittings (not part of the bitwise-reproducible outputs).
+    pub compute_seconds: f64,
+}
+
+impl Run {
+    pub fn new(scenario: Scenario, world: World) -> Self {
+        let solid_volume = world.particles.solid_volume();
+        let volume_ref = world.walls.volume();
+        Self {
+            scenario,
+            world,
+            stage: 0,
+            state: StageState::Start,
+            series: Vec::new(),
+            summaries: Vec::new(),
+            volume_ref,
+            solid_volume,
+            finished: false,
+            compute_seconds: 0.0,
+        }
+    }
+
+    pub fn void_ratio(&self) -> f64 {
+        (self.world.walls.volume() - self.solid_volume) / self.solid_volume
+    }
+
+    pub fn porosity(&self) -> f64 {
+        1.0 - self.solid_volume / self.world.walls.volume()
+    }
+
+    /// Volumetric strain since the start of the stage, compression positive.
+    pub fn volumetric_strain(&self) -> f64 {
+        1.0 - self.world.walls.volume() / self.volume_ref
+    }
+
+    /// Drive every remaining stage to its end. `abort_at_step` stops the process abruptly at that step
+    /// (for testing resume: as if the run were killed).
+    pub fn run_to_end(
+        &mut self,
+        io: &mut dyn RunIo,
+        abort_at_step: Option<u64>,
+    ) -> Result<(), RunError> {
+        let out = self.scenario.output.clone();
+        let check_every = self.scenario.dem.check_every;
+        let started = std::time::Instant::now();
+        let base_seconds = self.compute_seconds;
+        while !self.finished {
+            if matches!(self.state, StageState::Start) {
+                self.begin_stage()?;
+            }
+            self.world.step()?;
+            let step = self.world.step;
+            if abort_at_step == Some(step) {
+                std::process::exit(137);
+            }
+            if step.is_multiple_of(self.series_every()) {
+                let row = self.series_row();
+                self.series.push(row);
+                io.series_row(self)?;
+            }
+            if step.is_multiple_of(check_every) {
+                self.compute_seconds = base_seconds + started.elapsed().as_secs_f64();
+                if self.check_stage()? {
+                    let done = self.stage;
+                    self.end_stage();
+                    io.stage_end(self, done)?;
+                    io.checkpoint(self)?;
+                }
+                io.progress(self);
+            }
+            if out.checkpoint_every > 0
+                && step.is_multiple_of(out.checkpoint_every)
+                && !self.finished
+            {
+                io.checkpoint(self)?;
+            }
+        }
+        self.compute_seconds = base_seconds + started.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    fn end_stage(&mut self) {
+        let summary = self.stage_summary();
+        self.summaries.push(summary);
+        self.stage += 1;
+        self.state = StageState::Start;
+        if self.stage >= self.scenario.stages.len() {
+            self.finished = true;
+        }
+    }
+}

@@ -1,0 +1,109 @@
+//! Binary checkpoints: a header (magic, format version, program version, payload length, FNV-1a checksum)
+//! and the postcard encoding of the complete state. f64 values are stored as their bits, so a restart is exact.
+
+use serde::{Serialize, de::DeserializeOwned};
+use std::path::Path;
+
+const MAGIC: &[u8; 8] = b"UNSATCK1";
+
+#[derive(Debug, thiserror::Error)]
+pub enum CheckpointError {
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("{path}: not a checkpoint of this program (bad header)")]
+    BadHeader { path: String },
+    #[error("{path}: written by version {found}, this is {expected}")]
+    Version {
+        path: String,
+        found: String,
+        expected: String,
+    },
+    #[error("{path}: damaged (length or checksum mismatch)")]
+    Damaged { path: String },
+    #[error("{path}: cannot decode: {message}")]
+    Decode { path: String, message: String },
+}
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+/// Encode `state` with the header.
+pub fn encode<T: Serialize>(state: &T) -> Vec<u8> {
+    let payload = postcard::to_stdvec(state).expect("state serialises");
+    let version = crate::VERSION.as_bytes();
+    let mut out = Vec::with_capacity(payload.len() + 64);
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&(version.len() as u32).to_le_bytes());
+    out.extend_from_slice(version);
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(&fnv1a(&payload).to_le_bytes());
+    out.extend_from_slice(&payload);
+    out
+}
+
+/// Write a checkpoint atomically.
+pub fn write_checkpoint<T: Serialize>(path: &Path, state: &T) -> Result<(), CheckpointError> {
+    crate::output::write_atomic(path, &encode(state)).map_err(|source| CheckpointError::Io {
+        path: path.display().to_string(),
+        source,
+    })
+}
+
+/// Read and verify a checkpoint.
+pub fn read_checkpoint<T: DeserializeOwned>(path: &Path) -> Result<T, CheckpointError> {
+    let p = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|source| CheckpointError::Io {
+        path: p.clone(),
+        source,
+    })?;
+    decode(&bytes).map_err(|e| match e {
+        DecodeFail::Header => CheckpointError::BadHeader { path: p },
+        DecodeFail::Version(found) => CheckpointError::Version {
+            path: p,
+            found,
+            expected: crate::VERSION.into(),
+        },
+        DecodeFail::Damaged => CheckpointError::Damaged { path: p },
+        DecodeFail::Decode(message) => CheckpointError::Decode { path: p, message },
+    })
+}
+
+enum DecodeFail {
+    Header,
+    Version(String),
+    Damaged,
+    Decode(String),
+}
+
+fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, DecodeFail> {
+    let take = |b: &[u8], at: usize, n: usize| {
+        b.get(at..at + n)
+            .ok_or(DecodeFail::Damaged)
+            .map(|s| s.to_vec())
+    };
+    if bytes.len() < 12 || &bytes[..8] != MAGIC {
+        return Err(DecodeFail::Header);
+    }
+    let vlen = u32::from_le_bytes(take(bytes, 8, 4)?.try_into().unwrap()) as usize;
+    let version = String::from_utf8_lossy(&take(bytes, 12, vlen)?).into_owned();
+    if version != crate::VERSION {
+        return Err(DecodeFail::Version(version));
+    }
+    let at = 12 + vlen;
+    let len = u64::from_le_bytes(take(bytes, at, 8)?.try_into().unwrap()) as usize;
+    let sum = u64::from_le_bytes(take(bytes, at + 8, 8)?.try_into().unwrap());
+    let payload = bytes.get(at + 16..).ok_or(DecodeFail::Damaged)?;
+    if payload.len() != len || fnv1a(payload) != sum {
+        return Err(DecodeFail::Damaged);
+    }
+    postcard::from_bytes(payload).map_err(|e| DecodeFail::Decode(e.to_string()))
+}

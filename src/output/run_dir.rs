@@ -1,0 +1,131 @@
+//! The folder of a run: `scenario.toml` (resolved), `series.csv`, `summary.json`, `packing.csv` and
+//! `checkpoint.bin`, each written atomically as the run goes.
+
+use super::checkpoint::{CheckpointError, read_checkpoint, write_checkpoint};
+use super::write_atomic;
+use crate::geometry::{Aabb, Packing, write_packing};
+use crate::lab::run::{Run, RunError, RunIo};
+use crate::lab::series::series_csv;
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+
+pub const CHECKPOINT: &str = "checkpoint.bin";
+
+/// Writes a run's files into its folder.
+pub struct RunDir {
+    pub path: PathBuf,
+}
+
+impl RunDir {
+    /// Create the folder (and parents) and write the resolved scenario.
+    pub fn create(path: &Path, run: &Run) -> std::io::Result<Self> {
+        std::fs::create_dir_all(path)?;
+        let dir = Self {
+            path: path.to_path_buf(),
+        };
+        write_atomic(
+            &dir.path.join("scenario.toml"),
+            run.scenario.to_toml().as_bytes(),
+        )?;
+        Ok(dir)
+    }
+
+    pub fn open(path: &Path) -> Self {
+        Self {
+            path: path.to_path_buf(),
+        }
+    }
+
+    pub fn load(&self) -> Result<Run, CheckpointError> {
+        read_checkpoint(&self.path.join(CHECKPOINT))
+    }
+
+    pub fn write_series(&self, run: &Run) -> std::io::Result<()> {
+        write_atomic(
+            &self.path.join("series.csv"),
+            series_csv(&run.series).as_bytes(),
+        )
+    }
+
+    pub fn write_packing(&self, run: &Run) -> std::io::Result<()> {
+        let w = &run.world;
+        let p = Packing {
+            centres: w.particles.pos.clone(),
+            radii: w.particles.radius.clone(),
+            bounds: Some(Aabb::new(w.walls.lo, w.walls.hi)),
+        };
+        write_packing(
+            &self.path.join("packing.csv"),
+            &p,
+            &format!(
+                "unsatdem {} packing at step {} (metres)",
+                crate::VERSION,
+                w.step
+            ),
+        )
+    }
+
+    pub fn write_summary(&self, run: &Run) -> std::io::Result<()> {
+        let text = serde_json::to_string_pretty(&summary_json(run)).expect("summary serialises");
+        write_atomic(&self.path.join("summary.json"), text.as_bytes())
+    }
+}
+
+impl RunIo for RunDir {
+    fn checkpoint(&mut self, run: &Run) -> Result<(), RunError> {
+        self.write_series(run)?;
+        write_checkpoint(&self.path.join(CHECKPOINT), run)
+            .map_err(|e| RunError::Other(e.to_string()))
+    }
+
+    fn stage_end(&mut self, run: &Run, _stage: usize) -> Result<(), RunError> {
+        self.write_packing(run)?;
+        self.write_series(run)?;
+        self.write_summary(run)?;
+        Ok(())
+    }
+}
+
+/// The run summary (SPEC 7): program, resolved scenario, box, stages, final state and timings.
+pub fn summary_json(run: &Run) -> Value {
+    let w = &run.world;
+    let last = run.summaries.last();
+    let particle_steps = w.step as f64 * w.len() as f64;
+    json!({
+        "program": "unsatdem",
+        "version": crate::VERSION,
+        "commit": crate::COMMIT,
+        "profile": crate::PROFILE,
+        "name": run.scenario.name,
+        "scenario": serde_json::to_value(&run.scenario).expect("scenario serialises"),
+        "particles": w.len(),
+        "timestep_s": w.dt,
+        "density_scaling": run.scenario.material.density_scaling,
+        "scaled_density_kg_m3": run.scenario.material.solid_density.0 * run.scenario.material.density_scaling,
+        "radius_range_m": [w.particles.r_min(), w.particles.r_max()],
+        "box": {"lo": w.walls.lo.to_array(), "hi": w.walls.hi.to_array()},
+        "finished": run.finished,
+        "stages": run.summaries,
+        "final": last.map(|s| json!({
+            "step": s.end_step,
+            "time_s": s.time,
+            "sigma_x": s.sigma[0],
+            "sigma_y": s.sigma[1],
+            "sigma_z": s.sigma[2],
+            "void_ratio": s.void_ratio,
+            "porosity": s.porosity,
+            "void_ratio_interior": s.void_ratio_interior,
+            "porosity_interior": s.porosity_interior,
+            "z": s.z,
+            "z_w": s.z_w,
+            "ufr": s.ufr,
+        })).unwrap_or(Value::Null),
+        "timings": {
+            "threads": rayon::current_num_threads(),
+            "steps": w.step,
+            "compute_seconds": run.compute_seconds,
+            "particle_steps_per_second": if run.compute_seconds > 0.0 { particle_steps / run.compute_seconds } else { 0.0 },
+            "neighbour_rebuilds": w.rebuilds,
+        },
+    })
+}
