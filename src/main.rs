@@ -2,6 +2,9 @@
 
 mod cli;
 
+#[global_allocator]
+static ALLOC: cli::alloc::Counting = cli::alloc::Counting;
+
 fn main() -> std::process::ExitCode {
     cli::main()
 }

@@ -107,6 +107,10 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, UnitError> {
         text: text.to_string(),
     })?;
     let unit = unit.trim();
+    if unit.is_empty() {
+        // A bare number is in SI units.
+        return Ok(value);
+    }
     for &(name, factor) in dim.units() {
         if name == unit {
             return Ok(value * factor);

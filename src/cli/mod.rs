@@ -1,6 +1,8 @@
 //! Command-line interface. Each subcommand lives in its own file; errors from bad input exit with code 2
 //! (nothing written), other failures with code 1.
 
+pub mod alloc;
+mod bench_cmd;
 mod capillary_cmd;
 mod pm_cmd;
 mod progress;
@@ -43,6 +45,8 @@ enum Command {
     Resume(run_cmd::ResumeArgs),
     /// Validate a scenario file and print it fully resolved.
     Check(run_cmd::CheckArgs),
+    /// Time the reference DEM workload (SPEC 9) on 1 and 2 threads.
+    Bench(bench_cmd::Args),
     /// Capillary forces of a packing at one suction (SPEC 3).
     Capillary(capillary_cmd::Args),
     /// Pore-morphology drainage curve (water retention) of a packing (SPEC 4).
@@ -79,6 +83,7 @@ pub fn main() -> ExitCode {
         Command::Run(a) => run_cmd::run(a),
         Command::Resume(a) => run_cmd::resume(a),
         Command::Check(a) => run_cmd::check(a),
+        Command::Bench(a) => bench_cmd::run(a, cli.threads),
         Command::Capillary(a) => capillary_cmd::run(a),
         Command::Pm(a) => pm_cmd::run(a),
     };

@@ -17,15 +17,25 @@ pub struct PairState {
     pub normal: DVec3,
 }
 
-/// What the pair pass leaves for the gather pass of the same step (not part of the state).
+/// What the pair pass leaves for particle j in the gather pass of the same step (not part of the state).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PairOut {
-    /// Total contact force on j (N); zero when not in contact.
+    /// Total contact force on j (N); meaningful only when `half_overlap > 0`.
     pub force: DVec3,
-    /// n × F_t: the torques are −(R − δ/2)·moment on both particles.
-    pub moment: DVec3,
+    /// Contact torque on j (N·m); meaningful only in contact.
+    pub torque_j: DVec3,
     /// δ/2, with δ the overlap; 0 when not in contact.
     pub half_overlap: f64,
+}
+
+/// What the pair pass sums for particle i over its own row (partners j > i, ascending).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RowSum {
+    pub force: DVec3,
+    pub torque: DVec3,
+    /// Σ |f_c| over the row's contacts and their number (monitor steps only).
+    pub contact_force: f64,
+    pub contacts: u32,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -39,6 +49,8 @@ pub struct Contacts {
     pub skin: f64,
     #[serde(skip)]
     pub out: Vec<PairOut>,
+    #[serde(skip)]
+    pub rows: Vec<RowSum>,
     /// For each particle, the indices of the pairs in which it is j, by ascending i (transpose of rows).
     #[serde(skip)]
     pub incoming_start: Vec<u32>,
@@ -56,29 +68,38 @@ impl Contacts {
 
     /// Rebuild the pair list at the current positions, carrying every existing history over.
     pub fn rebuild(&mut self, pos: &[DVec3], radius: &[f64]) {
-        let list = pairs_within(pos, radius, self.skin);
         let n = pos.len();
+        // Only open-contact histories need carrying: keep those, free the old list before the new one exists.
+        let kept: Vec<PairState> = if self.row_start.len() == n + 1 {
+            self.pairs
+                .iter()
+                .filter(|p| p.shear != DVec3::ZERO)
+                .copied()
+                .collect()
+        } else {
+            Vec::new()
+        };
+        self.pairs = Vec::new();
+        self.out = Vec::new();
+        let list = pairs_within(pos, radius, self.skin);
         let mut pairs = Vec::with_capacity(list.len());
+        let mut k = 0;
         for i in 0..n {
-            let old: &[PairState] = if self.row_start.len() == n + 1 {
-                &self.pairs[self.row_start[i] as usize..self.row_start[i + 1] as usize]
-            } else {
-                &[]
-            };
-            let mut k = 0;
             for &j in list.row(i) {
-                while k < old.len() && old[k].j < j {
+                let key = (i as u32, j);
+                while k < kept.len() && (kept[k].i, kept[k].j) < key {
                     k += 1;
                 }
-                let kept = old.get(k).filter(|o| o.j == j);
+                let old = kept.get(k).filter(|o| (o.i, o.j) == key);
                 pairs.push(PairState {
                     i: i as u32,
                     j,
-                    shear: kept.map_or(DVec3::ZERO, |o| o.shear),
-                    normal: kept.map_or(DVec3::ZERO, |o| o.normal),
+                    shear: old.map_or(DVec3::ZERO, |o| o.shear),
+                    normal: old.map_or(DVec3::ZERO, |o| o.normal),
                 });
             }
         }
+        drop(kept);
         self.pairs = pairs;
         self.row_start = list.starts;
         self.ref_pos.clear();
@@ -90,6 +111,8 @@ impl Contacts {
     pub fn index(&mut self, n: usize) {
         self.out.clear();
         self.out.resize(self.pairs.len(), PairOut::default());
+        self.rows.clear();
+        self.rows.resize(n, RowSum::default());
         let mut counts = vec![0u32; n + 1];
         for p in &self.pairs {
             counts[p.j as usize + 1] += 1;
@@ -117,6 +140,6 @@ impl Contacts {
     }
 
     pub fn is_indexed(&self, n: usize) -> bool {
-        self.row_start.len() == n + 1 && self.out.len() == self.pairs.len()
+        self.row_start.len() == n + 1 && self.out.len() == self.pairs.len() && self.rows.len() == n
     }
 }

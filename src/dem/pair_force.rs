@@ -40,19 +40,30 @@ fn rotate_about(v: DVec3, n: DVec3, phi: f64) -> DVec3 {
     v * c + n.cross(v) * s + n * (n.dot(v) * (1.0 - c))
 }
 
-/// Update one pair: its history and what the gather pass needs.
+/// Update one pair: its history and what the gather pass needs for j. Returns the torque on i, or `None`
+/// when the pair is not in contact.
 #[inline(always)]
-pub fn pair_force<L: PairLaw>(law: &L, inp: &PairInputs, st: &mut PairState, out: &mut PairOut) {
+pub fn pair_force<L: PairLaw>(
+    law: &L,
+    inp: &PairInputs,
+    st: &mut PairState,
+    out: &mut PairOut,
+) -> Option<DVec3> {
     let (a, b) = (st.i as usize, st.j as usize);
     let (ra, rb) = (inp.radius[a], inp.radius[b]);
     let dvec = inp.pos[b] - inp.pos[a];
     let d2 = dvec.length_squared();
     let rs = ra + rb;
     if d2 >= rs * rs {
-        // A liquid bridge is not a contact; the history of an open contact is dropped (SPEC 2.2).
-        st.shear = DVec3::ZERO;
-        *out = PairOut::default();
-        return;
+        // A liquid bridge is not a contact; the history of an open contact is dropped (SPEC 2.2). Only what
+        // changed is written: most Verlet pairs stay open for many steps.
+        if st.shear != DVec3::ZERO {
+            st.shear = DVec3::ZERO;
+        }
+        if out.half_overlap != 0.0 {
+            out.half_overlap = 0.0;
+        }
+        return None;
     }
     let d = d2.sqrt();
     let n = dvec / d;
@@ -91,8 +102,11 @@ pub fn pair_force<L: PairLaw>(law: &L, inp: &PairInputs, st: &mut PairState, out
     st.shear = shear;
     st.normal = n;
     out.force = f_n * n + f_t;
-    out.moment = n.cross(f_t);
+    // Torques about the centres from F_t at the contact point: −(R − δ/2)·(n × F_t) on both particles.
+    let moment = n.cross(f_t);
+    out.torque_j = -arm_b * moment;
     out.half_overlap = 0.5 * overlap;
+    Some(-arm_a * moment)
 }
 
 #[cfg(test)]

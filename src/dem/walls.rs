@@ -13,10 +13,16 @@ pub enum WallControl {
     Stress {
         target: f64,
     },
-    /// Constant engineering strain rate (1/s, positive in compression) of the pair's separation `length0`.
+    /// Constant engineering strain rate (1/s, positive in compression) of the pair's separation `length0`;
+    /// both walls move, symmetrically.
     Strain {
         rate: f64,
         length0: f64,
+    },
+    /// Each wall at its own constant inward velocity (m/s).
+    Velocity {
+        lo: f64,
+        hi: f64,
     },
 }
 
@@ -54,8 +60,8 @@ pub struct Walls {
     pub max_step: f64,
     /// Stiffness assumed for a pair without contacts (N/m).
     pub default_stiffness: f64,
-    /// Inward velocity of each wall of a pair in the last step (m/s).
-    pub velocity: [f64; 3],
+    /// Inward velocity of the lower and upper wall of each pair in the last step (m/s).
+    pub velocity: [[f64; 2]; 3],
     /// Loads of the last step.
     pub load: WallLoad,
 }
@@ -69,7 +75,7 @@ impl Walls {
             servo_gain: 0.5,
             max_step,
             default_stiffness,
-            velocity: [0.0; 3],
+            velocity: [[0.0; 2]; 3],
             load: WallLoad::default(),
         }
     }
@@ -121,8 +127,9 @@ impl Walls {
     pub fn advance(&mut self, dt: f64) {
         for axis in 0..3 {
             let v = match self.control[axis] {
-                WallControl::Fixed => 0.0,
-                WallControl::Strain { rate, length0 } => 0.5 * rate * length0,
+                WallControl::Fixed => [0.0; 2],
+                WallControl::Strain { rate, length0 } => [0.5 * rate * length0; 2],
+                WallControl::Velocity { lo, hi } => [lo, hi],
                 WallControl::Stress { target } => {
                     let (a, b) = (2 * axis, 2 * axis + 1);
                     let n_w = self.load.contacts[a] + self.load.contacts[b];
@@ -135,12 +142,12 @@ impl Walls {
                     let g = self.servo_gain * self.area(axis) / (k_w * n_w.max(1) as f64 * dt);
                     let v = g * (target - self.pair_stress(axis));
                     let vmax = self.max_step / dt;
-                    v.clamp(-vmax, vmax)
+                    [v.clamp(-vmax, vmax); 2]
                 }
             };
             self.velocity[axis] = v;
-            self.lo[axis] += v * dt;
-            self.hi[axis] -= v * dt;
+            self.lo[axis] += v[0] * dt;
+            self.hi[axis] -= v[1] * dt;
         }
     }
 }

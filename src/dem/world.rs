@@ -3,7 +3,7 @@
 //! held external forces, applies local damping and integrates (leapfrog). Global sums use fixed-size chunks
 //! combined in index order, so the result never depends on the number of threads.
 
-use super::contacts::Contacts;
+use super::contacts::{Contacts, PairOut, PairState, RowSum};
 use super::law::{ContactLaw, PairLaw};
 use super::pair_force::{PairInputs, pair_force};
 use super::particles::Particles;
@@ -73,7 +73,6 @@ struct ChunkSums {
     net: f64,
     contact: f64,
     contacts: u64,
-    wall_contacts: u64,
     ke: f64,
     max_disp2: f64,
     runaway: Option<(usize, &'static str)>,
@@ -96,7 +95,11 @@ pub struct World {
     pub r_min: f64,
     pub needs_rebuild: bool,
     pub rebuilds: u64,
+    /// Monitors of the last monitored step (see `monitor`).
     pub stats: StepStats,
+    /// Compute the monitors (UFR, kinetic energy, contact counts) in the next step; wall loads and the
+    /// neighbour-rebuild test are computed every step.
+    pub monitor: bool,
     #[serde(skip)]
     sums: Vec<ChunkSums>,
 }
@@ -133,6 +136,7 @@ impl World {
             needs_rebuild: true,
             rebuilds: 0,
             stats: StepStats::default(),
+            monitor: true,
             sums: Vec::new(),
         }
     }
@@ -209,7 +213,6 @@ impl World {
             total.net += s.net;
             total.contact += s.contact;
             total.contacts += s.contacts;
-            total.wall_contacts += s.wall_contacts;
             total.ke += s.ke;
             total.max_disp2 = total.max_disp2.max(s.max_disp2);
             if total.runaway.is_none() {
@@ -226,14 +229,16 @@ impl World {
                 ),
             });
         }
-        self.stats = StepStats {
-            sum_net_force: total.net,
-            sum_contact_force: total.contact,
-            contacts: total.contacts,
-            wall_contacts: total.wall_contacts,
-            kinetic_energy: total.ke,
-            max_disp2: total.max_disp2,
-        };
+        if self.monitor {
+            self.stats = StepStats {
+                sum_net_force: total.net,
+                sum_contact_force: total.contact,
+                contacts: total.contacts,
+                wall_contacts: total.wall.contacts.iter().map(|&c| c as u64).sum(),
+                kinetic_energy: total.ke,
+                max_disp2: total.max_disp2,
+            };
+        }
         self.walls.load = total.wall;
         self.walls.advance(self.dt);
         let half_skin = 0.5 * self.contacts.skin;
@@ -253,12 +258,18 @@ impl World {
             mass: &p.mass,
             dt: self.dt,
         };
-        self.contacts
-            .pairs
-            .par_iter_mut()
-            .zip(self.contacts.out.par_iter_mut())
-            .with_min_len(1024)
-            .for_each(|(st, out)| pair_force(law, &inp, st, out));
+        let c = &mut self.contacts;
+        let n = p.len();
+        rows_pass(
+            law,
+            &inp,
+            0..n,
+            &c.row_start,
+            &mut c.pairs,
+            &mut c.out,
+            &mut c.rows,
+            self.monitor,
+        );
     }
 
     fn gather_and_integrate(&mut self) {
@@ -266,9 +277,10 @@ impl World {
         self.sums.resize(n.div_ceil(CHUNK), ChunkSums::default());
         let dt = self.dt;
         let alpha = self.damping;
+        let monitor = self.monitor;
         let wall_law = self.wall_law;
         let (lo, hi) = (self.walls.lo, self.walls.hi);
-        let vmax = 0.1 * self.r_min / dt;
+        let vmax2 = (0.1 * self.r_min / dt).powi(2);
         let contacts = &self.contacts;
         let p = &mut self.particles;
         let (radius, inv_m, inv_i, mass) = (&p.radius, &p.inv_mass, &p.inv_inertia, &p.mass);
@@ -287,20 +299,18 @@ impl World {
                     let r = radius[g];
                     let mut f = DVec3::ZERO;
                     let mut t = DVec3::ZERO;
-                    // Partners below g first, then above: every particle sums by ascending partner index.
+                    // Partners below g by ascending index, then the row sum of the partners above g: a fixed
+                    // order for every particle, whatever the thread count.
                     for &pi in contacts.incoming(g) {
                         let o = &contacts.out[pi as usize];
-                        f += o.force;
-                        t -= (r - o.half_overlap) * o.moment;
-                    }
-                    for o in &contacts.out[contacts.row(g)] {
-                        f -= o.force;
-                        t -= (r - o.half_overlap) * o.moment;
                         if o.half_overlap > 0.0 {
-                            sums.contact += o.force.length();
-                            sums.contacts += 1;
+                            f += o.force;
+                            t += o.torque_j;
                         }
                     }
+                    let row = &contacts.rows[g];
+                    f += row.force;
+                    t += row.torque;
                     let x = xs[k];
                     let kw = wall_law.stiffness(r);
                     for a in 0..3 {
@@ -312,7 +322,6 @@ impl World {
                             sums.wall.force[2 * a] += fw;
                             sums.wall.contacts[2 * a] += 1;
                             sums.wall.stiffness[2 * a] += kw;
-                            sums.wall_contacts += 1;
                         }
                         let d_hi = r - (hi[a] - x[a]);
                         if d_hi > 0.0 {
@@ -321,31 +330,35 @@ impl World {
                             sums.wall.force[2 * a + 1] += fw;
                             sums.wall.contacts[2 * a + 1] += 1;
                             sums.wall.stiffness[2 * a + 1] += kw;
-                            sums.wall_contacts += 1;
                         }
                     }
                     f += ext_f[g];
                     t += ext_t[g];
-                    sums.net += f.length();
                     let (v, w) = (vs[k], ws[k]);
                     // SPEC 2.4: local damping −α·|F_i|·sign(v_i) per component, v the half-step velocity.
-                    let f = f - alpha * f.abs() * sign(v);
-                    let t = t - alpha * t.abs() * sign(w);
-                    let v = v + dt * inv_m[g] * f;
-                    let w = w + dt * inv_i[g] * t;
+                    let fd = f - alpha * f.abs() * sign(v);
+                    let td = t - alpha * t.abs() * sign(w);
+                    let v = v + dt * inv_m[g] * fd;
+                    let w = w + dt * inv_i[g] * td;
                     let x = x + dt * v;
                     vs[k] = v;
                     ws[k] = w;
                     xs[k] = x;
+                    if monitor {
+                        sums.net += f.length();
+                        sums.contact += row.contact_force;
+                        sums.contacts += row.contacts as u64;
+                        sums.ke += 0.5 * mass[g] * v.length_squared()
+                            + 0.5 * w.length_squared() / inv_i[g];
+                    }
                     if sums.runaway.is_none() {
-                        if !(x.is_finite() && v.is_finite() && w.is_finite()) {
+                        // A NaN or infinity anywhere in x or ω makes the sum non-finite.
+                        if !(x.x + x.y + x.z + w.x + w.y + w.z).is_finite() {
                             sums.runaway = Some((g, "has a non-finite state"));
-                        } else if v.length() > vmax {
+                        } else if v.length_squared() > vmax2 {
                             sums.runaway = Some((g, "moves more than 0.1·R_min in one step"));
                         }
                     }
-                    sums.ke +=
-                        0.5 * mass[g] * v.length_squared() + 0.5 * w.length_squared() / inv_i[g];
                     sums.max_disp2 = sums
                         .max_disp2
                         .max((x - contacts.ref_pos[g]).length_squared());
@@ -354,17 +367,55 @@ impl World {
     }
 }
 
+/// Rows handled by one task of the pair pass.
+const ROWS_PER_TASK: usize = 256;
+
+/// The pair pass over rows `rows`: splits the pair arrays at row boundaries (recursively, in parallel), and
+/// within a task handles each row in order, summing particle i's own contact forces as it goes.
+#[allow(clippy::too_many_arguments)]
+fn rows_pass<L: PairLaw>(
+    law: &L,
+    inp: &PairInputs,
+    rows: std::ops::Range<usize>,
+    row_start: &[u32],
+    pairs: &mut [PairState],
+    out: &mut [PairOut],
+    sums: &mut [RowSum],
+    monitor: bool,
+) {
+    if rows.len() <= ROWS_PER_TASK {
+        let base = row_start[rows.start] as usize;
+        for (k, i) in rows.enumerate() {
+            let mut s = RowSum::default();
+            let range = row_start[i] as usize - base..row_start[i + 1] as usize - base;
+            for (st, o) in pairs[range.clone()].iter_mut().zip(&mut out[range]) {
+                if let Some(t_i) = pair_force(law, inp, st, o) {
+                    s.force -= o.force;
+                    s.torque += t_i;
+                    if monitor {
+                        s.contact_force += o.force.length();
+                        s.contacts += 1;
+                    }
+                }
+            }
+            sums[k] = s;
+        }
+        return;
+    }
+    let mid = rows.start + rows.len() / 2;
+    let split = (row_start[mid] - row_start[rows.start]) as usize;
+    let (pa, pb) = pairs.split_at_mut(split);
+    let (oa, ob) = out.split_at_mut(split);
+    let (sa, sb) = sums.split_at_mut(mid - rows.start);
+    rayon::join(
+        || rows_pass(law, inp, rows.start..mid, row_start, pa, oa, sa, monitor),
+        || rows_pass(law, inp, mid..rows.end, row_start, pb, ob, sb, monitor),
+    );
+}
+
 /// Componentwise sign with sign(0) = 0.
 #[inline(always)]
 fn sign(v: DVec3) -> DVec3 {
-    let s = |x: f64| {
-        if x > 0.0 {
-            1.0
-        } else if x < 0.0 {
-            -1.0
-        } else {
-            0.0
-        }
-    };
+    let s = |x: f64| ((x > 0.0) as i32 - (x < 0.0) as i32) as f64;
     DVec3::new(s(v.x), s(v.y), s(v.z))
 }

@@ -120,6 +120,10 @@ impl Run {
             if matches!(self.state, StageState::Start) {
                 self.begin_stage()?;
             }
+            let next = self.world.step + 1;
+            // Monitors (UFR, energy) only where a check or a series row reads them.
+            self.world.monitor =
+                next.is_multiple_of(check_every) || next.is_multiple_of(self.series_every());
             self.world.step()?;
             let step = self.world.step;
             if abort_at_step == Some(step) {

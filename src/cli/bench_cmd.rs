@@ -1,0 +1,219 @@
+//! `unsatdem bench`: the reference DEM workload of SPEC 9 — a dense packing of 10,000 spheres in six walls,
+//! linear frictional contacts, the top wall moving down — timed on 1 and 2 threads, with peak memory.
+
+use super::alloc;
+use super::refuse;
+use anyhow::{Context, Result};
+use glam::DVec3;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use unsatdem::dem::{ContactLaw, Global, WallControl, World};
+use unsatdem::geometry::{Aabb, Packing, read_packing, write_packing};
+use unsatdem::lab::setup::{initial_world, world_from};
+use unsatdem::lab::{Run, RunError, RunIo};
+use unsatdem::scenario::Scenario;
+
+/// The peers' side of SPEC 9: what LIGGGHTS and LAMMPS were timed with (`reference/peers`).
+pub mod peers {
+    pub const KN: f64 = 1725.0;
+    pub const KT: f64 = 1150.0;
+    pub const GAMMA: f64 = 2800.0;
+    pub const DT: f64 = 5.9e-6;
+    pub const TOP_WALL_SPEED: f64 = 5e-5;
+    pub const SKIN: f64 = 2e-6;
+    pub const SETTLE: u64 = 500;
+    pub const STEPS: u64 = 16_000;
+    pub const BOX: f64 = 5.018903882e-4;
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Packing CSV (x,y,z,radius); default: a dense 10,000-sphere silt packing, generated once and cached.
+    #[arg(long)]
+    pub packing: Option<PathBuf>,
+    /// Walls x0,y0,z0,x1,y1,z1 (m) when the packing file has no `# box` line.
+    #[arg(long, value_delimiter = ',', num_args = 6)]
+    pub r#box: Option<Vec<f64>>,
+    /// Timed steps.
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// Untimed settling steps before timing.
+    #[arg(long)]
+    pub settle: Option<u64>,
+    /// What the peers ran: global K_n = 1725 N/m, K_t = 1150 N/m, viscous damping 2800 1/s, dt = 5.9e-6 s,
+    /// skin 2 µm, walls at 0 and 5.018903882e-4 m, top wall at 5e-5 m/s, 500 + 16,000 steps.
+    #[arg(long)]
+    pub peers: bool,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Where the generated default packing is cached.
+    #[arg(long)]
+    pub cache: Option<PathBuf>,
+}
+
+/// One timing.
+#[derive(serde::Serialize)]
+struct Row {
+    threads: usize,
+    particles: usize,
+    steps: u64,
+    particle_steps_per_second: f64,
+    peak_memory_bytes: usize,
+    seconds: f64,
+    workload: String,
+}
+
+struct Quiet;
+impl RunIo for Quiet {
+    fn checkpoint(&mut self, _: &Run) -> Result<(), RunError> {
+        Ok(())
+    }
+    fn stage_end(&mut self, _: &Run, _: usize) -> Result<(), RunError> {
+        Ok(())
+    }
+}
+
+const DEFAULT_N: usize = 10_000;
+
+fn default_cache() -> PathBuf {
+    std::env::var_os("XDG_CACHE_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| Path::new(&h).join(".cache")))
+        .unwrap_or_else(std::env::temp_dir)
+        .join("unsatdem")
+}
+
+/// The dense default packing: generated from the silt PSD with a fixed seed, prepared at 10 kPa, cached.
+fn default_packing(cache: &Path) -> Result<Packing> {
+    let file = cache.join(format!(
+        "bench-dense-{DEFAULT_N}-v{}.csv",
+        unsatdem::VERSION
+    ));
+    if file.exists() {
+        return read_packing(&file).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()));
+    }
+    eprintln!(
+        "generating the dense {DEFAULT_N}-sphere reference packing once (cached in {})",
+        file.display()
+    );
+    let s = Scenario::from_toml(
+        &format!(
+            "[sample]\nn = {DEFAULT_N}\nseed = 2020\ninitial_porosity = 0.8\n[[stages]]\ntype = \"prepare\"\npressure = \"10 kPa\"\nufr_tolerance = 0.01\n"
+        ),
+        "bench packing",
+    )?;
+    let world = initial_world(&s, Path::new("."))?;
+    let mut run = Run::new(s, world);
+    run.run_to_end(&mut Quiet, None)?;
+    let w = &run.world;
+    let p = Packing {
+        centres: w.particles.pos.clone(),
+        radii: w.particles.radius.clone(),
+        bounds: Some(Aabb::new(w.walls.lo, w.walls.hi)),
+    };
+    std::fs::create_dir_all(cache)?;
+    write_packing(&file, &p, "dense reference packing of unsatdem bench")?;
+    Ok(p)
+}
+
+fn build_world(p: &Packing, bounds: Aabb, peers: bool) -> Result<World> {
+    let mut s = Scenario::default();
+    s.dem.sort_particles = true;
+    if peers {
+        s.material.contact_law = unsatdem::scenario::LawKind::Global;
+        s.material.kn = unsatdem::units::Stiffness(peers::KN);
+        s.material.kt = unsatdem::units::Stiffness(peers::KT);
+        s.material.gamma_n = unsatdem::units::Rate(peers::GAMMA);
+        s.material.gamma_t = unsatdem::units::Rate(peers::GAMMA);
+        s.dem.timestep = Some(unsatdem::units::Time(peers::DT));
+    }
+    let mut w = world_from(&s, p.centres.clone(), p.radii.clone(), bounds.lo, bounds.hi);
+    if peers {
+        w.contacts.skin = peers::SKIN;
+        w.damping = 0.0;
+    }
+    // SPEC 9: six walls, the top (z) wall moving down slowly, the others fixed.
+    w.walls.control = [
+        WallControl::Fixed,
+        WallControl::Fixed,
+        WallControl::Velocity {
+            lo: 0.0,
+            hi: peers::TOP_WALL_SPEED,
+        },
+    ];
+    if let ContactLaw::Global(Global { friction, .. }) = &mut w.law {
+        *friction = 0.5;
+    }
+    Ok(w)
+}
+
+pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
+    let packing = match &a.packing {
+        Some(f) => {
+            read_packing(f).map_err(|e| refuse(format!("--packing {}: {e}", f.display())))?
+        }
+        None => default_packing(&a.cache.clone().unwrap_or_else(default_cache))?,
+    };
+    let bounds = match (&a.r#box, packing.bounds) {
+        (Some(b), _) => Aabb::new(DVec3::new(b[0], b[1], b[2]), DVec3::new(b[3], b[4], b[5])),
+        (None, Some(b)) => b,
+        (None, None) if a.peers => Aabb::new(DVec3::ZERO, DVec3::splat(peers::BOX)),
+        (None, None) => {
+            return Err(refuse(
+                "--box: the packing has no `# box` line; give the walls",
+            ));
+        }
+    };
+    if !bounds.is_valid() {
+        return Err(refuse("--box: needs x1 > x0, y1 > y0, z1 > z0"));
+    }
+    let steps = a.steps.unwrap_or(peers::STEPS);
+    let settle = a.settle.unwrap_or(peers::SETTLE);
+    let thread_counts = match threads {
+        Some(t) => vec![t],
+        None => vec![1, 2],
+    };
+    let workload = if a.peers {
+        "peers preset: global K_n/K_t, viscous 2800 1/s, dt 5.9e-6 s, frictionless walls"
+            .to_string()
+    } else {
+        "K_n = k_r·R*, local damping 0.7, automatic dt".to_string()
+    };
+    let mut rows = Vec::new();
+    for &t in &thread_counts {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build()?;
+        let before = alloc::current();
+        alloc::reset_peak();
+        let (seconds, n, dt) = pool.install(|| -> Result<(f64, usize, f64)> {
+            let mut w = build_world(&packing, bounds, a.peers)?;
+            w.run(settle).context("settling")?;
+            w.monitor = false;
+            let start = Instant::now();
+            w.run(steps).context("timed steps")?;
+            Ok((start.elapsed().as_secs_f64(), w.len(), w.dt))
+        })?;
+        let peak = alloc::peak() - before;
+        if !a.json {
+            println!(
+                "threads {t}: {n} particles, {steps} steps (dt {dt:.3e} s) in {seconds:.2} s: {:.3e} particle-steps/s, peak heap {:.1} MB ({:.0} B/particle)",
+                n as f64 * steps as f64 / seconds,
+                peak as f64 / 1e6,
+                peak as f64 / n as f64
+            );
+        }
+        rows.push(Row {
+            threads: t,
+            particles: n,
+            steps,
+            particle_steps_per_second: n as f64 * steps as f64 / seconds,
+            peak_memory_bytes: peak,
+            seconds,
+            workload: workload.clone(),
+        });
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    }
+    Ok(())
+}
