@@ -3,6 +3,7 @@
 
 mod capillary_cmd;
 mod pm_cmd;
+mod report_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -37,6 +38,8 @@ enum Command {
     Capillary(capillary_cmd::Args),
     /// Pore-morphology drainage curve (water retention) of a packing (SPEC 4).
     Pm(pm_cmd::Args),
+    /// Write DIR/report.html (figures, tables, scenario) from a run or campaign folder (SPEC 7).
+    Report(report_cmd::Args),
 }
 
 pub fn main() -> ExitCode {
@@ -67,6 +70,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Capillary(a) => capillary_cmd::run(a),
         Command::Pm(a) => pm_cmd::run(a),
+        Command::Report(a) => report_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

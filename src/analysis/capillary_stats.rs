@@ -1,0 +1,47 @@
+//! Counts over the interfaces and bridges of the last capillary update (SPEC 3, 5.3).
+
+use crate::capillary::{BridgeModel, CapillaryResult};
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct CapillaryCounts {
+    pub n_bridges: usize,
+    pub n_hemisphere: usize,
+    pub n_toroidal: usize,
+    pub n_ruptured: usize,
+    pub n_hemisphere_fallback: usize,
+    /// Particles with n_caps > 0 whose caps cover the sphere (SPEC 3.6).
+    pub n_fully_wetted: usize,
+    /// Particles without caps.
+    pub n_dry: usize,
+    /// Σ wetted area (m²).
+    pub wetted_area: f64,
+    /// Mean caps per particle.
+    pub mean_caps: f64,
+}
+
+pub fn capillary_counts(r: &CapillaryResult) -> CapillaryCounts {
+    let mut c = CapillaryCounts {
+        n_bridges: r.bridges.len(),
+        ..Default::default()
+    };
+    for b in &r.bridges {
+        match b.model {
+            BridgeModel::Hemisphere => c.n_hemisphere += 1,
+            BridgeModel::Toroidal => c.n_toroidal += 1,
+            BridgeModel::Ruptured => c.n_ruptured += 1,
+            BridgeModel::HemisphereFallback => c.n_hemisphere_fallback += 1,
+        }
+    }
+    let mut caps = 0u64;
+    for p in &r.particles {
+        c.n_fully_wetted += usize::from(p.fully_wetted && p.n_caps > 0);
+        c.n_dry += usize::from(p.n_caps == 0);
+        c.wetted_area += p.area;
+        caps += u64::from(p.n_caps);
+    }
+    if !r.particles.is_empty() {
+        c.mean_caps = caps as f64 / r.particles.len() as f64;
+    }
+    c
+}

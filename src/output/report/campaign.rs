@@ -1,0 +1,262 @@
+//! Figures and tables of a campaign folder: campaign.csv (one row per test) and, where the job folders
+//! are found, the stress–strain curves of every test side by side.
+
+use super::data::Table;
+use super::html::{opt, table};
+use super::{ReportError, ReportFigure};
+use crate::analysis::{EnvelopeFit, fit_envelope};
+use crate::output::plots::figures::{self, Curve, EnvelopeGroup};
+use std::path::{Path, PathBuf};
+
+fn group_by(keys: &[String]) -> Vec<(String, Vec<usize>)> {
+    let mut out: Vec<(String, Vec<usize>)> = Vec::new();
+    for (k, s) in keys.iter().enumerate() {
+        match out.iter_mut().find(|(n, _)| n == s) {
+            Some((_, rows)) => rows.push(k),
+            None => out.push((s.clone(), vec![k])),
+        }
+    }
+    out
+}
+
+fn density_label(d: &str) -> String {
+    if d.is_empty() {
+        "sample".into()
+    } else {
+        d.into()
+    }
+}
+
+fn fit_cells(f: &EnvelopeFit) -> Vec<String> {
+    let o = f.through_origin;
+    let c = f.with_intercept;
+    vec![
+        f.n.to_string(),
+        opt(o.map(|l| l.m)),
+        opt(o.and_then(|l| l.r2)),
+        opt(o.and_then(|l| l.phi_deg)),
+        opt(c.map(|l| l.m)),
+        opt(c.map(|l| l.c * 1e-3)),
+        opt(c.and_then(|l| l.r2)),
+        opt(c.and_then(|l| l.phi_deg)),
+    ]
+}
+
+/// The folder of a job: DIR/<job> or DIR/jobs/<job>, whichever holds a series.csv.
+fn job_folder(dir: &Path, job: &str) -> Option<PathBuf> {
+    if job.is_empty() || job.contains("..") {
+        return None;
+    }
+    [dir.join(job), dir.join("jobs").join(job)]
+        .into_iter()
+        .find(|p| p.join("series.csv").is_file())
+}
+
+pub fn campaign_figures(dir: &Path, t: &Table) -> Result<(Vec<ReportFigure>, String), ReportError> {
+    let mut figs = Vec::new();
+    let mut html = String::new();
+    let dens = t.text("density");
+    let groups = group_by(&dens);
+    let mut fit_rows = Vec::new();
+    for (state, p, q) in [
+        ("peak", "p_peak", "peak_q"),
+        ("residual", "p_residual", "residual_q"),
+    ] {
+        let mut env = Vec::new();
+        for (d, rows) in &groups {
+            let pts = t.pairs(p, q, |k| rows.contains(&k))?;
+            if pts.is_empty() {
+                continue;
+            }
+            let fit = fit_envelope(&pts);
+            let mut r = vec![density_label(d), state.to_string()];
+            r.extend(fit_cells(&fit));
+            fit_rows.push(r);
+            env.push(EnvelopeGroup {
+                label: density_label(d),
+                points: pts,
+                fit,
+            });
+        }
+        if !env.is_empty() {
+            figs.push(ReportFigure {
+                id: format!("envelope-{state}"),
+                caption: format!("Strength envelope at {state} state per sample density: q against the mean contact stress p^c, lines q = M·p (solid) and q = M·p + c (dashed)."),
+                chart: figures::strength_envelope(&format!("Strength envelope ({state})"), &env),
+            });
+        }
+    }
+    if !fit_rows.is_empty() {
+        html.push_str("<h3>Strength envelopes</h3>\n");
+        html.push_str(&table(
+            &[
+                "density",
+                "state",
+                "tests",
+                "M (q = M·p)",
+                "R²",
+                "φ′ (°)",
+                "M (q = M·p + c)",
+                "c (kPa)",
+                "R²",
+                "φ′ (°)",
+            ],
+            &fit_rows,
+        ));
+    }
+    let s3 = t.num("sigma3")?;
+    let keys: Vec<String> = (0..t.rows.len())
+        .map(|k| {
+            format!(
+                "{}, σ3 = {} kPa",
+                density_label(&dens[k]),
+                opt(s3[k].map(|v| v * 1e-3))
+            )
+        })
+        .collect();
+    let mut z = Vec::new();
+    for (key, rows) in group_by(&keys) {
+        let mut pts = t.pairs("suction", "z_residual", |k| rows.contains(&k))?;
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if !pts.is_empty() {
+            z.push(Curve::new(key, pts));
+        }
+    }
+    if !z.is_empty() {
+        figs.push(ReportFigure {
+            id: "campaign-z".into(),
+            caption:
+                "Coordination number Z at the residual state against suction, per density and σ3."
+                    .into(),
+            chart: figures::coordination_suction(&z),
+        });
+    }
+    let mut chi = Vec::new();
+    for (x, y, label) in [
+        ("sr_start", "chi_start", "start of shear"),
+        ("sr_residual", "chi_residual", "residual state"),
+    ] {
+        let pts = t.pairs(x, y, |_| true)?;
+        if !pts.is_empty() {
+            chi.push(Curve::new(label, pts));
+        }
+    }
+    if !chi.is_empty() {
+        figs.push(ReportFigure {
+            id: "campaign-chi".into(),
+            caption:
+                "Effective stress parameter χ against Sr for every test, with the line χ = Sr."
+                    .into(),
+            chart: figures::chi_sr(&chi),
+        });
+    }
+    figs.extend(curves_of_jobs(dir, t, &groups)?);
+    let cols = [
+        "sigma3",
+        "suction",
+        "e0",
+        "peak_q",
+        "peak_axial_strain",
+        "residual_q",
+        "p_peak",
+        "p_residual",
+        "z_residual",
+        "chi_start",
+        "sr_start",
+        "chi_residual",
+        "sr_residual",
+    ];
+    let scale = [
+        1e-3, 1e-3, 1.0, 1e-3, 100.0, 1e-3, 1e-3, 1e-3, 1.0, 1.0, 1.0, 1.0, 1.0,
+    ];
+    let data: Vec<_> = cols
+        .iter()
+        .map(|c| t.num(c))
+        .collect::<Result<Vec<_>, _>>()?;
+    let jobs = t.text("job");
+    let rows: Vec<Vec<String>> = (0..t.rows.len())
+        .map(|k| {
+            let mut r = vec![jobs[k].clone(), dens[k].clone()];
+            r.extend((0..cols.len()).map(|c| opt(data[c][k].map(|v| v * scale[c]))));
+            r
+        })
+        .collect();
+    html.push_str("<h3>Tests</h3>\n");
+    html.push_str(&table(
+        &[
+            "job",
+            "density",
+            "σ3 (kPa)",
+            "s (kPa)",
+            "e0",
+            "peak q (kPa)",
+            "at εa (%)",
+            "residual q (kPa)",
+            "p^c peak (kPa)",
+            "p^c residual (kPa)",
+            "Z residual",
+            "χ start",
+            "Sr start",
+            "χ residual",
+            "Sr residual",
+        ],
+        &rows,
+    ));
+    Ok((figs, html))
+}
+
+/// q–εa and εv–εa of every job whose folder holds a series.csv, one figure pair per density.
+fn curves_of_jobs(
+    dir: &Path,
+    t: &Table,
+    groups: &[(String, Vec<usize>)],
+) -> Result<Vec<ReportFigure>, ReportError> {
+    let jobs = t.text("job");
+    let (s3, suction) = (t.num("sigma3")?, t.num("suction")?);
+    let mut figs = Vec::new();
+    for (gi, (d, rows)) in groups.iter().enumerate() {
+        let (mut q, mut ev) = (Vec::new(), Vec::new());
+        for &k in rows {
+            let Some(folder) = job_folder(dir, &jobs[k]) else {
+                continue;
+            };
+            let Some(series) = Table::read(&folder.join("series.csv"))? else {
+                continue;
+            };
+            let label = format!(
+                "σ3 = {} kPa, s = {} kPa",
+                opt(s3[k].map(|v| v * 1e-3)),
+                opt(suction[k].map(|v| v * 1e-3))
+            );
+            let axial = series.num("axial_strain")?;
+            let tri = |r: usize| axial[r].is_some();
+            q.push(Curve::new(
+                label.clone(),
+                series.pairs("axial_strain", "q", tri)?,
+            ));
+            ev.push(Curve::new(
+                label,
+                series.pairs("axial_strain", "volumetric_strain", tri)?,
+            ));
+        }
+        if q.iter().all(|c| c.points.is_empty()) {
+            continue;
+        }
+        let dl = density_label(d);
+        figs.push(ReportFigure {
+            id: format!("campaign-q-{gi}"),
+            caption: format!(
+                "Deviator stress against axial strain, all tests of the {dl} samples."
+            ),
+            chart: figures::deviator_stress(&q),
+        });
+        figs.push(ReportFigure {
+            id: format!("campaign-ev-{gi}"),
+            caption: format!(
+                "Volumetric strain against axial strain, all tests of the {dl} samples."
+            ),
+            chart: figures::volumetric_strain_axial(&ev),
+        });
+    }
+    Ok(figs)
+}

@@ -1,0 +1,237 @@
+//! `unsatdem report DIR`: one self-contained HTML page (DIR/report.html, figures embedded as base64
+//! PNG) from whatever a run or campaign folder holds — summary.json, series.csv, desaturation.csv,
+//! snapshots/*/analysis.json, campaign.csv. Every figure is also written as DIR/plots/<id>.png and .svg.
+
+mod campaign;
+mod data;
+mod html;
+mod run;
+
+pub use data::{SnapshotAnalysis, Summary, Table, read_snapshots, read_summary};
+
+use crate::output::plots::{self, Chart, PlotError};
+use crate::output::write_atomic;
+use html::{escape, num};
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error("{0}: not a folder")]
+    NotAFolder(PathBuf),
+    #[error("{file}: {reason}")]
+    Parse { file: PathBuf, reason: String },
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+}
+
+impl ReportError {
+    /// True when the folder's content is at fault (bad input), not the machine.
+    pub fn is_input_error(&self) -> bool {
+        matches!(self, ReportError::NotAFolder(_) | ReportError::Parse { .. })
+    }
+}
+
+/// One figure of the report: `id` names its files and its HTML anchor (`fig-<id>`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportFigure {
+    pub id: String,
+    pub caption: String,
+    pub chart: Chart,
+}
+
+/// What [`build_report`] made: the page and its figures in page order.
+#[derive(Debug, Clone)]
+pub struct Report {
+    pub html: String,
+    pub figures: Vec<ReportFigure>,
+}
+
+/// A file-name-safe form of a figure id.
+fn slug(id: &str) -> String {
+    id.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+fn section(out: &mut String, id: &str, title: &str, body: &str) {
+    let _ = write!(out, "<h2 id=\"{id}\">{}</h2>\n{body}", escape(title));
+}
+
+/// Build the report of `dir` and write its figures to `dir/plots/`; the page is returned, not written.
+pub fn build_report(dir: &Path) -> Result<Report, ReportError> {
+    if !dir.is_dir() {
+        return Err(ReportError::NotAFolder(dir.to_path_buf()));
+    }
+    let summary = read_summary(dir)?;
+    let mut figures = Vec::new();
+    let mut results = String::new();
+    let mut notes = Vec::new();
+
+    if let Some(fin) = summary.as_ref().and_then(|s| s.final_values.as_ref()) {
+        let rows: Vec<Vec<String>> = fin
+            .iter()
+            .map(|(k, v)| vec![k.clone(), v.as_f64().map_or_else(|| v.to_string(), num)])
+            .collect();
+        results.push_str("<h3>Final state</h3>\n");
+        results.push_str(&html::table(&["quantity (SI units)", "value"], &rows));
+    }
+    let fit = summary.as_ref().and_then(|s| s.swcc_fit);
+    if let Some(f) = &fit {
+        results.push_str("<h3>Water-retention curve (van Genuchten fit)</h3>\n");
+        results.push_str(&html::table(
+            &[
+                "α (1/kPa)",
+                "n",
+                "m",
+                "R²",
+                "air-entry value (kPa)",
+                "residual suction (kPa)",
+            ],
+            &[vec![
+                num(f.alpha * 1e3),
+                num(f.n),
+                num(f.m),
+                num(f.r2),
+                num(f.air_entry * 1e-3),
+                num(f.residual_suction * 1e-3),
+            ]],
+        ));
+    }
+    match data::Table::read(&dir.join("series.csv"))? {
+        Some(t) => {
+            let (f, h) = run::series_figures(&t)?;
+            figures.extend(f);
+            results.push_str(&h);
+        }
+        None => notes.push("no series.csv"),
+    }
+    let mut desat_html = String::new();
+    if let Some(t) = data::Table::read(&dir.join("desaturation.csv"))? {
+        let (f, h) = run::desaturation_figures(&t, fit.as_ref())?;
+        figures.extend(f);
+        desat_html = h;
+    }
+    let snaps = read_snapshots(dir)?;
+    let (snap_figs, snap_html) = run::snapshot_figures(&snaps);
+    if !snap_html.is_empty() {
+        results.push_str("<h3>Snapshots (SPEC 6 analysis)</h3>\n");
+        results.push_str(&snap_html);
+    }
+    let mut campaign_html = String::new();
+    if let Some(t) = data::Table::read(&dir.join("campaign.csv"))? {
+        let (f, h) = campaign::campaign_figures(dir, &t)?;
+        figures.extend(f);
+        campaign_html = h;
+    }
+    figures.extend(snap_figs);
+
+    let plots_dir = dir.join("plots");
+    if !figures.is_empty() {
+        std::fs::create_dir_all(&plots_dir).map_err(|source| ReportError::Io {
+            path: plots_dir.clone(),
+            source,
+        })?;
+    }
+    let mut fig_list = String::from("<ol class=\"figure-list\">\n");
+    let mut fig_html = String::new();
+    for (k, f) in figures.iter().enumerate() {
+        let id = slug(&f.id);
+        let (png, svg) = (format!("plots/{id}.png"), format!("plots/{id}.svg"));
+        let bytes = plots::write_png(&f.chart, &dir.join(&png), plots::WIDTH, plots::HEIGHT)?;
+        plots::write_svg(&f.chart, &dir.join(&svg), plots::WIDTH, plots::HEIGHT)?;
+        let _ = writeln!(
+            fig_list,
+            "<li><a href=\"#fig-{id}\">Figure {}. {}</a></li>",
+            k + 1,
+            escape(&f.caption)
+        );
+        fig_html.push_str(&html::figure(
+            &format!("fig-{id}"),
+            k + 1,
+            &f.caption,
+            &bytes,
+            &[png, svg],
+        ));
+    }
+    fig_list.push_str("</ol>\n");
+
+    let mut page = String::new();
+    let _ = write!(
+        page,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>unsatdem report: {name}</title>\n<style>{style}</style>\n</head>\n<body>\n<h1>unsatdem report</h1>\n",
+        name = escape(&dir.display().to_string()),
+        style = html::STYLE
+    );
+    let version = summary
+        .as_ref()
+        .and_then(|s| s.version.as_ref())
+        .map(|v| v.as_str().map_or_else(|| v.to_string(), str::to_string));
+    let _ = writeln!(
+        page,
+        "<p>Folder <code>{}</code>; results written by unsatdem {}; report by unsatdem {}. Stresses are net stresses, positive in compression.</p>",
+        escape(&dir.display().to_string()),
+        escape(version.as_deref().unwrap_or("(unknown: no summary.json)")),
+        crate::VERSION
+    );
+    if !notes.is_empty() {
+        let _ = writeln!(
+            page,
+            "<p class=\"note\">Not found: {}.</p>",
+            escape(&notes.join(", "))
+        );
+    }
+    if !results.is_empty() {
+        section(&mut page, "results", "Key results", &results);
+    }
+    if !campaign_html.is_empty() {
+        section(&mut page, "campaign", "Campaign", &campaign_html);
+    }
+    if !desat_html.is_empty() {
+        section(&mut page, "desaturation", "Desaturation test", &desat_html);
+    }
+    if !figures.is_empty() {
+        section(
+            &mut page,
+            "figures",
+            "Figures",
+            &format!("{fig_list}{fig_html}"),
+        );
+    }
+    let scenario = summary.as_ref().and_then(|s| s.scenario.as_ref());
+    let scenario_html = match scenario {
+        Some(v) => format!(
+            "<pre>{}</pre>\n",
+            escape(&serde_json::to_string_pretty(v).unwrap_or_default())
+        ),
+        None => "<p class=\"note\">No scenario recorded (summary.json missing or without <code>scenario</code>).</p>\n".into(),
+    };
+    section(&mut page, "scenario", "Resolved scenario", &scenario_html);
+    page.push_str("</body>\n</html>\n");
+    Ok(Report {
+        html: page,
+        figures,
+    })
+}
+
+/// Write `dir/report.html` (and the figures under `dir/plots/`); returns the page's path.
+pub fn write_report(dir: &Path) -> Result<PathBuf, ReportError> {
+    let report = build_report(dir)?;
+    let path = dir.join("report.html");
+    write_atomic(&path, report.html.as_bytes()).map_err(|source| ReportError::Io {
+        path: path.clone(),
+        source,
+    })?;
+    Ok(path)
+}

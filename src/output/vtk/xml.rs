@@ -1,0 +1,209 @@
+//! A minimal writer for VTK XML PolyData (.vtp) with inline binary (base64) arrays: strict XML, read by
+//! VTK ≥ 5 and ParaView. Each array is one base64 stream of a UInt64 byte count followed by the
+//! little-endian values (the uncompressed "binary" format with header_type="UInt64").
+
+use base64::Engine;
+use base64::engine::general_purpose::STANDARD;
+use std::fmt::Write;
+
+/// Values of one data array.
+pub enum Values {
+    F64(Vec<f64>),
+    I64(Vec<i64>),
+    I32(Vec<i32>),
+    U8(Vec<u8>),
+}
+
+impl Values {
+    fn type_name(&self) -> &'static str {
+        match self {
+            Values::F64(_) => "Float64",
+            Values::I64(_) => "Int64",
+            Values::I32(_) => "Int32",
+            Values::U8(_) => "UInt8",
+        }
+    }
+
+    fn len(&self) -> usize {
+        match self {
+            Values::F64(v) => v.len(),
+            Values::I64(v) => v.len(),
+            Values::I32(v) => v.len(),
+            Values::U8(v) => v.len(),
+        }
+    }
+
+    fn le_bytes(&self) -> Vec<u8> {
+        match self {
+            Values::F64(v) => v.iter().flat_map(|x| x.to_le_bytes()).collect(),
+            Values::I64(v) => v.iter().flat_map(|x| x.to_le_bytes()).collect(),
+            Values::I32(v) => v.iter().flat_map(|x| x.to_le_bytes()).collect(),
+            Values::U8(v) => v.clone(),
+        }
+    }
+}
+
+/// A named array with `components` values per tuple.
+pub struct Array {
+    pub name: String,
+    pub components: usize,
+    pub values: Values,
+}
+
+impl Array {
+    pub fn scalars_f64(name: &str, v: Vec<f64>) -> Self {
+        Self {
+            name: name.into(),
+            components: 1,
+            values: Values::F64(v),
+        }
+    }
+
+    pub fn vectors(name: &str, v: &[glam::DVec3]) -> Self {
+        Self {
+            name: name.into(),
+            components: 3,
+            values: Values::F64(v.iter().flat_map(|x| x.to_array()).collect()),
+        }
+    }
+
+    pub fn scalars_i32(name: &str, v: Vec<i32>) -> Self {
+        Self {
+            name: name.into(),
+            components: 1,
+            values: Values::I32(v),
+        }
+    }
+
+    pub fn scalars_i64(name: &str, v: Vec<i64>) -> Self {
+        Self {
+            name: name.into(),
+            components: 1,
+            values: Values::I64(v),
+        }
+    }
+
+    pub fn scalars_u8(name: &str, v: Vec<u8>) -> Self {
+        Self {
+            name: name.into(),
+            components: 1,
+            values: Values::U8(v),
+        }
+    }
+
+    fn write(&self, out: &mut String) {
+        let bytes = self.values.le_bytes();
+        let mut block = Vec::with_capacity(8 + bytes.len());
+        block.extend_from_slice(&(bytes.len() as u64).to_le_bytes());
+        block.extend_from_slice(&bytes);
+        let _ = write!(
+            out,
+            "<DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"binary\">",
+            self.values.type_name(),
+            escape(&self.name),
+            self.components
+        );
+        STANDARD.encode_string(&block, out);
+        out.push_str("</DataArray>\n");
+    }
+
+    fn tuples(&self) -> usize {
+        self.values.len() / self.components.max(1)
+    }
+}
+
+/// Cells of one kind (verts, lines or polys) as VTK's connectivity + offsets.
+#[derive(Default)]
+pub struct Cells {
+    pub connectivity: Vec<i64>,
+    pub offsets: Vec<i64>,
+}
+
+impl Cells {
+    pub fn push(&mut self, ids: &[i64]) {
+        self.connectivity.extend_from_slice(ids);
+        self.offsets.push(self.connectivity.len() as i64);
+    }
+
+    pub fn len(&self) -> usize {
+        self.offsets.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.offsets.is_empty()
+    }
+}
+
+/// One PolyData piece. Cell data covers verts, then lines, then polys (VTK's order).
+#[derive(Default)]
+pub struct PolyData {
+    pub points: Vec<glam::DVec3>,
+    pub verts: Cells,
+    pub lines: Cells,
+    pub polys: Cells,
+    pub point_data: Vec<Array>,
+    pub cell_data: Vec<Array>,
+}
+
+pub fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+        .replace('\'', "&apos;")
+}
+
+impl PolyData {
+    /// The whole .vtp document. Panics if an array's length does not match its points or cells
+    /// (a programming error, not an input error).
+    pub fn to_xml(&self) -> String {
+        let n_cells = self.verts.len() + self.lines.len() + self.polys.len();
+        for a in &self.point_data {
+            assert_eq!(a.tuples(), self.points.len(), "point array {}", a.name);
+        }
+        for a in &self.cell_data {
+            assert_eq!(a.tuples(), n_cells, "cell array {}", a.name);
+        }
+        let mut out = String::with_capacity(64 + 12 * self.points.len() * 8);
+        out.push_str("<?xml version=\"1.0\"?>\n");
+        out.push_str(
+            "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<PolyData>\n",
+        );
+        let _ = writeln!(
+            out,
+            "<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" NumberOfPolys=\"{}\">",
+            self.points.len(),
+            self.verts.len(),
+            self.lines.len(),
+            self.polys.len()
+        );
+        write_data("PointData", &self.point_data, &mut out);
+        write_data("CellData", &self.cell_data, &mut out);
+        out.push_str("<Points>\n");
+        Array::vectors("Points", &self.points).write(&mut out);
+        out.push_str("</Points>\n");
+        for (tag, cells) in [
+            ("Verts", &self.verts),
+            ("Lines", &self.lines),
+            ("Polys", &self.polys),
+        ] {
+            if cells.is_empty() {
+                continue;
+            }
+            let _ = writeln!(out, "<{tag}>");
+            Array::scalars_i64("connectivity", cells.connectivity.clone()).write(&mut out);
+            Array::scalars_i64("offsets", cells.offsets.clone()).write(&mut out);
+            let _ = writeln!(out, "</{tag}>");
+        }
+        out.push_str("</Piece>\n</PolyData>\n</VTKFile>\n");
+        out
+    }
+}
+
+fn write_data(tag: &str, arrays: &[Array], out: &mut String) {
+    let _ = writeln!(out, "<{tag}>");
+    for a in arrays {
+        a.write(out);
+    }
+    let _ = writeln!(out, "</{tag}>");
+}
