@@ -14,8 +14,13 @@ pub struct Coordination {
     pub z: f64,
     /// Z_w = (2·N_c + N_w)/N_p.
     pub z_w: f64,
-    /// Z_m = 2·N_c′/N_p′ after repeatedly removing particles with fewer than 2 contacts (walls count).
+    /// Mechanical coordination number (2·N_c′ + N_w′)/N_p′ over the particles left after repeatedly
+    /// removing those with fewer than 2 contacts (walls count, in the removal and in the number).
+    /// Counting the walls is what reproduces SPEC 6's reference value (≈ 5.2 on the reference
+    /// packing; the inter-particle-only form below gives 4.94 there).
     pub z_m: f64,
+    /// 2·N_c′/N_p′ over the same particles (wall contacts left out of the number).
+    pub z_m_inter: f64,
     /// Particles removed for Z_m over N_p.
     pub rattler_fraction: f64,
 }
@@ -82,6 +87,10 @@ pub fn coordination(snap: &Snapshot) -> Coordination {
         .iter()
         .filter(|&&(i, j)| !removed[i] && !removed[j])
         .count();
+    let walls_left: usize = (0..n)
+        .filter(|&p| !removed[p])
+        .map(|p| wall[p] as usize)
+        .sum();
     let n_left = removed.iter().filter(|r| !**r).count();
     let ratio = |num: f64, den: usize| if den > 0 { num / den as f64 } else { 0.0 };
     Coordination {
@@ -90,7 +99,8 @@ pub fn coordination(snap: &Snapshot) -> Coordination {
         n_wall_contacts: n_w,
         z: ratio(2.0 * n_c as f64, n),
         z_w: ratio((2 * n_c + n_w) as f64, n),
-        z_m: ratio(2.0 * inter_left as f64, n_left),
+        z_m: ratio((2 * inter_left + walls_left) as f64, n_left),
+        z_m_inter: ratio(2.0 * inter_left as f64, n_left),
         rattler_fraction: ratio((n - n_left) as f64, n),
     }
 }

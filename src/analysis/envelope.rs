@@ -95,10 +95,9 @@ pub fn peak_and_residual(rows: &[(f64, f64, f64)]) -> Option<StrengthPoint> {
         .copied()
         .reduce(|a, b| if b.1 > a.1 { b } else { a })?;
     let end = rows.iter().map(|r| r.0).fold(f64::NEG_INFINITY, f64::max);
-    let tail: Vec<_> = rows
-        .iter()
-        .filter(|r| r.0 >= end - RESIDUAL_WINDOW)
-        .collect();
+    // A row recorded exactly at the window's start belongs to it despite round-off in the strains.
+    let start = end - RESIDUAL_WINDOW * (1.0 + 1e-9);
+    let tail: Vec<_> = rows.iter().filter(|r| r.0 >= start).collect();
     let k = tail.len() as f64;
     Some(StrengthPoint {
         peak_q: peak.1,

@@ -168,3 +168,56 @@ pub fn sheared_cube(r: f64, d: f64, f_n: f64, t: f64, f_wall: f64, suction: f64)
     s.capillary_forces = res.iter().map(|f| -*f).collect();
     s
 }
+
+/// The 3×3×3 unsaturated lattice with a capillary result: a bridge between every pair of lattice
+/// neighbours (one ruptured, one toroidal, the rest hemisphere), interface data per particle, and
+/// non-zero velocities and displacements so every VTK array carries data.
+pub fn wetted_lattice() -> Snapshot {
+    use unsatdem::capillary::{Bridge, BridgeModel, CapillaryResult, ParticleInterface};
+    let r = 20e-6;
+    let mut s = cubic_lattice([3, 3, 3], r, [39.9e-6; 3], [5e-6, 4e-6, 6e-6], 40e3);
+    let n = s.positions.len();
+    s.step = 1200;
+    s.time = 7.1e-3;
+    for k in 0..n {
+        let t = k as f64;
+        s.velocities[k] = DVec3::new(1e-4 * t, -2e-5, 3e-6);
+        s.displacements[k] = DVec3::new(0.0, -1e-7 * t, 0.0);
+        s.angular_velocities[k] = DVec3::new(0.0, 0.0, 0.1 * t);
+    }
+    let mut bridges = Vec::new();
+    let mut caps = vec![0u32; n];
+    for (k, c) in s.contacts.iter().enumerate() {
+        let model = match k {
+            0 => BridgeModel::Ruptured,
+            1 => BridgeModel::Toroidal,
+            _ => BridgeModel::Hemisphere,
+        };
+        if model != BridgeModel::Ruptured {
+            caps[c.i as usize] += 1;
+            caps[c.j as usize] += 1;
+        }
+        bridges.push(Bridge {
+            i: c.i,
+            j: c.j,
+            gap: -c.overlap,
+            isolated: model == BridgeModel::Toroidal,
+            model,
+            theta_i: 0.5 + 0.01 * k as f64,
+            theta_j: 0.52,
+            r1: 3.6e-6,
+            r2: 4e-6,
+        });
+    }
+    let particles = (0..n)
+        .map(|p| ParticleInterface {
+            force: s.capillary_forces[p],
+            area: 0.1 * caps[p] as f64 * 4.0 * std::f64::consts::PI * r * r,
+            n_caps: caps[p],
+            fully_wetted: p == 13,
+            ..Default::default()
+        })
+        .collect();
+    s.capillary = Some(CapillaryResult { particles, bridges });
+    s
+}

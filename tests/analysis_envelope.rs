@@ -1,0 +1,65 @@
+//! Strength envelopes (SPEC 6): exact recovery on collinear points, φ′, peak and residual states.
+
+use unsatdem::analysis::{fit_envelope, peak_and_residual};
+
+#[test]
+fn collinear_points_give_exact_m_and_c() {
+    let (m, c) = (1.2, 8e3);
+    let pts: Vec<(f64, f64)> = [12e3, 40e3, 75e3, 150e3, 310e3]
+        .iter()
+        .map(|&p| (p, m * p + c))
+        .collect();
+    let f = fit_envelope(&pts);
+    let l = f.with_intercept.unwrap();
+    assert!((l.m - m).abs() < 1e-12 * m);
+    assert!((l.c - c).abs() < 1e-9 * c);
+    assert!((l.r2.unwrap() - 1.0).abs() < 1e-12);
+    // SPEC 6: φ′ = asin(3M/(6 + M)).
+    let phi = (3.0 * m / (6.0 + m)).asin().to_degrees();
+    assert!((l.phi_deg.unwrap() - phi).abs() < 1e-9);
+    // Through the origin the same points give a slope above M (the intercept is absorbed) and R² < 1.
+    let o = f.through_origin.unwrap();
+    assert!(o.m > m && o.c == 0.0 && o.r2.unwrap() < 1.0);
+
+    let origin: Vec<(f64, f64)> = pts.iter().map(|&(p, _)| (p, m * p)).collect();
+    let g = fit_envelope(&origin);
+    assert!((g.through_origin.unwrap().m - m).abs() < 1e-12 * m);
+    assert!(g.with_intercept.unwrap().c.abs() < 1e-9);
+}
+
+#[test]
+fn degenerate_point_sets_give_no_line() {
+    let one = fit_envelope(&[(10e3, 12e3)]);
+    assert!(one.with_intercept.is_none());
+    assert!((one.through_origin.unwrap().m - 1.2).abs() < 1e-12);
+    let same_p = fit_envelope(&[(10e3, 12e3), (10e3, 13e3)]);
+    assert!(same_p.with_intercept.is_none());
+    assert!(fit_envelope(&[]).through_origin.is_none());
+    // M = 3 is the largest slope with a friction angle (3M/(6 + M) = 1 → 90°).
+    let steep = fit_envelope(&[(1.0, 4.0), (2.0, 8.0)]);
+    assert!(steep.through_origin.unwrap().phi_deg.is_none());
+}
+
+#[test]
+fn peak_and_residual_of_a_test() {
+    // q rises to 50 kPa at 3 %, softens to 40 kPa from 10 % on; rows every 0.5 % to 20 %.
+    let rows: Vec<(f64, f64, f64)> = (0..=40)
+        .map(|k| {
+            let e = k as f64 * 0.005;
+            let q = if e <= 0.03 {
+                50e3 * e / 0.03
+            } else {
+                (50e3 - 10e3 * (e - 0.03) / 0.07).max(40e3)
+            };
+            (e, q, 20e3 + q / 3.0)
+        })
+        .collect();
+    let s = peak_and_residual(&rows).unwrap();
+    assert!((s.peak_q - 50e3).abs() < 1e-6);
+    assert!((s.peak_axial_strain - 0.03).abs() < 1e-12);
+    assert!((s.p_peak - (20e3 + 50e3 / 3.0)).abs() < 1e-6);
+    // Last 2 %: the rows at 18, 18.5, 19, 19.5 and 20 %.
+    assert_eq!(s.residual_rows, 5);
+    assert!((s.residual_q - 40e3).abs() < 1e-6);
+    assert!(peak_and_residual(&[]).is_none());
+}
