@@ -84,7 +84,8 @@ fn fabric_of_axis_aligned_normals() {
 
 /// The reference packing's geometric contacts (δ > 0) and wall overlaps.
 fn reference_snapshot() -> Snapshot {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/analysis/packing10k.csv");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/analysis/packing10k.csv");
     let p = read_packing(&path).expect("reference packing");
     let l = 5.018903882e-4;
     let bounds = Aabb::new(DVec3::ZERO, DVec3::splat(l));

@@ -129,9 +129,23 @@ fn vtk_files_read_back_in_vtk() {
     // A second, dry snapshot later in time: the collections must list both.
     snap.time *= 2.0;
     snap.capillary = None;
-    write_snapshot(&dir, "s1", &snap, &analyse(&snap, &AnalysisOptions::default()), true).unwrap();
+    write_snapshot(
+        &dir,
+        "s1",
+        &snap,
+        &analyse(&snap, &AnalysisOptions::default()),
+        true,
+    )
+    .unwrap();
     // Rewriting a snapshot replaces its entry instead of duplicating it.
-    write_snapshot(&dir, "s1", &snap, &analyse(&snap, &AnalysisOptions::default()), true).unwrap();
+    write_snapshot(
+        &dir,
+        "s1",
+        &snap,
+        &analyse(&snap, &AnalysisOptions::default()),
+        true,
+    )
+    .unwrap();
 
     let s0 = dir.join("snapshots/s0");
     let files = vec![
@@ -159,11 +173,28 @@ fn vtk_files_read_back_in_vtk() {
     assert_eq!(p["point_arrays"]["velocity"]["components"], 3);
     assert_eq!(p["point_arrays"]["capillary_force"]["components"], 3);
     assert_eq!(range(p, "point_arrays", "radius"), (20e-6, 20e-6));
-    let b: Vec<f64> = p["bounds"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    let b: Vec<f64> = p["bounds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
     for a in 0..3 {
-        let lo = snap.positions.iter().map(|x| x[a]).fold(f64::INFINITY, f64::min);
-        let hi = snap.positions.iter().map(|x| x[a]).fold(f64::NEG_INFINITY, f64::max);
-        assert_eq!((b[2 * a], b[2 * a + 1]), (lo, hi), "point bounds on axis {a}");
+        let lo = snap
+            .positions
+            .iter()
+            .map(|x| x[a])
+            .fold(f64::INFINITY, f64::min);
+        let hi = snap
+            .positions
+            .iter()
+            .map(|x| x[a])
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(
+            (b[2 * a], b[2 * a + 1]),
+            (lo, hi),
+            "point bounds on axis {a}"
+        );
     }
     // Contact counts of a 3×3×3 lattice: corners 3, centre 6.
     assert_eq!(range(p, "point_arrays", "contact_count"), (3.0, 6.0));
@@ -207,7 +238,10 @@ fn vtk_files_read_back_in_vtk() {
     assert_eq!(got[key(&files[3])]["errors"], 0);
 
     for (pvd, points) in [(4usize, n), (5, n + nw)] {
-        let sets = got[key(&files[pvd])]["datasets"].as_array().unwrap().clone();
+        let sets = got[key(&files[pvd])]["datasets"]
+            .as_array()
+            .unwrap()
+            .clone();
         assert_eq!(sets.len(), 2, "{}", files[pvd].display());
         assert_eq!(sets[0]["points"], points);
         assert!(sets[0]["timestep"].as_f64().unwrap() < sets[1]["timestep"].as_f64().unwrap());

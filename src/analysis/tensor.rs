@@ -25,22 +25,16 @@ impl Tensor3 {
     /// The dyad a ⊗ b: (a ⊗ b)_ij = a_i·b_j.
     pub fn outer(a: DVec3, b: DVec3) -> Self {
         let (a, b) = (a.to_array(), b.to_array());
-        let mut t = Self::ZERO;
-        for i in 0..3 {
-            for j in 0..3 {
-                t.0[i][j] = a[i] * b[j];
-            }
-        }
-        t
+        Self(std::array::from_fn(|i| std::array::from_fn(|j| a[i] * b[j])))
     }
 
     /// self += a ⊗ b.
     #[inline]
     pub fn add_outer(&mut self, a: DVec3, b: DVec3) {
         let (a, b) = (a.to_array(), b.to_array());
-        for i in 0..3 {
-            for j in 0..3 {
-                self.0[i][j] += a[i] * b[j];
+        for (row, ai) in self.0.iter_mut().zip(a) {
+            for (v, bj) in row.iter_mut().zip(b) {
+                *v += ai * bj;
             }
         }
     }

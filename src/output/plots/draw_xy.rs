@@ -142,12 +142,47 @@ where
         chart
             .configure_series_labels()
             .label_font((FAMILY, 15))
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(legend_corner(&data, (x0, x1), (y0, y1)))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .draw()?;
     }
     Ok(())
+}
+
+/// The plot corner that the data crowd least (lines sampled along their segments), for the legend.
+fn legend_corner(data: &[Vec<(f64, f64)>], xr: (f64, f64), yr: (f64, f64)) -> SeriesLabelPosition {
+    use SeriesLabelPosition::*;
+    let mut counts = [0usize; 4];
+    let mut add = |x: f64, y: f64| {
+        let u = (x - xr.0) / (xr.1 - xr.0);
+        let v = (y - yr.0) / (yr.1 - yr.0);
+        let (left, right, top, bottom) = (u < 0.5, u > 0.5, v > 0.55, v < 0.45);
+        let k = match (left, right, top, bottom) {
+            (true, _, true, _) => 0,
+            (_, true, true, _) => 1,
+            (_, true, _, true) => 2,
+            (true, _, _, true) => 3,
+            _ => return,
+        };
+        counts[k] += 1;
+    };
+    for pts in data {
+        for w in pts.windows(2) {
+            for i in 0..8 {
+                let t = i as f64 / 8.0;
+                add(
+                    w[0].0 + t * (w[1].0 - w[0].0),
+                    w[0].1 + t * (w[1].1 - w[0].1),
+                );
+            }
+        }
+        if let Some(p) = pts.last() {
+            add(p.0, p.1);
+        }
+    }
+    let best = (0..4).min_by_key(|&k| counts[k]).unwrap_or(0);
+    [UpperLeft, UpperRight, LowerRight, LowerLeft][best].clone()
 }
 
 /// A tick value without float noise (e.g. 0.30000000000000004 → 0.3).

@@ -247,10 +247,10 @@ pub fn rose(ad: &AngularDistribution, what: &str) -> Chart {
         title: format!(
             "{}: a20 = {:.3} ± {:.3}, a22 = {:.3}, b22 = {:.3}",
             capitalised(what),
-            ad.a20,
+            ad.a20 + 0.0,
             ad.se_a20,
-            ad.a22,
-            ad.b22
+            ad.a22 + 0.0,
+            ad.b22 + 0.0
         ),
         radius_label: "E(θ) (1/sr)".into(),
         bins_label: format!("measured, {} orientations", ad.n),

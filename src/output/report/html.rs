@@ -21,6 +21,11 @@ pub fn escape(s: &str) -> String {
 
 /// A number with 5 significant digits (plain notation in [1e-3, 1e6)).
 pub fn num(v: f64) -> String {
+    sig(v, 5)
+}
+
+/// A number with `digits` significant digits, trailing zeros dropped.
+pub fn sig(v: f64, digits: i32) -> String {
     if !v.is_finite() {
         return "–".into();
     }
@@ -29,7 +34,7 @@ pub fn num(v: f64) -> String {
     }
     let a = v.abs();
     if (1e-3..1e6).contains(&a) {
-        let decimals = (4 - a.log10().floor() as i32).max(0) as usize;
+        let decimals = (digits - 1 - a.log10().floor() as i32).max(0) as usize;
         let s = format!("{v:.decimals$}");
         if s.contains('.') {
             s.trim_end_matches('0').trim_end_matches('.').to_string()
@@ -37,7 +42,8 @@ pub fn num(v: f64) -> String {
             s
         }
     } else {
-        format!("{v:.4e}")
+        let d = (digits - 1).max(0) as usize;
+        format!("{v:.d$e}")
     }
 }
 

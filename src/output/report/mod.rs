@@ -82,7 +82,13 @@ pub fn build_report(dir: &Path) -> Result<Report, ReportError> {
     if let Some(fin) = summary.as_ref().and_then(|s| s.final_values.as_ref()) {
         let rows: Vec<Vec<String>> = fin
             .iter()
-            .map(|(k, v)| vec![k.clone(), v.as_f64().map_or_else(|| v.to_string(), num)])
+            .map(|(k, v)| {
+                vec![
+                    k.clone(),
+                    v.as_f64()
+                        .map_or_else(|| v.to_string(), |x| html::sig(x, 7)),
+                ]
+            })
             .collect();
         results.push_str("<h3>Final state</h3>\n");
         results.push_str(&html::table(&["quantity (SI units)", "value"], &rows));
