@@ -250,3 +250,65 @@ fn vtk_files_read_back_in_vtk() {
     assert_eq!(entries[1].file, "snapshots/s1/particles.vtp");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+const PARAVIEW: &str = r#"
+import json, sys
+from paraview.simple import PVDReader
+out = {}
+for path in sys.argv[1:]:
+    r = PVDReader(FileName=path)
+    times = list(r.TimestepValues)
+    r.UpdatePipeline(time=times[0])
+    info = r.GetDataInformation()
+    out[path] = {"times": times, "points": info.GetNumberOfPoints(),
+                 "point_arrays": list(r.PointData.keys()), "cell_arrays": list(r.CellData.keys())}
+print(json.dumps(out))
+"#;
+
+/// ParaView's own PVD reader, where ParaView's Python modules are installed (optional: the VTK
+/// read-back above is the required check).
+#[test]
+fn collections_open_in_paraview_when_present() {
+    let py = ["python3", "/usr/bin/python3"].into_iter().find(|py| {
+        Command::new(py)
+            .args(["-c", "import paraview.simple"])
+            .output()
+            .is_ok_and(|o| o.status.success())
+    });
+    let Some(py) = py else {
+        eprintln!("ParaView check not run: no Python with paraview.simple (optional)");
+        return;
+    };
+    let dir = temp_dir("paraview");
+    let mut snap = analysis_support::wetted_lattice();
+    for label in ["a", "b"] {
+        let a = analyse(&snap, &AnalysisOptions::default());
+        write_snapshot(&dir, label, &snap, &a, true).unwrap();
+        snap.time *= 2.0;
+    }
+    let files: Vec<PathBuf> = ["particles", "contacts", "caps"]
+        .iter()
+        .map(|n| dir.join(format!("{n}.pvd")))
+        .collect();
+    let out = Command::new(py).arg("-c").arg(PARAVIEW).args(&files).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let got: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let n = snap.positions.len();
+    let p = &got[files[0].to_str().unwrap()];
+    assert_eq!(p["times"].as_array().unwrap().len(), 2);
+    assert_eq!(p["points"], n);
+    let mut arrays = names(&p["point_arrays"]);
+    arrays.sort();
+    let mut want: Vec<String> = PARTICLE_ARRAYS.iter().map(|s| s.to_string()).collect();
+    want.sort();
+    assert_eq!(arrays, want);
+    let c = &got[files[1].to_str().unwrap()];
+    assert_eq!(c["points"], n + snap.wall_contacts.len());
+    let mut carr = names(&c["cell_arrays"]);
+    carr.sort();
+    let mut cwant: Vec<String> = CONTACT_ARRAYS.iter().map(|s| s.to_string()).collect();
+    cwant.sort();
+    assert_eq!(carr, cwant);
+    assert!(got[files[2].to_str().unwrap()]["points"].as_u64().unwrap() > 0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
