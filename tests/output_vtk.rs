@@ -290,8 +290,17 @@ fn collections_open_in_paraview_when_present() {
         .iter()
         .map(|n| dir.join(format!("{n}.pvd")))
         .collect();
-    let out = Command::new(py).arg("-c").arg(PARAVIEW).args(&files).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = Command::new(py)
+        .arg("-c")
+        .arg(PARAVIEW)
+        .args(&files)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let got: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let n = snap.positions.len();
     let p = &got[files[0].to_str().unwrap()];

@@ -25,7 +25,9 @@ impl Tensor3 {
     /// The dyad a ⊗ b: (a ⊗ b)_ij = a_i·b_j.
     pub fn outer(a: DVec3, b: DVec3) -> Self {
         let (a, b) = (a.to_array(), b.to_array());
-        Self(std::array::from_fn(|i| std::array::from_fn(|j| a[i] * b[j])))
+        Self(std::array::from_fn(|i| {
+            std::array::from_fn(|j| a[i] * b[j])
+        }))
     }
 
     /// self += a ⊗ b.
