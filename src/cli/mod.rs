@@ -6,6 +6,7 @@ mod bench_cmd;
 mod capillary_cmd;
 mod pm_cmd;
 mod progress;
+mod report_cmd;
 mod run_cmd;
 
 use clap::{Parser, Subcommand};
@@ -51,6 +52,8 @@ enum Command {
     Capillary(capillary_cmd::Args),
     /// Pore-morphology drainage curve (water retention) of a packing (SPEC 4).
     Pm(pm_cmd::Args),
+    /// Write DIR/report.html (figures, tables, scenario) from a run or campaign folder (SPEC 7).
+    Report(report_cmd::Args),
 }
 
 pub fn main() -> ExitCode {
@@ -86,6 +89,7 @@ pub fn main() -> ExitCode {
         Command::Bench(a) => bench_cmd::run(a, cli.threads),
         Command::Capillary(a) => capillary_cmd::run(a),
         Command::Pm(a) => pm_cmd::run(a),
+        Command::Report(a) => report_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

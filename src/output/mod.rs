@@ -2,6 +2,11 @@
 
 mod atomic;
 pub mod checkpoint;
+pub mod plots;
+pub mod report;
 pub mod run_dir;
+pub mod snapshot_files;
+pub mod tables;
+pub mod vtk;
 
 pub use atomic::{AtomicFile, write_atomic};
