@@ -2,12 +2,35 @@
 //! caps recomputed with the toroidal approximation, and the capillary force on every particle from a
 //! Fibonacci lattice (SPEC 3.4–3.6) or by exact integration over the union of caps (SPEC 3.6b).
 //!
-//! Pure: it takes sphere centres, radii, a suction and options, and never imports the DEM.
+//! Pure: it takes sphere centres, radii, a suction and options, and never imports the DEM. The stages are
+//! public functions, so that the DEM coupling and the analysis can reuse them:
+//! `hemisphere_caps` → `interfaces` (bridges, isolation, `toroidal_bridge`, per-particle caps) →
+//! `lattice_interface` per particle; `CapillaryModel` runs them all.
 
 mod cap;
+mod error;
+mod hemisphere;
+mod integrate;
+mod interfaces;
+mod lattice;
+mod model;
 mod options;
 mod result;
+mod toroidal;
+mod triangle;
 
 pub use cap::Cap;
+pub use error::CapillaryError;
+pub use hemisphere::{BridgeGeometry, has_bridge, hemisphere_caps, meniscus_radius};
+pub use integrate::{
+    LatticeScratch, MAX_CAPS, half_spacing_angle, lattice_interface, lattice_interface_in,
+};
+pub use interfaces::{
+    Interfaces, capillary_candidates, caps_disjoint, interfaces, interfaces_from_candidates,
+};
+pub use lattice::{Lattice, fibonacci_lattice};
+pub use model::{CapillaryModel, MAX_LATTICE, MIN_LATTICE, validate_options};
 pub use options::{CapillaryOptions, Integration, LineCap, NoToroidalRoot, TorqueMode};
 pub use result::{Bridge, BridgeModel, CapillaryResult, ParticleInterface};
+pub use toroidal::{ToroidalRoots, toroidal_bridge, toroidal_curvature, toroidal_roots};
+pub use triangle::{kahan_area, meniscus_height, triangle_angles};

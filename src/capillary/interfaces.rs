@@ -1,0 +1,326 @@
+//! The liquid–solid interfaces of a packing at one suction (SPEC 3.1–3.3): bridges for every pair with gap
+//! below 2r, hemisphere caps, the isolation test, toroidal recomputation of pendular bridges, and the final
+//! per-particle cap lists.
+
+use super::error::CapillaryError;
+use super::hemisphere::{BridgeGeometry, hemisphere_caps, meniscus_radius};
+use super::toroidal::toroidal_bridge;
+use super::{Bridge, BridgeModel, Cap, NoToroidalRoot};
+use crate::geometry::{PairList, pairs_within};
+use glam::DVec3;
+use rayon::prelude::*;
+use std::f64::consts::PI;
+
+/// Bridges and the caps they put on each particle, in compressed rows: `caps(p)` lists the caps of
+/// particle p sorted by partner index (the cap order that `line_cap = "first"` refers to).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Interfaces {
+    /// Every bridge with gap < 2r, sorted by (i, j), ruptured ones included (they wet nothing).
+    pub bridges: Vec<Bridge>,
+    cap_start: Vec<u32>,
+    caps: Vec<Cap>,
+    cap_bridge: Vec<u32>,
+}
+
+impl Interfaces {
+    /// Number of particles.
+    pub fn particles(&self) -> usize {
+        self.cap_start.len().saturating_sub(1)
+    }
+
+    /// The wetted caps of particle `p`.
+    pub fn caps(&self, p: usize) -> &[Cap] {
+        &self.caps[self.cap_start[p] as usize..self.cap_start[p + 1] as usize]
+    }
+
+    /// For each cap of particle `p`, the index in `bridges` of the bridge that made it.
+    pub fn cap_bridges(&self, p: usize) -> &[u32] {
+        &self.cap_bridge[self.cap_start[p] as usize..self.cap_start[p + 1] as usize]
+    }
+
+    /// Total number of caps over all particles.
+    pub fn total_caps(&self) -> usize {
+        self.caps.len()
+    }
+
+    fn empty(n: usize) -> Self {
+        Self {
+            bridges: Vec::new(),
+            cap_start: vec![0; n + 1],
+            caps: Vec::new(),
+            cap_bridge: Vec::new(),
+        }
+    }
+}
+
+/// Whether two caps on one sphere are disjoint: α > θ_a + θ_b, α the angle between their axes (SPEC 3.2).
+/// Cosines decide where they are far from the threshold; the atan2 angle decides near it.
+pub fn caps_disjoint(a: &Cap, b: &Cap) -> bool {
+    let sum = a.theta + b.theta;
+    if sum >= PI {
+        return false;
+    }
+    let (c, cs) = (a.axis.dot(b.axis), sum.cos());
+    if (c - cs).abs() > 1e-12 {
+        return c < cs;
+    }
+    a.axis.cross(b.axis).length().atan2(c) > sum
+}
+
+/// Check sphere data and suction (lengths, finite centres, positive finite radii, s finite ≥ 0).
+pub(crate) fn validate(
+    centres: &[DVec3],
+    radii: &[f64],
+    suction: f64,
+) -> Result<(), CapillaryError> {
+    if centres.len() != radii.len() {
+        return Err(CapillaryError::LengthMismatch {
+            centres: centres.len(),
+            radii: radii.len(),
+        });
+    }
+    if !(suction.is_finite() && suction >= 0.0) {
+        return Err(CapillaryError::Suction(suction));
+    }
+    if let Some(index) = centres.iter().position(|c| !c.is_finite()) {
+        return Err(CapillaryError::Centre { index });
+    }
+    if let Some(index) = radii.iter().position(|&r| !(r.is_finite() && r > 0.0)) {
+        return Err(CapillaryError::Radius {
+            index,
+            radius: radii[index],
+        });
+    }
+    Ok(())
+}
+
+/// Candidate pairs for bridges: every pair whose gap is below 2r (and a hair more, for rounding), found with
+/// the cell grid of `geometry` (cells of 2·R_max + 2r, so a query visits 27 cells at any suction).
+pub fn capillary_candidates(
+    centres: &[DVec3],
+    radii: &[f64],
+    suction: f64,
+    gamma: f64,
+) -> PairList {
+    let r = meniscus_radius(suction, gamma);
+    let rmax = radii.iter().cloned().fold(0.0, f64::max);
+    pairs_within(centres, radii, 2.0 * r * (1.0 + 1e-12) + 1e-12 * rmax)
+}
+
+/// One bridge's hemisphere geometry before isolation is known.
+#[derive(Debug, Clone, Copy)]
+struct PairGeom {
+    i: u32,
+    j: u32,
+    /// Unit vector from i to j (the axis of the cap on i).
+    n: DVec3,
+    d: f64,
+    gap: f64,
+    hemi: BridgeGeometry,
+}
+
+/// Rows per parallel task: fixed, so the work split never depends on the thread count.
+const ROWS_PER_TASK: usize = 256;
+
+/// The interfaces of a packing at suction `suction` (Pa, ≥ 0) with surface tension `gamma` (SPEC 3.1–3.3).
+/// s = 0 (saturated) gives no bridges and no caps.
+pub fn interfaces(
+    centres: &[DVec3],
+    radii: &[f64],
+    suction: f64,
+    gamma: f64,
+    no_root: NoToroidalRoot,
+) -> Result<Interfaces, CapillaryError> {
+    validate(centres, radii, suction)?;
+    if suction == 0.0 {
+        return Ok(Interfaces::empty(centres.len()));
+    }
+    let candidates = capillary_candidates(centres, radii, suction, gamma);
+    interfaces_from_candidates(centres, radii, &candidates, suction, gamma, no_root)
+}
+
+/// As `interfaces`, from a caller's candidate half pair list (any superset of the pairs with gap < 2r, rows
+/// ascending, as `geometry::pairs_within` gives; e.g. a Verlet list with cut-off 2r + skin).
+pub fn interfaces_from_candidates(
+    centres: &[DVec3],
+    radii: &[f64],
+    candidates: &PairList,
+    suction: f64,
+    gamma: f64,
+    no_root: NoToroidalRoot,
+) -> Result<Interfaces, CapillaryError> {
+    validate(centres, radii, suction)?;
+    let n = centres.len();
+    if suction == 0.0 || n == 0 {
+        return Ok(Interfaces::empty(n));
+    }
+    assert_eq!(
+        candidates.rows(),
+        n,
+        "candidate list has one row per particle"
+    );
+    let r = meniscus_radius(suction, gamma);
+
+    // Hemisphere bridges and caps (SPEC 3.1), row by row.
+    let chunks: Vec<Result<Vec<PairGeom>, CapillaryError>> = (0..n.div_ceil(ROWS_PER_TASK))
+        .into_par_iter()
+        .map(|t| {
+            let mut out = Vec::new();
+            for i in t * ROWS_PER_TASK..((t + 1) * ROWS_PER_TASK).min(n) {
+                let (xi, ri) = (centres[i], radii[i]);
+                for &j in candidates.row(i) {
+                    let ju = j as usize;
+                    let (ri_, rj) = (ri, radii[ju]);
+                    let dv = centres[ju] - xi;
+                    let d = dv.length();
+                    if d <= (ri_ - rj).abs() {
+                        return Err(CapillaryError::Nested {
+                            i,
+                            j: ju,
+                            d,
+                            ri: ri_,
+                            rj,
+                        });
+                    }
+                    if let Some(hemi) = hemisphere_caps(ri_, rj, d, r) {
+                        out.push(PairGeom {
+                            i: i as u32,
+                            j,
+                            n: dv / d,
+                            d,
+                            gap: d - ri_ - rj,
+                            hemi,
+                        });
+                    }
+                }
+            }
+            Ok(out)
+        })
+        .collect();
+    let mut pairs = Vec::new();
+    for c in chunks {
+        pairs.extend(c?);
+    }
+
+    // Hemisphere cap lists in compressed rows; filling in (i, j) order sorts each row by partner.
+    let mut start = vec![0u32; n + 1];
+    for g in &pairs {
+        start[g.i as usize + 1] += 1;
+        start[g.j as usize + 1] += 1;
+    }
+    for p in 0..n {
+        start[p + 1] += start[p];
+    }
+    let total = start[n] as usize;
+    let mut fill = start.clone();
+    let mut caps = vec![
+        Cap {
+            axis: DVec3::ZERO,
+            theta: 0.0
+        };
+        total
+    ];
+    let mut cap_bridge = vec![0u32; total];
+    let mut owner = vec![0u32; total];
+    // Index of the cap on i and of the cap on j, per bridge.
+    let mut bridge_caps = Vec::with_capacity(pairs.len());
+    for (b, g) in pairs.iter().enumerate() {
+        let mut put = |p: u32, cap: Cap| {
+            let k = fill[p as usize] as usize;
+            fill[p as usize] += 1;
+            caps[k] = cap;
+            cap_bridge[k] = b as u32;
+            owner[k] = p;
+            k
+        };
+        let ki = put(
+            g.i,
+            Cap {
+                axis: g.n,
+                theta: g.hemi.theta_a,
+            },
+        );
+        let kj = put(
+            g.j,
+            Cap {
+                axis: -g.n,
+                theta: g.hemi.theta_b,
+            },
+        );
+        bridge_caps.push((ki, kj));
+    }
+
+    // Isolation of each hemisphere cap among the other caps of its particle (SPEC 3.2).
+    let isolated: Vec<bool> = (0..total)
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|k| {
+            let p = owner[k] as usize;
+            let row = start[p] as usize..start[p + 1] as usize;
+            row.into_iter()
+                .all(|m| m == k || caps_disjoint(&caps[k], &caps[m]))
+        })
+        .collect();
+
+    // Pendular bridges recomputed with the toroidal approximation (SPEC 3.3).
+    let bridges: Vec<Bridge> = pairs
+        .par_iter()
+        .zip(bridge_caps.par_iter())
+        .with_min_len(256)
+        .map(|(g, &(ki, kj))| {
+            let iso = isolated[ki] && isolated[kj];
+            let (ri, rj) = (radii[g.i as usize], radii[g.j as usize]);
+            let (model, geo) = if !iso {
+                (BridgeModel::Hemisphere, g.hemi)
+            } else if let Some(t) = toroidal_bridge(ri, rj, g.d, suction, gamma) {
+                (BridgeModel::Toroidal, t)
+            } else {
+                match no_root {
+                    NoToroidalRoot::Drop => (BridgeModel::Ruptured, g.hemi),
+                    NoToroidalRoot::Hemisphere => (BridgeModel::HemisphereFallback, g.hemi),
+                }
+            };
+            Bridge {
+                i: g.i,
+                j: g.j,
+                gap: g.gap,
+                isolated: iso,
+                model,
+                theta_i: geo.theta_a,
+                theta_j: geo.theta_b,
+                r1: geo.r1,
+                r2: geo.r2,
+            }
+        })
+        .collect();
+
+    // Final caps: toroidal angles where recomputed, ruptured bridges wet nothing.
+    let mut out = Interfaces {
+        bridges,
+        cap_start: Vec::with_capacity(n + 1),
+        caps: Vec::with_capacity(total),
+        cap_bridge: Vec::with_capacity(total),
+    };
+    out.cap_start.push(0);
+    for p in 0..n {
+        for k in start[p] as usize..start[p + 1] as usize {
+            let b = cap_bridge[k];
+            let br = &out.bridges[b as usize];
+            if br.model == BridgeModel::Ruptured {
+                continue;
+            }
+            let theta = if br.i as usize == p {
+                br.theta_i
+            } else {
+                br.theta_j
+            };
+            out.caps.push(Cap {
+                axis: caps[k].axis,
+                theta,
+            });
+            out.cap_bridge.push(b);
+        }
+        out.cap_start.push(out.caps.len() as u32);
+    }
+    Ok(out)
+}

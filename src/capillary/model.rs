@@ -1,0 +1,134 @@
+//! One capillary update of a packing (SPEC 3): interfaces, then per-particle integration, in parallel over
+//! particles with no shared accumulation (bitwise the same for any thread count).
+
+use super::error::CapillaryError;
+use super::integrate::{LatticeScratch, MAX_CAPS, lattice_interface_in};
+use super::interfaces::{Interfaces, interfaces, validate};
+use super::lattice::Lattice;
+use super::{CapillaryOptions, CapillaryResult, Integration, ParticleInterface};
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Smallest lattice accepted (SPEC 3.7 table).
+pub const MIN_LATTICE: usize = 101;
+/// Largest lattice accepted (point indices are 32-bit).
+pub const MAX_LATTICE: usize = (u32::MAX / 2) as usize;
+
+/// The capillary model with validated options and its binned lattice (computed once).
+#[derive(Debug, Clone)]
+pub struct CapillaryModel {
+    opts: CapillaryOptions,
+    lattice: Lattice,
+}
+
+/// Check the options of SPEC 3.7: lattice odd and ≥ 101, γ positive and finite.
+pub fn validate_options(opts: &CapillaryOptions) -> Result<(), CapillaryError> {
+    let g = opts.surface_tension;
+    if !(g.is_finite() && g > 0.0) {
+        return Err(CapillaryError::Option {
+            field: "surface_tension",
+            value: g.to_string(),
+            reason: "must be positive and finite (N/m)",
+        });
+    }
+    let p = opts.lattice;
+    if p % 2 == 0 || p < MIN_LATTICE {
+        return Err(CapillaryError::Option {
+            field: "lattice",
+            value: p.to_string(),
+            reason: "must be odd and at least 101 (P = 2N + 1)",
+        });
+    }
+    if p > MAX_LATTICE {
+        return Err(CapillaryError::Option {
+            field: "lattice",
+            value: p.to_string(),
+            reason: "too large (at most 2147483647)",
+        });
+    }
+    Ok(())
+}
+
+impl CapillaryModel {
+    /// Validate `opts` and build the lattice.
+    pub fn new(opts: CapillaryOptions) -> Result<Self, CapillaryError> {
+        validate_options(&opts)?;
+        Ok(Self {
+            lattice: Lattice::new(opts.lattice),
+            opts,
+        })
+    }
+
+    pub fn options(&self) -> &CapillaryOptions {
+        &self.opts
+    }
+
+    pub fn lattice(&self) -> &Lattice {
+        &self.lattice
+    }
+
+    /// Interfaces and capillary forces of every particle at suction `suction` (Pa). s = 0 is the saturated
+    /// state: no bridges, every particle dry. s < 0 or non-finite is an error.
+    pub fn compute(
+        &self,
+        centres: &[DVec3],
+        radii: &[f64],
+        suction: f64,
+    ) -> Result<CapillaryResult, CapillaryError> {
+        validate(centres, radii, suction)?;
+        let gamma = self.opts.surface_tension;
+        let ifs = interfaces(centres, radii, suction, gamma, self.opts.no_toroidal_root)?;
+        let particles = self.integrate(&ifs, radii, suction)?;
+        Ok(CapillaryResult {
+            particles,
+            bridges: ifs.bridges,
+        })
+    }
+
+    /// Per-particle integration of given interfaces (SPEC 3.5–3.6 / 3.6b), in input order.
+    pub fn integrate(
+        &self,
+        ifs: &Interfaces,
+        radii: &[f64],
+        suction: f64,
+    ) -> Result<Vec<ParticleInterface>, CapillaryError> {
+        assert_eq!(
+            ifs.particles(),
+            radii.len(),
+            "interfaces of another packing"
+        );
+        let gamma = self.opts.surface_tension;
+        match self.opts.integration {
+            Integration::Lattice => {
+                if let Some(index) = (0..radii.len()).find(|&p| ifs.caps(p).len() > MAX_CAPS) {
+                    return Err(CapillaryError::TooManyCaps {
+                        index,
+                        caps: ifs.caps(index).len(),
+                        max: MAX_CAPS,
+                    });
+                }
+                let line_cap = self.opts.line_cap;
+                Ok((0..radii.len())
+                    .into_par_iter()
+                    .with_min_len(64)
+                    .map_init(
+                        || LatticeScratch::new(&self.lattice),
+                        |scratch, p| {
+                            lattice_interface_in(
+                                scratch,
+                                &self.lattice,
+                                ifs.caps(p),
+                                radii[p],
+                                suction,
+                                gamma,
+                                line_cap,
+                            )
+                        },
+                    )
+                    .collect())
+            }
+            // Wiring SPEC 3.6b: map `super::exact::interface(ifs.caps(p), radii[p], suction, gamma)` here.
+            Integration::Exact => Err(CapillaryError::ExactUnavailable),
+        }
+    }
+}
