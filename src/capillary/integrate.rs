@@ -1,37 +1,45 @@
 //! Lattice integration of one particle's caps (SPEC 3.5–3.6): classify the Fibonacci points as inside, on
 //! the contact line or dry, and sum the pressure force, the surface-tension force and the lattice torque.
+//!
+//! The work is one pass per cap over the lattice points it can reach (`Lattice::for_each_span_within`),
+//! one pass over the lattice for the weighted point sums, and one over the contact-line points. The same
+//! code is compiled twice, for the baseline CPU and with AVX2 (chosen at run time); neither uses fused
+//! multiply–add, so both give bitwise the same result.
 
-use super::lattice::Lattice;
+use super::kernels::{self, CAP_BITS, CAP_MASK, CHUNK, CapTest, LANES, MANY, MULTI, PointSums};
+use super::lattice::{ACOS_PAD, Lattice, Span, acos_approx};
 use super::{Cap, LineCap, ParticleInterface};
 use glam::DVec3;
 use std::f64::consts::PI;
 
-// Per-point state while the caps of one particle are applied: bit 31 inside some cap, bit 30 reached by two
-// or more caps, bit 29 reached by at least one, bits 0–28 the last cap that reached it.
-const INSIDE: u32 = 1 << 31;
-const MULTI: u32 = 1 << 30;
-const REACHED: u32 = 1 << 29;
-const CAP_MASK: u32 = REACHED - 1;
-
-/// Most caps one particle may carry in lattice integration (cap indices live in 29 bits).
-pub const MAX_CAPS: usize = CAP_MASK as usize;
+/// Most caps one particle may carry in lattice integration.
+pub const MAX_CAPS: usize = CAP_MASK as usize + 1;
 
 /// Working memory for `lattice_interface_in`, reused across particles so the loop allocates nothing.
 #[derive(Debug, Clone)]
 pub struct LatticeScratch {
-    state: Vec<u32>,
+    state: Vec<u64>,
     caps: Vec<CapTest>,
+    spans: Vec<Span>,
+    line: Vec<LineSums>,
+    line_chunks: Vec<u32>,
 }
 
-/// A cap with its classification thresholds in cosines (exact where the angle tests are exact, SPEC 3.5).
-#[derive(Debug, Clone, Copy)]
-struct CapTest {
-    axis: DVec3,
-    theta: f64,
-    /// Inside ⇔ u·n > cos(θ − δ) (never when θ ≤ δ).
-    cos_in: f64,
-    /// Within reach (inside or on the line) ⇔ u·n ≥ cos(θ + δ) (always when θ + δ ≥ π).
-    cos_out: f64,
+/// Per-cap sums over its contact-line points j, with c_j = u_j·n and s_j = |u_j × n|: τ_j = (n − c_j·u_j)/s_j
+/// and u_j × τ_j = (u_j × n)/s_j, so Σ τ = n·Σ 1/s − Σ (c/s)·u and Σ u × τ = (Σ u/s) × n.
+#[derive(Debug, Clone, Copy, Default)]
+struct LineSums {
+    inv_s: f64,
+    c_u: DVec3,
+    u: DVec3,
+}
+
+impl LineSums {
+    fn add(&mut self, o: &LineSums) {
+        self.inv_s += o.inv_s;
+        self.c_u += o.c_u;
+        self.u += o.u;
+    }
 }
 
 impl LatticeScratch {
@@ -39,6 +47,9 @@ impl LatticeScratch {
         Self {
             state: vec![0; lattice.len()],
             caps: Vec::new(),
+            spans: Vec::new(),
+            line: Vec::new(),
+            line_chunks: vec![0; lattice.len() / CHUNK + 1],
         }
     }
 }
@@ -69,14 +80,19 @@ pub fn lattice_interface(
     )
 }
 
-/// α = atan2(|u × n|, u·n), accurate at every angle (SPEC 3.5).
-fn angle(u: DVec3, n: DVec3) -> f64 {
-    u.cross(n).length().atan2(u.dot(n))
+/// One particle's problem: its caps and the physical constants.
+#[derive(Clone, Copy)]
+struct Job<'a> {
+    caps: &'a [Cap],
+    radius: f64,
+    suction: f64,
+    gamma: f64,
+    line_cap: LineCap,
 }
 
 /// The wetted interface of a particle of radius `radius` with caps `caps` (cap axes are unit vectors),
 /// at suction `suction` (Pa) and surface tension `gamma` (N/m), integrated on `lattice` (SPEC 3.5–3.6).
-/// `scratch` must come from `LatticeScratch::new` on the same lattice. Panics beyond `MAX_CAPS` caps.
+/// `scratch` must come from `LatticeScratch::new` on the same lattice.
 pub fn lattice_interface_in(
     scratch: &mut LatticeScratch,
     lattice: &Lattice,
@@ -86,6 +102,60 @@ pub fn lattice_interface_in(
     gamma: f64,
     line_cap: LineCap,
 ) -> ParticleInterface {
+    let job = Job {
+        caps,
+        radius,
+        suction,
+        gamma,
+        line_cap,
+    };
+    integrate(scratch, lattice, job, has_avx2())
+}
+
+/// Whether the AVX2 kernels can run here (the detection result is cached by std).
+fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// `lattice_interface_in` on the baseline instruction set only (to check that both builds agree).
+pub fn lattice_interface_baseline(
+    scratch: &mut LatticeScratch,
+    lattice: &Lattice,
+    caps: &[Cap],
+    radius: f64,
+    suction: f64,
+    gamma: f64,
+    line_cap: LineCap,
+) -> ParticleInterface {
+    let job = Job {
+        caps,
+        radius,
+        suction,
+        gamma,
+        line_cap,
+    };
+    integrate(scratch, lattice, job, false)
+}
+
+/// α = atan2(|u × n|, u·n), accurate at every angle (SPEC 3.5).
+fn angle(u: DVec3, n: DVec3) -> f64 {
+    u.cross(n).length().atan2(u.dot(n))
+}
+
+fn integrate(
+    scratch: &mut LatticeScratch,
+    lattice: &Lattice,
+    job: Job,
+    avx2: bool,
+) -> ParticleInterface {
+    let caps = job.caps;
     if caps.is_empty() {
         return ParticleInterface::default();
     }
@@ -111,67 +181,107 @@ pub fn lattice_interface_in(
     let (xs, ys, zs) = (&lattice.x[..], &lattice.y[..], &lattice.z[..]);
     let state = &mut scratch.state[..];
     for (k, c) in scratch.caps.iter().enumerate() {
-        let (n, k) = (c.axis, k as u32);
-        lattice.for_each_span_within(n, c.theta + delta, |span| {
-            for j in span {
-                let dot = xs[j] * n.x + ys[j] * n.y + zs[j] * n.z;
-                let w = state[j];
-                // Branch-free update: the loop runs over every point a cap can reach.
-                let keep = ((dot >= c.cos_out) as u32).wrapping_sub(1);
-                let new = (w & (INSIDE | MULTI))
-                    | (((dot > c.cos_in) as u32) << 31)
-                    | ((w & REACHED) << 1)
-                    | REACHED
-                    | k;
-                state[j] = (w & keep) | (new & !keep);
+        scratch.spans.clear();
+        lattice.spans_within(c.axis, c.theta + delta, &mut scratch.spans);
+        for span in &scratch.spans {
+            let (a, b) = (span.start, span.end);
+            let (st, x, y, z) = (&mut state[a..b], &xs[a..b], &ys[a..b], &zs[a..b]);
+            #[cfg(target_arch = "x86_64")]
+            if avx2 {
+                // SAFETY: `avx2` is true only where the CPU supports AVX2.
+                unsafe { kernels::avx2::apply_cap(st, x, y, z, c, k as u64) };
+                continue;
+            }
+            kernels::apply_cap(st, x, y, z, c, k as u64);
+        }
+    }
+
+    // Weighted sum Σ w·u, w = 1 inside and ½ on the line (SPEC 3.6), and the counts, in LANES interleaved
+    // partial sums (a fixed order). The states of all but line points are cleared on the way; chunks holding
+    // line points are listed for the tangent pass.
+    let mut sums = PointSums::default();
+    let full = p / CHUNK * CHUNK;
+    let mut nc = {
+        let (st, x, y, z) = (&mut state[..full], &xs[..full], &ys[..full], &zs[..full]);
+        let chunks = &mut scratch.line_chunks[..];
+        #[cfg(target_arch = "x86_64")]
+        if avx2 {
+            // SAFETY: `avx2` is true only where the CPU supports AVX2.
+            unsafe { kernels::avx2::sum_points(&mut sums, st, x, y, z, chunks) }
+        } else {
+            kernels::sum_points(&mut sums, st, x, y, z, chunks)
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        kernels::sum_points(&mut sums, st, x, y, z, chunks)
+    };
+    let tail = (&mut state[full..], &xs[full..], &ys[full..], &zs[full..]);
+    let mask = kernels::sum_tail(&mut sums, tail.0, tail.1, tail.2, tail.3);
+    if mask != 0 {
+        scratch.line_chunks[nc] = ((full / CHUNK) as u32) << 16 | mask;
+        nc += 1;
+    }
+    let lane_sum = |a: &[f64; LANES]| (a[0] + a[1]) + (a[2] + a[3]);
+    let sum_w = DVec3::new(lane_sum(&sums.x), lane_sum(&sums.y), lane_sum(&sums.z));
+    let n_in: u64 = sums.inside.iter().sum();
+    // Inside implies reached, so the line count is reached − inside.
+    let n_line = sums.reached.iter().sum::<u64>() - n_in;
+
+    // Tangents of the line points (SPEC 3.6: τ = normalize(n_k − (u·n_k)·u), into the cap; not eq. B.3),
+    // summed per cap; a run of points of one cap is summed locally first. The states are cleared.
+    scratch.line.clear();
+    scratch.line.resize(caps.len(), LineSums::default());
+    let (mut run_cap, mut run) = (usize::MAX, LineSums::default());
+    for &entry in &scratch.line_chunks[..nc] {
+        kernels::for_each_line_point(entry, |j| {
+            let s = std::mem::take(&mut state[j]);
+            let u = DVec3::new(xs[j], ys[j], zs[j]);
+            let last = (s & CAP_MASK) as usize;
+            let k = if s & MULTI == 0 {
+                last
+            } else if s & MANY == 0 {
+                choose_of_two(
+                    &scratch.caps,
+                    u,
+                    job.line_cap,
+                    ((s >> CAP_BITS) & CAP_MASK) as usize,
+                    last,
+                )
+            } else {
+                choose_line_cap(&scratch.caps, u, job.line_cap, last)
+            };
+            if k != run_cap {
+                if run_cap != usize::MAX {
+                    scratch.line[run_cap].add(&run);
+                }
+                (run_cap, run) = (k, LineSums::default());
+            }
+            let c = u.dot(scratch.caps[k].axis);
+            let sin = ((1.0 - c) * (1.0 + c)).sqrt();
+            if sin > 0.0 {
+                let inv = 1.0 / sin;
+                run.inv_s += inv;
+                run.c_u += (c * inv) * u;
+                run.u += inv * u;
             }
         });
     }
-
-    let (mut n_in, mut n_line) = (0u32, 0u32);
-    let (mut sum_in, mut sum_line, mut sum_tau, mut sum_ut) =
-        (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
-    const CHUNK: usize = 16;
-    for (ci, chunk) in state.chunks_mut(CHUNK).enumerate() {
-        if chunk.iter().all(|&w| w == 0) {
-            continue;
-        }
-        for (o, w) in chunk.iter_mut().enumerate() {
-            let s = std::mem::take(w);
-            if s == 0 {
-                continue;
-            }
-            let j = ci * CHUNK + o;
-            let u = DVec3::new(xs[j], ys[j], zs[j]);
-            if s & INSIDE != 0 {
-                n_in += 1;
-                sum_in += u;
-                continue;
-            }
-            // Contact line: reached by some cap and inside none, so in the rim band of every cap reaching it.
-            let k = if s & MULTI == 0 {
-                (s & CAP_MASK) as usize
-            } else {
-                choose_line_cap(&scratch.caps, u, line_cap, (s & CAP_MASK) as usize)
-            };
-            let nk = scratch.caps[k].axis;
-            // SPEC 3.6: τ = normalize(n_k − (u·n_k)·u), tangent to the sphere, into the cap (not eq. B.3).
-            let tau = (nk - u.dot(nk) * u).normalize();
-            n_line += 1;
-            sum_line += u;
-            sum_tau += tau;
-            sum_ut += u.cross(tau);
-        }
+    if run_cap != usize::MAX {
+        scratch.line[run_cap].add(&run);
+    }
+    let (mut sum_tau, mut sum_ut) = (DVec3::ZERO, DVec3::ZERO);
+    for (c, ls) in scratch.caps.iter().zip(&scratch.line) {
+        sum_tau += ls.inv_s * c.axis - ls.c_u;
+        sum_ut += ls.u.cross(c.axis);
     }
 
-    let area_pt = 4.0 * PI * radius * radius / p as f64;
+    let area_pt = 4.0 * PI * job.radius * job.radius / p as f64;
     let l = area_pt.sqrt();
     // SPEC 3.6: F_s = s·A·(Σ_inside u + ½·Σ_line u) (the printed eq. 8 has the opposite sign).
-    let pressure = suction * area_pt * (sum_in + 0.5 * sum_line);
+    let pressure = job.suction * area_pt * sum_w;
     // SPEC 3.6: F_γ = γ·l·Σ_line τ.
-    let tension = gamma * l * sum_tau;
+    let tension = job.gamma * l * sum_tau;
     // SPEC 3.6: T = Σ_line (R·u) × (γ·l·τ), a diagnostic (the exact torque is zero).
-    let torque = gamma * l * radius * sum_ut;
+    let torque = job.gamma * l * job.radius * sum_ut;
     ParticleInterface {
         force: pressure + tension,
         pressure,
@@ -180,32 +290,72 @@ pub fn lattice_interface_in(
         area: area_pt * (n_in as f64 + 0.5 * n_line as f64),
         line_length: l * n_line as f64,
         n_caps: caps.len() as u32,
-        n_inside: n_in,
-        n_line,
+        n_inside: n_in as u32,
+        n_line: n_line as u32,
         fully_wetted: n_line == 0 && n_in as usize == p,
     }
 }
 
+/// `choose_line_cap` for a point reached by exactly two caps, `a` < `b`.
+fn choose_of_two(caps: &[CapTest], u: DVec3, rule: LineCap, a: usize, b: usize) -> usize {
+    if rule == LineCap::First {
+        return a;
+    }
+    let key = |c: &CapTest, alpha: f64| match rule {
+        LineCap::Deepest => c.theta - alpha,
+        LineCap::Nearest | LineCap::First => -(c.theta - alpha).abs(),
+    };
+    let approx = |k: usize| key(&caps[k], acos_approx(u.dot(caps[k].axis).clamp(-1.0, 1.0)));
+    let (ka, kb) = (approx(a), approx(b));
+    if (ka - kb).abs() > 2.0 * ACOS_PAD {
+        return if kb > ka { b } else { a };
+    }
+    let (ea, eb) = (
+        key(&caps[a], angle(u, caps[a].axis)),
+        key(&caps[b], angle(u, caps[b].axis)),
+    );
+    if eb > ea { b } else { a }
+}
+
 /// The cap whose τ a contact-line point in several rim bands takes (SPEC 3.5). Every cap reaching the
-/// point has it in its rim band, since the point is inside none.
+/// point has it in its rim band, since the point is inside none. Keys are first compared with a fast
+/// arccos; the exact atan2 angle decides when the two best are closer than its error bound.
 fn choose_line_cap(caps: &[CapTest], u: DVec3, rule: LineCap, last: usize) -> usize {
-    let mut best = last;
-    let mut best_key = f64::NEG_INFINITY;
+    let key = |c: &CapTest, alpha: f64| match rule {
+        // Largest θ_k − α_k: the cap the point lies deepest in.
+        LineCap::Deepest => c.theta - alpha,
+        // Smallest |θ_k − α_k|: the nearest rim.
+        LineCap::Nearest | LineCap::First => -(c.theta - alpha).abs(),
+    };
+    let (mut best, mut second) = ((last, f64::NEG_INFINITY), f64::NEG_INFINITY);
+    for (k, c) in caps.iter().enumerate() {
+        let dot = u.dot(c.axis);
+        if dot < c.cos_out {
+            continue;
+        }
+        if rule == LineCap::First {
+            return k;
+        }
+        let v = key(c, acos_approx(dot.clamp(-1.0, 1.0)));
+        if v > best.1 {
+            second = best.1;
+            best = (k, v);
+        } else if v > second {
+            second = v;
+        }
+    }
+    if best.1 - second > 2.0 * ACOS_PAD {
+        return best.0;
+    }
+    let mut exact = (last, f64::NEG_INFINITY);
     for (k, c) in caps.iter().enumerate() {
         if u.dot(c.axis) < c.cos_out {
             continue;
         }
-        let key = match rule {
-            LineCap::First => return k,
-            // Largest θ_k − α_k: the cap the point lies deepest in.
-            LineCap::Deepest => c.theta - angle(u, c.axis),
-            // Smallest |θ_k − α_k|: the nearest rim.
-            LineCap::Nearest => -(c.theta - angle(u, c.axis)).abs(),
-        };
-        if key > best_key {
-            best_key = key;
-            best = k;
+        let v = key(c, angle(u, c.axis));
+        if v > exact.1 {
+            exact = (k, v);
         }
     }
-    best
+    exact.0
 }

@@ -12,6 +12,7 @@ mod error;
 mod hemisphere;
 mod integrate;
 mod interfaces;
+mod kernels;
 mod lattice;
 mod model;
 mod options;
@@ -23,7 +24,8 @@ pub use cap::Cap;
 pub use error::CapillaryError;
 pub use hemisphere::{BridgeGeometry, has_bridge, hemisphere_caps, meniscus_radius};
 pub use integrate::{
-    LatticeScratch, MAX_CAPS, half_spacing_angle, lattice_interface, lattice_interface_in,
+    LatticeScratch, MAX_CAPS, half_spacing_angle, lattice_interface, lattice_interface_baseline,
+    lattice_interface_in,
 };
 pub use interfaces::{
     Interfaces, capillary_candidates, caps_disjoint, interfaces, interfaces_from_candidates,

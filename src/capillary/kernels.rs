@@ -1,0 +1,301 @@
+//! The two hot loops of lattice integration, for the baseline CPU and with AVX2 intrinsics. Both do the same
+//! IEEE operations in the same order (no fused multiply–add; the point sums run in four interleaved lanes
+//! either way), so they give bitwise the same results and the choice never shows in the output.
+
+use glam::DVec3;
+
+// Per-point state while the caps of one particle are applied (64 bits, the lane width of the f64
+// comparisons): bit 63 inside some cap, bit 62 reached by two or more caps, bit 61 reached by at least one,
+// bit 60 reached by three or more; bits 30–59 the previous cap that reached it, bits 0–29 the last one.
+pub(crate) const INSIDE: u64 = 1 << 63;
+pub(crate) const MULTI: u64 = 1 << 62;
+pub(crate) const REACHED: u64 = 1 << 61;
+pub(crate) const MANY: u64 = 1 << 60;
+pub(crate) const CAP_BITS: u32 = 30;
+pub(crate) const CAP_MASK: u64 = (1 << CAP_BITS) - 1;
+
+/// Lanes of the point sums.
+pub(crate) const LANES: usize = 4;
+/// Points per chunk of the summation pass (a multiple of LANES, at most 16 for the line masks).
+pub(crate) const CHUNK: usize = 16;
+const ONE: u64 = 0x3FF0_0000_0000_0000; // 1.0f64
+const HALF: u64 = 0x3FE0_0000_0000_0000; // 0.5f64
+
+/// Classification thresholds of one cap in cosines (SPEC 3.5): inside ⇔ u·n > `cos_in`, within reach
+/// (inside or on the line) ⇔ u·n ≥ `cos_out`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CapTest {
+    pub axis: DVec3,
+    pub theta: f64,
+    pub cos_in: f64,
+    pub cos_out: f64,
+}
+
+/// Lane sums of the weighted point sum Σ w·u (w = 1 inside, ½ on the line, SPEC 3.6) and the counts.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct PointSums {
+    pub x: [f64; LANES],
+    pub y: [f64; LANES],
+    pub z: [f64; LANES],
+    pub inside: [u64; LANES],
+    pub reached: [u64; LANES],
+}
+
+/// The state after cap `k` with u·n = `dot` has been applied to state `w`.
+#[inline(always)]
+fn apply_one(w: u64, dot: f64, c: &CapTest, k: u64) -> u64 {
+    let new = (w & (INSIDE | MULTI | MANY))
+        | (((dot > c.cos_in) as u64) << 63)
+        | ((w & REACHED) << 1)
+        | ((w & MULTI) >> 2)
+        | REACHED
+        | ((w & CAP_MASK) << CAP_BITS)
+        | k;
+    if dot >= c.cos_out { new } else { w }
+}
+
+/// Apply cap `k` to the points of a run (state and coordinates of the run's points).
+pub(crate) fn apply_cap(
+    state: &mut [u64],
+    xs: &[f64],
+    ys: &[f64],
+    zs: &[f64],
+    c: &CapTest,
+    k: u64,
+) {
+    let n = c.axis;
+    let len = state.len();
+    let (xs, ys, zs) = (&xs[..len], &ys[..len], &zs[..len]);
+    for j in 0..len {
+        let dot = xs[j] * n.x + ys[j] * n.y + zs[j] * n.z;
+        state[j] = apply_one(state[j], dot, c, k);
+    }
+}
+
+/// Adds one point to lane `l`; returns 1 for a line point (reached, not inside).
+#[inline(always)]
+fn sum_one(s: &mut PointSums, w: u64, x: f64, y: f64, z: f64, l: usize) -> u64 {
+    let inside = w >> 63;
+    let reached = (w >> 61) & 1;
+    let line = reached & (inside ^ 1);
+    let wt = f64::from_bits((ONE & inside.wrapping_neg()) | (HALF & line.wrapping_neg()));
+    s.x[l] += wt * x;
+    s.y[l] += wt * y;
+    s.z[l] += wt * z;
+    s.inside[l] += inside;
+    s.reached[l] += reached;
+    line
+}
+
+/// A chunk holding line points: its index in the high bits, the mask of its line points in the low 16.
+#[inline(always)]
+fn line_entry(chunk: usize, mask: u32) -> u32 {
+    ((chunk as u32) << 16) | mask
+}
+
+/// The point sums over `state` (its length a multiple of CHUNK), clearing the state of every point that is
+/// not on the line and writing `line_entry`s of the chunks that hold line points to `lines`; returns how
+/// many.
+pub(crate) fn sum_points(
+    s: &mut PointSums,
+    state: &mut [u64],
+    xs: &[f64],
+    ys: &[f64],
+    zs: &[f64],
+    lines: &mut [u32],
+) -> usize {
+    let mut nl = 0;
+    for (ci, ch) in state.chunks_exact_mut(CHUNK).enumerate() {
+        if ch.iter().all(|&w| w == 0) {
+            continue;
+        }
+        let j0 = ci * CHUNK;
+        let mut mask = 0u32;
+        for (o, w) in ch.iter_mut().enumerate() {
+            let line = sum_one(s, *w, xs[j0 + o], ys[j0 + o], zs[j0 + o], o % LANES);
+            *w &= line.wrapping_neg();
+            mask |= (line as u32) << o;
+        }
+        lines[nl] = line_entry(ci, mask);
+        nl += (mask != 0) as usize;
+    }
+    nl
+}
+
+/// The same sums over a last, partial chunk (fewer than CHUNK points), all in lane 0; returns its line mask.
+pub(crate) fn sum_tail(
+    s: &mut PointSums,
+    state: &mut [u64],
+    xs: &[f64],
+    ys: &[f64],
+    zs: &[f64],
+) -> u32 {
+    let mut mask = 0u32;
+    for (o, w) in state.iter_mut().enumerate() {
+        let line = sum_one(s, *w, xs[o], ys[o], zs[o], 0);
+        *w &= line.wrapping_neg();
+        mask |= (line as u32) << o;
+    }
+    mask
+}
+
+/// Calls `f(j)` for the line points of a `line_entry`, in order.
+#[inline(always)]
+pub(crate) fn for_each_line_point(entry: u32, mut f: impl FnMut(usize)) {
+    let base = (entry >> 16) as usize * CHUNK;
+    let mut mask = entry & 0xFFFF;
+    while mask != 0 {
+        f(base + mask.trailing_zeros() as usize);
+        mask &= mask - 1;
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod avx2 {
+    use super::*;
+    use std::arch::x86_64::*;
+
+    /// `apply_cap` with AVX2, four points at a time.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[target_feature(enable = "avx2")]
+    pub(crate) unsafe fn apply_cap(
+        state: &mut [u64],
+        xs: &[f64],
+        ys: &[f64],
+        zs: &[f64],
+        c: &CapTest,
+        k: u64,
+    ) {
+        let len = state.len();
+        let (xs, ys, zs) = (&xs[..len], &ys[..len], &zs[..len]);
+        let n = c.axis;
+        let (nx, ny, nz) = (
+            _mm256_set1_pd(n.x),
+            _mm256_set1_pd(n.y),
+            _mm256_set1_pd(n.z),
+        );
+        let (cin, cout) = (_mm256_set1_pd(c.cos_in), _mm256_set1_pd(c.cos_out));
+        let flags = _mm256_set1_epi64x((INSIDE | MULTI | MANY) as i64);
+        let inside_bit = _mm256_set1_epi64x(INSIDE as i64);
+        let reached = _mm256_set1_epi64x(REACHED as i64);
+        let multi = _mm256_set1_epi64x(MULTI as i64);
+        let cap = _mm256_set1_epi64x(CAP_MASK as i64);
+        let tag = _mm256_set1_epi64x((REACHED | k) as i64);
+        let quads = len / 4;
+        for q in 0..quads {
+            let o = 4 * q;
+            // SAFETY: o + 4 ≤ len for every slice (all have length len).
+            unsafe {
+                let x = _mm256_loadu_pd(xs.as_ptr().add(o));
+                let y = _mm256_loadu_pd(ys.as_ptr().add(o));
+                let z = _mm256_loadu_pd(zs.as_ptr().add(o));
+                let dot = _mm256_add_pd(
+                    _mm256_add_pd(_mm256_mul_pd(x, nx), _mm256_mul_pd(y, ny)),
+                    _mm256_mul_pd(z, nz),
+                );
+                let is_in = _mm256_castpd_si256(_mm256_cmp_pd::<_CMP_GT_OQ>(dot, cin));
+                let reach = _mm256_castpd_si256(_mm256_cmp_pd::<_CMP_GE_OQ>(dot, cout));
+                let p = state.as_mut_ptr().add(o) as *mut __m256i;
+                let w = _mm256_loadu_si256(p);
+                let new = _mm256_or_si256(
+                    _mm256_or_si256(
+                        _mm256_or_si256(
+                            _mm256_and_si256(w, flags),
+                            _mm256_and_si256(is_in, inside_bit),
+                        ),
+                        _mm256_or_si256(
+                            _mm256_slli_epi64::<1>(_mm256_and_si256(w, reached)),
+                            _mm256_srli_epi64::<2>(_mm256_and_si256(w, multi)),
+                        ),
+                    ),
+                    _mm256_or_si256(
+                        _mm256_slli_epi64::<{ CAP_BITS as i32 }>(_mm256_and_si256(w, cap)),
+                        tag,
+                    ),
+                );
+                _mm256_storeu_si256(p, _mm256_blendv_epi8(w, new, reach));
+            }
+        }
+        for j in 4 * quads..len {
+            let dot = xs[j] * n.x + ys[j] * n.y + zs[j] * n.z;
+            state[j] = apply_one(state[j], dot, c, k);
+        }
+    }
+
+    /// `sum_points` with AVX2: lane l of each vector is lane l of the scalar sums.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[target_feature(enable = "avx2")]
+    pub(crate) unsafe fn sum_points(
+        s: &mut PointSums,
+        state: &mut [u64],
+        xs: &[f64],
+        ys: &[f64],
+        zs: &[f64],
+        lines: &mut [u32],
+    ) -> usize {
+        let len = state.len() / CHUNK * CHUNK;
+        let (xs, ys, zs) = (&xs[..len], &ys[..len], &zs[..len]);
+        assert!(lines.len() >= len / CHUNK);
+        let mut nl = 0usize;
+        // SAFETY: every load and store below stays within the first `len` elements of each slice, and
+        // `nl` ≤ the chunk index < lines.len().
+        unsafe {
+            let mut ax = _mm256_loadu_pd(s.x.as_ptr());
+            let mut ay = _mm256_loadu_pd(s.y.as_ptr());
+            let mut az = _mm256_loadu_pd(s.z.as_ptr());
+            let mut n_in = _mm256_loadu_si256(s.inside.as_ptr() as *const __m256i);
+            let mut n_re = _mm256_loadu_si256(s.reached.as_ptr() as *const __m256i);
+            let (zero, half, one) = (
+                _mm256_setzero_pd(),
+                _mm256_set1_pd(0.5),
+                _mm256_set1_pd(1.0),
+            );
+            for ci in 0..len / CHUNK {
+                // A chunk of dry points adds nothing (x + 0·y leaves x's bits unchanged): skip it.
+                let c = state.as_ptr().add(ci * CHUNK) as *const __m256i;
+                let any = _mm256_or_si256(
+                    _mm256_or_si256(_mm256_loadu_si256(c), _mm256_loadu_si256(c.add(1))),
+                    _mm256_or_si256(_mm256_loadu_si256(c.add(2)), _mm256_loadu_si256(c.add(3))),
+                );
+                if _mm256_testz_si256(any, any) != 0 {
+                    continue;
+                }
+                let mut mask = 0u32;
+                for q in 0..CHUNK / LANES {
+                    let o = ci * CHUNK + q * LANES;
+                    let p = state.as_mut_ptr().add(o) as *mut __m256i;
+                    let w = _mm256_loadu_si256(p);
+                    // Bit 63 (inside) is the sign bit; bit 61 (reached) becomes it after a shift by 2.
+                    let r = _mm256_slli_epi64::<2>(w);
+                    let wt = _mm256_blendv_pd(
+                        _mm256_blendv_pd(zero, half, _mm256_castsi256_pd(r)),
+                        one,
+                        _mm256_castsi256_pd(w),
+                    );
+                    ax = _mm256_add_pd(ax, _mm256_mul_pd(wt, _mm256_loadu_pd(xs.as_ptr().add(o))));
+                    ay = _mm256_add_pd(ay, _mm256_mul_pd(wt, _mm256_loadu_pd(ys.as_ptr().add(o))));
+                    az = _mm256_add_pd(az, _mm256_mul_pd(wt, _mm256_loadu_pd(zs.as_ptr().add(o))));
+                    n_in = _mm256_add_epi64(n_in, _mm256_srli_epi64::<63>(w));
+                    n_re = _mm256_add_epi64(n_re, _mm256_srli_epi64::<63>(r));
+                    // Line points (reached, not inside: sign of r and not of w) keep their state.
+                    let line = _mm256_castsi256_pd(_mm256_andnot_si256(w, r));
+                    let keep = _mm256_blendv_pd(zero, _mm256_castsi256_pd(w), line);
+                    _mm256_storeu_si256(p, _mm256_castpd_si256(keep));
+                    mask |= (_mm256_movemask_pd(line) as u32) << (q * LANES);
+                }
+                *lines.get_unchecked_mut(nl) = line_entry(ci, mask);
+                nl += (mask != 0) as usize;
+            }
+            _mm256_storeu_pd(s.x.as_mut_ptr(), ax);
+            _mm256_storeu_pd(s.y.as_mut_ptr(), ay);
+            _mm256_storeu_pd(s.z.as_mut_ptr(), az);
+            _mm256_storeu_si256(s.inside.as_mut_ptr() as *mut __m256i, n_in);
+            _mm256_storeu_si256(s.reached.as_mut_ptr() as *mut __m256i, n_re);
+        }
+        nl
+    }
+}
