@@ -211,10 +211,10 @@ fn ruptured_bridges_wet_nothing_and_fallback_keeps_hemisphere_caps() {
     let m = CapillaryModel::new(Default::default()).unwrap();
     let res = m.compute(&c, &r, s).unwrap();
     assert_eq!(res.bridges, drop.bridges);
-    for p in 0..c.len() {
-        assert_eq!(res.particles[p].n_caps as usize, drop.caps(p).len());
-        let direct = lattice_interface(m.lattice(), drop.caps(p), r[p], s, GAMMA, LineCap::Deepest);
-        assert_eq!(res.particles[p], direct);
+    for (p, (got, &rp)) in res.particles.iter().zip(&r).enumerate() {
+        assert_eq!(got.n_caps as usize, drop.caps(p).len());
+        let direct = lattice_interface(m.lattice(), drop.caps(p), rp, s, GAMMA, LineCap::Deepest);
+        assert_eq!(*got, direct);
     }
 }
 

@@ -42,7 +42,9 @@ pub fn run(
     };
     let model = CapillaryModel::new(opts).map_err(crate::cli::refuse)?;
     if let Some(s) = suctions.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
-        return Err(crate::cli::refuse(format!("suction {s} Pa: must be finite and >= 0")));
+        return Err(crate::cli::refuse(format!(
+            "suction {s} Pa: must be finite and >= 0"
+        )));
     }
     if threads.contains(&0) {
         return Err(crate::cli::refuse("threads: 0 is not a thread count"));

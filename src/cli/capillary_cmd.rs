@@ -1,8 +1,252 @@
-//! `unsatdem capillary` (to be built in its issue).
+//! `unsatdem capillary`: the capillary interfaces and forces of a packing at one suction (SPEC 3), written as
+//! a per-particle table and optionally a per-bridge table, full precision.
+
+use super::refuse;
+use anyhow::Context;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use unsatdem::capillary::{
+    BridgeModel, CapillaryModel, CapillaryOptions, CapillaryResult, Integration, LineCap,
+    NoToroidalRoot, TorqueMode,
+};
+use unsatdem::geometry::read_packing;
+use unsatdem::units::{Dimension, parse_quantity};
 
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Packing CSV: header `x,y,z,radius` (metres), `#` comment lines allowed.
+    #[arg(long)]
+    packing: PathBuf,
+    /// Matric suction s ≥ 0, with a unit (`50kPa`, `100 kPa`) or a bare number in Pa.
+    #[arg(long, allow_hyphen_values = true)]
+    suction: String,
+    /// Surface tension γ (N/m, or with a unit such as `72.8 mN/m`).
+    #[arg(long, default_value = "0.0728", allow_hyphen_values = true)]
+    gamma: String,
+    /// Fibonacci lattice points per particle (odd, ≥ 101).
+    #[arg(long, default_value_t = 4001)]
+    lattice: usize,
+    /// Isolated bridge without a toroidal root: drop it, or keep its hemisphere caps.
+    #[arg(long, value_enum, default_value = "drop")]
+    no_toroidal_root: NoRootArg,
+    /// Cap whose tangent a contact-line point in several rim bands takes.
+    #[arg(long, value_enum, default_value = "deepest")]
+    line_cap: LineCapArg,
+    /// Whether a DEM run would apply the lattice torque (the table reports it either way).
+    #[arg(long, value_enum, default_value = "none")]
+    torque: TorqueArg,
+    /// Integration of the interface: Fibonacci lattice or exact arcs.
+    #[arg(long, value_enum, default_value = "lattice")]
+    integration: IntegrationArg,
+    /// Per-particle output CSV.
+    #[arg(long)]
+    out: PathBuf,
+    /// Per-bridge output CSV.
+    #[arg(long)]
+    bridges: Option<PathBuf>,
+}
 
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`capillary` is not built yet")
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum NoRootArg {
+    Drop,
+    Hemisphere,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum LineCapArg {
+    Deepest,
+    Nearest,
+    First,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum TorqueArg {
+    None,
+    Lattice,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum IntegrationArg {
+    Lattice,
+    Exact,
+}
+
+/// A quantity on the command line: a bare number in SI, or a number with a unit of `dim`.
+fn quantity(flag: &str, text: &str, dim: Dimension) -> anyhow::Result<f64> {
+    if let Ok(v) = text.trim().parse::<f64>() {
+        return Ok(v);
+    }
+    parse_quantity(text, dim).map_err(|e| refuse(format!("{flag}: {e}")))
+}
+
+/// The options named on the command line.
+fn options(a: &Args) -> anyhow::Result<CapillaryOptions> {
+    let surface_tension = quantity("--gamma", &a.gamma, Dimension::SurfaceTension)?;
+    Ok(CapillaryOptions {
+        surface_tension,
+        lattice: a.lattice,
+        integration: match a.integration {
+            IntegrationArg::Lattice => Integration::Lattice,
+            IntegrationArg::Exact => Integration::Exact,
+        },
+        no_toroidal_root: match a.no_toroidal_root {
+            NoRootArg::Drop => NoToroidalRoot::Drop,
+            NoRootArg::Hemisphere => NoToroidalRoot::Hemisphere,
+        },
+        line_cap: match a.line_cap {
+            LineCapArg::Deepest => LineCap::Deepest,
+            LineCapArg::Nearest => LineCap::Nearest,
+            LineCapArg::First => LineCap::First,
+        },
+        torque: match a.torque {
+            TorqueArg::None => TorqueMode::None,
+            TorqueArg::Lattice => TorqueMode::Lattice,
+        },
+    })
+}
+
+fn check_output(flag: &str, path: &Path) -> anyhow::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        return Err(refuse(format!(
+            "{flag} {}: directory {} does not exist",
+            path.display(),
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let suction = quantity("--suction", &a.suction, Dimension::Pressure)?;
+    if !(suction.is_finite() && suction >= 0.0) {
+        return Err(refuse(format!(
+            "--suction {}: must be finite and >= 0",
+            a.suction
+        )));
+    }
+    let opts = options(&a)?;
+    let model = CapillaryModel::new(opts).map_err(refuse)?;
+    check_output("--out", &a.out)?;
+    if let Some(b) = &a.bridges {
+        check_output("--bridges", b)?;
+        if *b == a.out {
+            return Err(refuse("--bridges and --out name the same file"));
+        }
+    }
+    // Refuse an option combination this build cannot integrate before reading anything.
+    model.compute(&[], &[], suction).map_err(refuse)?;
+    let packing = read_packing(&a.packing)
+        .map_err(|e| refuse(format!("--packing {}: {e}", a.packing.display())))?;
+    let res = model
+        .compute(&packing.centres, &packing.radii, suction)
+        .map_err(refuse)?;
+
+    unsatdem::output::write_atomic(&a.out, forces_csv(&res).as_bytes())
+        .with_context(|| format!("writing {}", a.out.display()))?;
+    if let Some(b) = &a.bridges {
+        unsatdem::output::write_atomic(b, bridges_csv(&res).as_bytes())
+            .with_context(|| format!("writing {}", b.display()))?;
+    }
+    print!("{}", summary(&res, suction, &opts));
+    Ok(())
+}
+
+/// `particle,Fx,…,n_line`: one row per particle in packing order, f64 in round-trip form.
+pub fn forces_csv(res: &CapillaryResult) -> String {
+    let mut s = String::with_capacity(64 + res.particles.len() * 360);
+    s.push_str("particle,Fx,Fy,Fz,Fpx,Fpy,Fpz,Ftx,Fty,Ftz,Tx,Ty,Tz,area,line_length,n_caps,n_inside,n_line\n");
+    for (k, p) in res.particles.iter().enumerate() {
+        let _ = write!(s, "{k}");
+        for v in [p.force, p.pressure, p.tension, p.torque] {
+            let _ = write!(s, ",{:e},{:e},{:e}", v.x, v.y, v.z);
+        }
+        let _ = writeln!(
+            s,
+            ",{:e},{:e},{},{},{}",
+            p.area, p.line_length, p.n_caps, p.n_inside, p.n_line
+        );
+    }
+    s
+}
+
+/// `i,j,gap,isolated,model,theta_i,theta_j,r1,r2`: one row per bridge, sorted by (i, j).
+pub fn bridges_csv(res: &CapillaryResult) -> String {
+    let mut s = String::with_capacity(48 + res.bridges.len() * 160);
+    s.push_str("i,j,gap,isolated,model,theta_i,theta_j,r1,r2\n");
+    for b in &res.bridges {
+        let _ = writeln!(
+            s,
+            "{},{},{:e},{},{},{:e},{:e},{:e},{:e}",
+            b.i,
+            b.j,
+            b.gap,
+            b.isolated,
+            b.model.name(),
+            b.theta_i,
+            b.theta_j,
+            b.r1,
+            b.r2
+        );
+    }
+    s
+}
+
+/// A few lines for the terminal: counts, mean caps, and the net capillary force (which need not vanish,
+/// SPEC 3.6).
+fn summary(res: &CapillaryResult, suction: f64, opts: &CapillaryOptions) -> String {
+    let n = res.particles.len();
+    let count = |m: BridgeModel| res.bridges.iter().filter(|b| b.model == m).count();
+    let caps: u64 = res.particles.iter().map(|p| p.n_caps as u64).sum();
+    let wetted = res.particles.iter().filter(|p| p.fully_wetted).count();
+    let dry = res.particles.iter().filter(|p| p.n_caps == 0).count();
+    let net = res
+        .particles
+        .iter()
+        .fold(glam::DVec3::ZERO, |a, p| a + p.force);
+    let total: f64 = res.particles.iter().map(|p| p.force.length()).sum();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "suction {suction} Pa, gamma {} N/m, lattice {}, {n} particles",
+        opts.surface_tension, opts.lattice
+    );
+    let _ = writeln!(
+        s,
+        "bridges {}: hemisphere {}, toroidal {}, ruptured {}, hemisphere_fallback {}",
+        res.bridges.len(),
+        count(BridgeModel::Hemisphere),
+        count(BridgeModel::Toroidal),
+        count(BridgeModel::Ruptured),
+        count(BridgeModel::HemisphereFallback)
+    );
+    let _ = writeln!(
+        s,
+        "caps per particle {:.2}; fully wetted {wetted}, dry {dry}",
+        caps as f64 / n.max(1) as f64
+    );
+    let _ = writeln!(
+        s,
+        "net capillary force ({:e}, {:e}, {:e}) N, {:.2e} of the sum of |F|",
+        net.x,
+        net.y,
+        net.z,
+        if total > 0.0 {
+            net.length() / total
+        } else {
+            0.0
+        }
+    );
+    let _ = writeln!(
+        s,
+        "torque column: lattice torque (diagnostic); torque mode {}",
+        match opts.torque {
+            TorqueMode::None => "none (a DEM run applies no capillary torque)",
+            TorqueMode::Lattice => "lattice (a DEM run applies it)",
+        }
+    );
+    s
 }

@@ -1,6 +1,9 @@
 //! Command-line interface. Each subcommand lives in its own file; errors from bad input exit with code 2
 //! (nothing written), other failures with code 1.
 
+// `run` is wired to `unsatdem bench --capillary` with the bench command.
+#[allow(dead_code)]
+mod bench_capillary;
 mod capillary_cmd;
 mod pm_cmd;
 

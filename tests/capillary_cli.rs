@@ -1,0 +1,220 @@
+//! `unsatdem capillary`: output tables (columns, round-trip precision, agreement with the library) and
+//! refusals of bad input with exit code 2.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use unsatdem::capillary::{CapillaryModel, CapillaryOptions, NoToroidalRoot};
+use unsatdem::geometry::read_packing;
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/capillary")
+        .join(name)
+}
+
+fn scratch_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!(
+        "unsatdem-capillary-cli-{tag}-{}",
+        std::process::id()
+    ));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_unsatdem"))
+        .arg("capillary")
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn rows(path: &Path) -> (String, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().to_string();
+    (
+        header,
+        lines
+            .map(|l| l.split(',').map(String::from).collect())
+            .collect(),
+    )
+}
+
+#[test]
+fn tables_round_trip_the_library_result() {
+    let dir = scratch_dir("ok");
+    let (out, br) = (dir.join("forces.csv"), dir.join("bridges.csv"));
+    let packing = data("packing400.csv");
+    let o = run(&[
+        "--packing",
+        packing.to_str().unwrap(),
+        "--suction",
+        "100 kPa",
+        "--no-toroidal-root",
+        "hemisphere",
+        "--line-cap",
+        "nearest",
+        "--out",
+        out.to_str().unwrap(),
+        "--bridges",
+        br.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let p = read_packing(&packing).unwrap();
+    let opts = CapillaryOptions {
+        no_toroidal_root: NoToroidalRoot::Hemisphere,
+        line_cap: unsatdem::capillary::LineCap::Nearest,
+        ..Default::default()
+    };
+    let res = CapillaryModel::new(opts)
+        .unwrap()
+        .compute(&p.centres, &p.radii, 1e5)
+        .unwrap();
+
+    let (h, f) = rows(&out);
+    assert_eq!(
+        h,
+        "particle,Fx,Fy,Fz,Fpx,Fpy,Fpz,Ftx,Fty,Ftz,Tx,Ty,Tz,area,line_length,n_caps,n_inside,n_line"
+    );
+    assert_eq!(f.len(), p.len());
+    for (k, (row, pi)) in f.iter().zip(&res.particles).enumerate() {
+        let v: Vec<f64> = row[1..15].iter().map(|x| x.parse().unwrap()).collect();
+        assert_eq!(row[0].parse::<usize>().unwrap(), k);
+        let want = [
+            pi.force.x,
+            pi.force.y,
+            pi.force.z,
+            pi.pressure.x,
+            pi.pressure.y,
+            pi.pressure.z,
+            pi.tension.x,
+            pi.tension.y,
+            pi.tension.z,
+            pi.torque.x,
+            pi.torque.y,
+            pi.torque.z,
+            pi.area,
+            pi.line_length,
+        ];
+        assert_eq!(v, want, "particle {k}: f64 must round-trip");
+        assert_eq!(
+            row[15..].to_vec(),
+            vec![
+                pi.n_caps.to_string(),
+                pi.n_inside.to_string(),
+                pi.n_line.to_string()
+            ]
+        );
+    }
+
+    let (h, b) = rows(&br);
+    assert_eq!(h, "i,j,gap,isolated,model,theta_i,theta_j,r1,r2");
+    assert_eq!(b.len(), res.bridges.len());
+    assert!(b.iter().any(|r| r[4] == "hemisphere_fallback"));
+    for (row, br) in b.iter().zip(&res.bridges) {
+        assert_eq!(
+            (
+                row[0].parse::<u32>().unwrap(),
+                row[1].parse::<u32>().unwrap()
+            ),
+            (br.i, br.j)
+        );
+        assert_eq!(row[3], br.isolated.to_string());
+        assert_eq!(row[4], br.model.name());
+        let v: Vec<f64> = [2, 5, 6, 7, 8]
+            .iter()
+            .map(|&c| row[c].parse().unwrap())
+            .collect();
+        assert_eq!(v, vec![br.gap, br.theta_i, br.theta_j, br.r1, br.r2]);
+    }
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("bridges") && stdout.contains("net capillary force"),
+        "{stdout}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_input_is_refused_with_exit_code_2_and_writes_nothing() {
+    let dir = scratch_dir("bad");
+    let out = dir.join("forces.csv");
+    let o_ = out.to_str().unwrap();
+    let good = data("packing400.csv");
+    let g = good.to_str().unwrap();
+    let bad_packings = [
+        ("x,y,z,radius\n0,0,0,1e-5\n3e-5,0,0,NaN\n", "line 3"),
+        (
+            "x,y,z,radius\n0,0,0,1e-5\n# comment\n3e-5,0,0,-1e-5\n",
+            "line 4",
+        ),
+        ("x,y,radius\n0,0,1e-5\n", "`z`"),
+        (
+            "x,y,z,radius\n0,0,0,1e-5\n1e-6,0,0,2e-6\n",
+            "line 2 and line 3",
+        ),
+    ];
+    for (k, (text, needle)) in bad_packings.iter().enumerate() {
+        let p = dir.join(format!("bad{k}.csv"));
+        std::fs::write(&p, text).unwrap();
+        let o = run(&[
+            "--packing",
+            p.to_str().unwrap(),
+            "--suction",
+            "50kPa",
+            "--out",
+            o_,
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(needle), "{needle}: {err}");
+    }
+    let refusals: [&[&str]; 9] = [
+        &["--suction", "-5kPa"],
+        &["--suction", "5 bar"],
+        &["--suction", "NaN"],
+        &["--suction", "50kPa", "--lattice", "4000"],
+        &["--suction", "50kPa", "--gamma", "0"],
+        &["--suction", "50kPa", "--line-cap", "max"],
+        &["--suction", "50kPa", "--no-toroidal-root", "keep"],
+        &["--suction", "50kPa", "--torque", "full"],
+        &["--suction", "50kPa", "--integration", "exact"],
+    ];
+    for args in refusals {
+        let mut a = vec!["--packing", g, "--out", o_];
+        a.extend_from_slice(args);
+        let o = run(&a);
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let o = run(&[
+        "--packing",
+        g,
+        "--out",
+        o_,
+        "--suction",
+        "50kPa",
+        "--integration",
+        "exact",
+    ]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("exact"));
+    assert!(!out.exists(), "nothing is written on refusal");
+    assert_eq!(
+        std::fs::read_dir(&dir)
+            .unwrap()
+            .filter(|e| e
+                .as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "tmp"))
+            .count(),
+        0
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
