@@ -204,15 +204,16 @@ fn integrate(
     let mut nc = {
         let (st, x, y, z) = (&mut state[..full], &xs[..full], &ys[..full], &zs[..full]);
         let chunks = &mut scratch.line_chunks[..];
+        let cs = lattice.chunk_sums();
         #[cfg(target_arch = "x86_64")]
         if avx2 {
             // SAFETY: `avx2` is true only where the CPU supports AVX2.
-            unsafe { kernels::avx2::sum_points(&mut sums, st, x, y, z, chunks) }
+            unsafe { kernels::avx2::sum_points(&mut sums, st, x, y, z, cs, chunks) }
         } else {
-            kernels::sum_points(&mut sums, st, x, y, z, chunks)
+            kernels::sum_points(&mut sums, st, x, y, z, cs, chunks)
         }
         #[cfg(not(target_arch = "x86_64"))]
-        kernels::sum_points(&mut sums, st, x, y, z, chunks)
+        kernels::sum_points(&mut sums, st, x, y, z, cs, chunks)
     };
     let tail = (&mut state[full..], &xs[full..], &ys[full..], &zs[full..]);
     let mask = kernels::sum_tail(&mut sums, tail.0, tail.1, tail.2, tail.3);

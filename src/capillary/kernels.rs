@@ -96,17 +96,30 @@ fn line_entry(chunk: usize, mask: u32) -> u32 {
 /// The point sums over `state` (its length a multiple of CHUNK), clearing the state of every point that is
 /// not on the line and writing `line_entry`s of the chunks that hold line points to `lines`; returns how
 /// many.
+/// A chunk whose points are all inside adds its precomputed point sum `chunk_sums[ci]` to lane 0 (both
+/// builds do the same, so they stay bitwise equal).
 pub(crate) fn sum_points(
     s: &mut PointSums,
     state: &mut [u64],
     xs: &[f64],
     ys: &[f64],
     zs: &[f64],
+    chunk_sums: &[[f64; 3]],
     lines: &mut [u32],
 ) -> usize {
     let mut nl = 0;
     for (ci, ch) in state.chunks_exact_mut(CHUNK).enumerate() {
         if ch.iter().all(|&w| w == 0) {
+            continue;
+        }
+        if ch.iter().all(|&w| w & INSIDE != 0) {
+            let c = chunk_sums[ci];
+            s.x[0] += c[0];
+            s.y[0] += c[1];
+            s.z[0] += c[2];
+            s.inside[0] += CHUNK as u64;
+            s.reached[0] += CHUNK as u64;
+            ch.fill(0);
             continue;
         }
         let j0 = ci * CHUNK;
@@ -235,11 +248,12 @@ pub(crate) mod avx2 {
         xs: &[f64],
         ys: &[f64],
         zs: &[f64],
+        chunk_sums: &[[f64; 3]],
         lines: &mut [u32],
     ) -> usize {
         let len = state.len() / CHUNK * CHUNK;
         let (xs, ys, zs) = (&xs[..len], &ys[..len], &zs[..len]);
-        assert!(lines.len() >= len / CHUNK);
+        assert!(lines.len() >= len / CHUNK && chunk_sums.len() >= len / CHUNK);
         let mut nl = 0usize;
         // SAFETY: every load and store below stays within the first `len` elements of each slice, and
         // `nl` ≤ the chunk index < lines.len().
@@ -255,13 +269,28 @@ pub(crate) mod avx2 {
                 _mm256_set1_pd(1.0),
             );
             for ci in 0..len / CHUNK {
-                // A chunk of dry points adds nothing (x + 0·y leaves x's bits unchanged): skip it.
-                let c = state.as_ptr().add(ci * CHUNK) as *const __m256i;
-                let any = _mm256_or_si256(
-                    _mm256_or_si256(_mm256_loadu_si256(c), _mm256_loadu_si256(c.add(1))),
-                    _mm256_or_si256(_mm256_loadu_si256(c.add(2)), _mm256_loadu_si256(c.add(3))),
-                );
+                // A chunk of dry points adds nothing (x + 0·y leaves x's bits unchanged): skip it. A chunk
+                // of inside points adds its precomputed sum to lane 0.
+                let c = state.as_mut_ptr().add(ci * CHUNK) as *mut __m256i;
+                let (w0, w1) = (_mm256_loadu_si256(c), _mm256_loadu_si256(c.add(1)));
+                let (w2, w3) = (_mm256_loadu_si256(c.add(2)), _mm256_loadu_si256(c.add(3)));
+                let any = _mm256_or_si256(_mm256_or_si256(w0, w1), _mm256_or_si256(w2, w3));
                 if _mm256_testz_si256(any, any) != 0 {
+                    continue;
+                }
+                let all = _mm256_and_si256(_mm256_and_si256(w0, w1), _mm256_and_si256(w2, w3));
+                if _mm256_movemask_pd(_mm256_castsi256_pd(all)) == 0xF {
+                    let cs = chunk_sums.get_unchecked(ci);
+                    ax = _mm256_add_pd(ax, _mm256_set_pd(0.0, 0.0, 0.0, cs[0]));
+                    ay = _mm256_add_pd(ay, _mm256_set_pd(0.0, 0.0, 0.0, cs[1]));
+                    az = _mm256_add_pd(az, _mm256_set_pd(0.0, 0.0, 0.0, cs[2]));
+                    let full = _mm256_set_epi64x(0, 0, 0, CHUNK as i64);
+                    n_in = _mm256_add_epi64(n_in, full);
+                    n_re = _mm256_add_epi64(n_re, full);
+                    let z = _mm256_setzero_si256();
+                    for q in 0..4 {
+                        _mm256_storeu_si256(c.add(q), z);
+                    }
                     continue;
                 }
                 let mut mask = 0u32;

@@ -63,6 +63,8 @@ pub struct Lattice {
     bands: Vec<Band>,
     /// Per band and sector, the first sorted position of the sector (absolute), then the band's end.
     sector_start: Vec<u32>,
+    /// Σ u over each run of `kernels::CHUNK` consecutive sorted points (full runs only), in point order.
+    chunk_sums: Vec<[f64; 3]>,
     dz: f64,
 }
 
@@ -137,7 +139,15 @@ impl Lattice {
                 sectors,
             });
         }
+        let chunk_sums = sorted
+            .chunks_exact(super::kernels::CHUNK)
+            .map(|c| {
+                let s = c.iter().fold(DVec3::ZERO, |a, u| a + *u);
+                [s.x, s.y, s.z]
+            })
+            .collect();
         Self {
+            chunk_sums,
             x: sorted.iter().map(|u| u.x).collect(),
             y: sorted.iter().map(|u| u.y).collect(),
             z: sorted.iter().map(|u| u.z).collect(),
@@ -160,6 +170,11 @@ impl Lattice {
     /// Sorted point `k` as a vector.
     pub fn point(&self, k: usize) -> DVec3 {
         DVec3::new(self.x[k], self.y[k], self.z[k])
+    }
+
+    /// Σ u over each full chunk of sorted points (see `kernels::CHUNK`).
+    pub(crate) fn chunk_sums(&self) -> &[[f64; 3]] {
+        &self.chunk_sums
     }
 
     /// Row index (0-based, i + N) in `fibonacci_lattice` order of sorted point `k`.
