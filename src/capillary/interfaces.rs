@@ -56,11 +56,20 @@ impl Interfaces {
 /// Whether two caps on one sphere are disjoint: α > θ_a + θ_b, α the angle between their axes (SPEC 3.2).
 /// Cosines decide where they are far from the threshold; the atan2 angle decides near it.
 pub fn caps_disjoint(a: &Cap, b: &Cap) -> bool {
+    let (sa, ca) = a.theta.sin_cos();
+    let (sb, cb) = b.theta.sin_cos();
+    disjoint_with(a, (ca, sa), b, (cb, sb))
+}
+
+/// `caps_disjoint` with each cap's (cos θ, sin θ) given.
+#[inline]
+fn disjoint_with(a: &Cap, (ca, sa): (f64, f64), b: &Cap, (cb, sb): (f64, f64)) -> bool {
     let sum = a.theta + b.theta;
     if sum >= PI {
         return false;
     }
-    let (c, cs) = (a.axis.dot(b.axis), sum.cos());
+    // cos(θ_a + θ_b) to a few ulps; within the 1e-12 guard band the angles themselves decide.
+    let (c, cs) = (a.axis.dot(b.axis), ca * cb - sa * sb);
     if (c - cs).abs() > 1e-12 {
         return c < cs;
     }
@@ -251,6 +260,14 @@ pub fn interfaces_from_candidates(
     }
 
     // Isolation of each hemisphere cap among the other caps of its particle (SPEC 3.2).
+    let trig: Vec<(f64, f64)> = caps
+        .par_iter()
+        .with_min_len(1024)
+        .map(|c| {
+            let (s, c) = c.theta.sin_cos();
+            (c, s)
+        })
+        .collect();
     let isolated: Vec<bool> = (0..total)
         .into_par_iter()
         .with_min_len(1024)
@@ -258,7 +275,7 @@ pub fn interfaces_from_candidates(
             let p = owner[k] as usize;
             let row = start[p] as usize..start[p + 1] as usize;
             row.into_iter()
-                .all(|m| m == k || caps_disjoint(&caps[k], &caps[m]))
+                .all(|m| m == k || disjoint_with(&caps[k], trig[k], &caps[m], trig[m]))
         })
         .collect();
 

@@ -24,66 +24,153 @@ pub fn toroidal_curvature(ra: f64, rb: f64, d: f64, r1: f64) -> f64 {
     1.0 / r1 - 1.0 / (meniscus_height(ra, rb, d, r1) - r1)
 }
 
-/// Bisection of `f` on [a, b] with f(a) > 0 ≥ f(b), to full precision (bracket width ≤ 4ε·|root|).
-fn bisect(mut a: f64, mut b: f64, f: impl Fn(f64) -> f64) -> f64 {
-    loop {
-        let m = 0.5 * (a + b);
-        if m <= a.min(b) || m >= a.max(b) || (b - a).abs() <= 4.0 * f64::EPSILON * m.abs() {
-            return m;
+/// Root of `f` bracketed by a and b (f(a), f(b) of opposite signs) by Brent's method, to full precision:
+/// it stops when the bracket is at most 4ε·|root| wide (SPEC 3.3).
+fn brent(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 {
+    let (mut c, mut fc) = (a, fa);
+    let (mut d, mut e) = (b - a, b - a);
+    for _ in 0..300 {
+        if (fb > 0.0) == (fc > 0.0) {
+            (c, fc) = (a, fa);
+            d = b - a;
+            e = d;
         }
-        if f(m) > 0.0 { a = m } else { b = m }
+        if fc.abs() < fb.abs() {
+            (a, b, c) = (b, c, b);
+            (fa, fb, fc) = (fb, fc, fb);
+        }
+        let tol = 2.0 * f64::EPSILON * b.abs();
+        let m = 0.5 * (c - b);
+        if m.abs() <= tol || fb == 0.0 {
+            return b;
+        }
+        if e.abs() >= tol && fa.abs() > fb.abs() {
+            // Inverse quadratic interpolation (secant when only two points differ).
+            let s = fb / fa;
+            let (mut p, mut q);
+            if a == c {
+                p = 2.0 * m * s;
+                q = 1.0 - s;
+            } else {
+                let (qq, r) = (fa / fc, fb / fc);
+                p = s * (2.0 * m * qq * (qq - r) - (b - a) * (r - 1.0));
+                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if p > 0.0 {
+                q = -q;
+            } else {
+                p = -p;
+            }
+            if 2.0 * p < (3.0 * m * q - (tol * q).abs()).min((e * q).abs()) {
+                e = d;
+                d = p / q;
+            } else {
+                d = m;
+                e = m;
+            }
+        } else {
+            d = m;
+            e = m;
+        }
+        (a, fa) = (b, fb);
+        b += if d.abs() > tol { d } else { tol.copysign(m) };
+        fb = f(b);
     }
+    b
 }
 
-/// Golden-section search for the maximum of a unimodal `f` on [a, b]; returns (argmax, max).
-fn golden_max(mut a: f64, mut b: f64, f: impl Fn(f64) -> f64) -> (f64, f64) {
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let mut x1 = b - g * (b - a);
-    let mut x2 = a + g * (b - a);
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    // κ is smooth at its maximum, so a bracket of 1e-10 relative gives κ_max to ~1e-20 relative.
+/// Golden-section search for the maximum of a unimodal `g` on [a, b]. Stops early, returning the point, as
+/// soon as g exceeds `stop`; otherwise returns the best point and value once the bracket is 1e-10 relative
+/// (κ is smooth at its maximum, so its value is then known to ~1e-20 relative).
+fn golden_max(mut a: f64, mut b: f64, stop: f64, g: impl Fn(f64) -> f64) -> (f64, f64) {
+    let ratio = 0.5 * (5f64.sqrt() - 1.0);
+    let mut x1 = b - ratio * (b - a);
+    let mut x2 = a + ratio * (b - a);
+    let g1 = g(x1);
+    if g1 > stop {
+        return (x1, g1);
+    }
+    let g2 = g(x2);
+    if g2 > stop {
+        return (x2, g2);
+    }
+    let (mut g1, mut g2) = (g1, g2);
     while (b - a) > 1e-10 * b.abs() {
-        if f1 >= f2 {
+        if g1 >= g2 {
             b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - g * (b - a);
-            f1 = f(x1);
+            (x2, g2) = (x1, g1);
+            x1 = b - ratio * (b - a);
+            g1 = g(x1);
+            if g1 > stop {
+                return (x1, g1);
+            }
         } else {
             a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + g * (b - a);
-            f2 = f(x2);
+            (x1, g1) = (x2, g2);
+            x2 = a + ratio * (b - a);
+            g2 = g(x2);
+            if g2 > stop {
+                return (x2, g2);
+            }
         }
     }
-    if f1 >= f2 { (x1, f1) } else { (x2, f2) }
+    if g1 >= g2 { (x1, g1) } else { (x2, g2) }
 }
 
-/// The roots of s = γ·κ(r1) for spheres `ra`, `rb` at centre distance `d` (SPEC 3.3). `None` when no
-/// positive-suction toroidal bridge exists at any suction (3d² ≥ 4S² − D², far-separated spheres).
-pub fn toroidal_roots(ra: f64, rb: f64, d: f64, suction: f64, gamma: f64) -> Option<ToroidalRoots> {
+/// The interval (r1_lo, r1_hi) where h(r1) > 2·r1 (reference D4: roots of h = 2·r1, the lower by Vieta to
+/// avoid cancellation); `None` when it is empty (3d² ≥ 4S² − D²: no positive-suction bridge at any suction).
+fn r1_bounds(ra: f64, rb: f64, d: f64) -> Option<(f64, f64)> {
     let (s_sum, s_diff) = (ra + rb, ra - rb);
-    let gap = d - ra - rb;
     let dd = (d - s_diff) * (d + s_diff); // d² − D² > 0 for non-nested spheres
     let q = 4.0 * s_sum * s_sum - 3.0 * d * d - s_diff * s_diff;
     if q <= 0.0 || dd <= 0.0 {
         return None;
     }
-    // SPEC 3.3 / reference D4: roots of h(r1) = 2·r1, the lower one by Vieta to avoid cancellation.
     let denom = 2.0 * (3.0 * d * d + s_diff * s_diff);
     let r1_hi = (s_sum * dd + d * (dd * q).sqrt()) / denom;
-    let r1_lo = gap * (s_sum + d) * dd / (2.0 * denom * r1_hi);
-    let k = suction / gamma;
+    let r1_lo = (d - s_sum) * (s_sum + d) * dd / (2.0 * denom * r1_hi);
+    Some((r1_lo, r1_hi))
+}
+
+/// A point a with f(a) > 0 left of the stable root for touching or overlapping spheres, where κ falls from
+/// +∞ to 0 on (0, r1_hi): κ − k changes sign once on (0, b].
+fn touching_bracket(f: impl Fn(f64) -> f64, b: f64) -> Option<(f64, f64)> {
+    let mut a = 1e-3 * b;
+    let mut fa = f(a);
+    while fa <= 0.0 && a > 1e-12 * b {
+        a *= 1e-3;
+        fa = f(a);
+    }
+    (fa > 0.0).then_some((a, fa))
+}
+
+/// The larger root of κ(r1) = k on (r1_lo, r1_hi), if any.
+fn stable_root(ra: f64, rb: f64, d: f64, k: f64, (r1_lo, r1_hi): (f64, f64)) -> Option<f64> {
     let f = |r1: f64| toroidal_curvature(ra, rb, d, r1) - k;
-    if gap <= 0.0 {
-        // Touching or overlapping: κ falls from +∞ to 0 on (0, r1_hi), exactly one root.
+    if d - ra - rb <= 0.0 {
+        // Touching or overlapping: κ falls from +∞ to 0, one root for every s > 0.
         let b = r1_hi.min(1.0 / k);
-        let mut a = 1e-3 * b;
-        while f(a) <= 0.0 && a > 1e-12 * b {
-            a *= 1e-3;
-        }
-        let stable = (f(a) > 0.0).then(|| bisect(a, b, f));
+        let (a, fa) = touching_bracket(f, b)?;
+        return Some(brent(f, a, b, fa, f(b)));
+    }
+    // Separated: κ = 0 at both ends, positive and unimodal between. Any point with κ > k starts a bracket
+    // of the larger root (exactly one root lies between it and r1_hi, on the falling branch), so the
+    // maximum search stops at the first such point; no such point means no root (ruptured).
+    let (x, kx) = golden_max(r1_lo, r1_hi, k, |r1| toroidal_curvature(ra, rb, d, r1));
+    if kx < k {
+        return None;
+    }
+    Some(brent(f, x, r1_hi, kx - k, f(r1_hi)))
+}
+
+/// The roots of s = γ·κ(r1) for spheres `ra`, `rb` at centre distance `d` (SPEC 3.3), with the rupture
+/// suction. `None` when no positive-suction toroidal bridge exists at any suction.
+pub fn toroidal_roots(ra: f64, rb: f64, d: f64, suction: f64, gamma: f64) -> Option<ToroidalRoots> {
+    let bounds = r1_bounds(ra, rb, d)?;
+    let (r1_lo, r1_hi) = bounds;
+    let k = suction / gamma;
+    let stable = stable_root(ra, rb, d, k, bounds);
+    if d - ra - rb <= 0.0 {
         return Some(ToroidalRoots {
             r1_lo,
             r1_hi,
@@ -92,13 +179,13 @@ pub fn toroidal_roots(ra: f64, rb: f64, d: f64, suction: f64, gamma: f64) -> Opt
             unstable: None,
         });
     }
-    // Separated: κ = 0 at both ends, positive and unimodal between: two roots below γ·κ_max, none above.
-    let (x_max, kappa_max) = golden_max(r1_lo, r1_hi, |r1| toroidal_curvature(ra, rb, d, r1));
-    let (stable, unstable) = if kappa_max >= k {
-        (Some(bisect(x_max, r1_hi, f)), Some(bisect(x_max, r1_lo, f)))
-    } else {
-        (None, None)
-    };
+    let f = |r1: f64| toroidal_curvature(ra, rb, d, r1) - k;
+    let kappa = |r1: f64| toroidal_curvature(ra, rb, d, r1);
+    let (x_max, kappa_max) = golden_max(r1_lo, r1_hi, f64::INFINITY, kappa);
+    let unstable = stable.and_then(|_| {
+        let fm = kappa_max - k;
+        (fm >= 0.0).then(|| brent(f, r1_lo, x_max, f(r1_lo), fm))
+    });
     Some(ToroidalRoots {
         r1_lo,
         r1_hi,
@@ -117,7 +204,7 @@ pub fn toroidal_bridge(
     suction: f64,
     gamma: f64,
 ) -> Option<BridgeGeometry> {
-    let r1 = toroidal_roots(ra, rb, d, suction, gamma)?.stable?;
+    let r1 = stable_root(ra, rb, d, suction / gamma, r1_bounds(ra, rb, d)?)?;
     let (theta_a, theta_b, h) = triangle_angles(ra, rb, d, r1);
     Some(BridgeGeometry {
         theta_a,
