@@ -2,6 +2,7 @@
 //! (nothing written), other failures with code 1.
 
 pub mod alloc;
+mod bench_capillary;
 mod bench_cmd;
 mod capillary_cmd;
 mod pm_cmd;
