@@ -1,8 +1,407 @@
-//! `unsatdem pm` (to be built in its issue).
+//! `unsatdem pm`: the pore-morphology drainage curve of a packing (SPEC 4), written as a CSV table and a
+//! JSON summary with the van Genuchten fit; optional VTK images of the phases.
+
+use super::refuse;
+use anyhow::{Context, Result};
+use glam::DVec3;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use unsatdem::geometry::{Aabb, read_packing};
+use unsatdem::output::write_atomic;
+use unsatdem::pore::{
+    Access, FACES, Opening, PhaseImage, PmCurve, PmError, PmOptions, Walls, drainage_curve,
+    memory_estimate,
+};
+use unsatdem::units::{Length, Pressure, SurfaceTension};
+
+/// The options, boxed so that the command enum stays small.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    inner: Box<PmArgs>,
+}
 
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct PmArgs {
+    /// Packing CSV (x,y,z,radius in m).
+    #[arg(long)]
+    packing: PathBuf,
+    /// Sample box x0,y0,z0,x1,y1,z1 (lengths; default: the packing's `# box` line).
+    #[arg(long = "box")]
+    bounds: Option<String>,
+    /// Voxel size (default R_min/6), e.g. `1um`.
+    #[arg(long)]
+    voxel: Option<String>,
+    /// Suctions, comma-separated, e.g. `5kPa,10kPa,20kPa`.
+    #[arg(long)]
+    suctions: String,
+    /// `none` (default) or `faces=x-,x+,y-,y+,z-,z+` (gas inlets, any subset).
+    #[arg(long, default_value = "none")]
+    access: String,
+    /// Box faces for the distance transform: `solid` (default) or `open`.
+    #[arg(long, default_value = "solid")]
+    walls: String,
+    /// `balls` (default: the opening per suction) or `thickness` (one local-thickness map).
+    #[arg(long, default_value = "balls")]
+    opening: String,
+    /// Print the van Genuchten fit (it is always in the JSON).
+    #[arg(long)]
+    fit: bool,
+    /// Surface tension (default 0.0728 N/m).
+    #[arg(long, default_value = "0.0728 N/m")]
+    gamma: String,
+    /// Output CSV.
+    #[arg(long)]
+    out: PathBuf,
+    /// Output JSON (default: --out with extension .json).
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Suctions (from --suctions) at which to write a phase image `<out>_phase_<s>Pa.vti`.
+    #[arg(long)]
+    vti: Option<String>,
+    /// Refuse grids estimated above this memory, e.g. `4GB` (default: the available memory).
+    #[arg(long)]
+    max_memory: Option<String>,
+    /// Spacing of the surface samples, in voxels (default 1).
+    #[arg(long, default_value_t = 1.0)]
+    sample_spacing: f64,
+}
 
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`pm` is not built yet")
+fn bad(option: &str, value: &str, reason: impl std::fmt::Display) -> anyhow::Error {
+    refuse(format!("{option} {value}: {reason}"))
+}
+
+/// A quantity in SI: a bare number (taken as SI, SPEC 1) or a number with a unit of `T`.
+fn quantity<T: std::str::FromStr>(option: &str, text: &str, si: impl Fn(T) -> f64) -> Result<f64>
+where
+    T::Err: std::fmt::Display,
+{
+    let t = text.trim();
+    if let Ok(v) = t.parse::<f64>() {
+        return Ok(v);
+    }
+    t.parse::<T>().map(si).map_err(|e| bad(option, text, e))
+}
+
+fn parse_list<T: std::str::FromStr>(
+    option: &str,
+    text: &str,
+    si: impl Fn(T) -> f64 + Copy,
+) -> Result<Vec<f64>>
+where
+    T::Err: std::fmt::Display,
+{
+    text.split(',')
+        .map(|p| quantity::<T>(option, p, si).map_err(|e| bad(option, text, e)))
+        .collect()
+}
+
+fn parse_access(text: &str) -> Result<Access> {
+    if text == "none" {
+        return Ok(Access::None);
+    }
+    let Some(list) = text.strip_prefix("faces=") else {
+        return Err(bad(
+            "--access",
+            text,
+            "expected `none` or `faces=x-,x+,...`",
+        ));
+    };
+    let mut faces = [false; 6];
+    for f in list.split(',').map(str::trim) {
+        let Some(i) = FACES.iter().position(|&n| n == f) else {
+            return Err(bad(
+                "--access",
+                text,
+                format!("unknown face `{f}` (faces: {})", FACES.join(", ")),
+            ));
+        };
+        faces[i] = true;
+    }
+    Ok(Access::Faces(faces))
+}
+
+/// Bytes with an optional decimal or binary suffix.
+fn parse_bytes(text: &str) -> Result<u64> {
+    let t = text.trim();
+    let split = t
+        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .unwrap_or(t.len());
+    let (num, unit) = t.split_at(split);
+    let factor = match unit.trim() {
+        "" | "B" => 1.0,
+        "kB" | "KB" => 1e3,
+        "MB" => 1e6,
+        "GB" => 1e9,
+        "KiB" => 1024.0,
+        "MiB" => 1024f64.powi(2),
+        "GiB" => 1024f64.powi(3),
+        u => {
+            return Err(bad(
+                "--max-memory",
+                text,
+                format!("unknown unit `{u}` (B, kB, MB, GB, KiB, MiB, GiB)"),
+            ));
+        }
+    };
+    let v: f64 = num
+        .parse()
+        .map_err(|_| bad("--max-memory", text, "not a number"))?;
+    if v.is_nan() || v <= 0.0 {
+        return Err(bad("--max-memory", text, "must be positive"));
+    }
+    Ok((v * factor) as u64)
+}
+
+/// MemAvailable of /proc/meminfo, if the system tells.
+fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+fn phase_image_path(out: &Path, suction: f64) -> PathBuf {
+    let stem = out
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    out.with_file_name(format!("{stem}_phase_{suction}Pa.vti"))
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let args = *args.inner;
+    // Everything is parsed and checked before any work.
+    let packing = read_packing(&args.packing)
+        .map_err(|e| bad("--packing", &args.packing.display().to_string(), e))?;
+    let bounds = match &args.bounds {
+        Some(text) => {
+            let v = parse_list::<Length>("--box", text, Length::si)?;
+            if v.len() != 6 {
+                return Err(bad("--box", text, "expected six lengths x0,y0,z0,x1,y1,z1"));
+            }
+            let b = Aabb::new(DVec3::new(v[0], v[1], v[2]), DVec3::new(v[3], v[4], v[5]));
+            if !(b.lo.is_finite() && b.hi.is_finite() && b.is_valid()) {
+                return Err(bad("--box", text, "needs x0 < x1, y0 < y1, z0 < z1"));
+            }
+            b
+        }
+        None => packing.bounds.ok_or_else(|| {
+            bad(
+                "--box",
+                "(missing)",
+                "the packing has no `# box` line; give --box",
+            )
+        })?,
+    };
+    let voxel = match &args.voxel {
+        Some(text) => {
+            let h = quantity::<Length>("--voxel", text, Length::si)?;
+            if !(h.is_finite() && h > 0.0) {
+                return Err(bad("--voxel", text, "must be a positive length"));
+            }
+            h
+        }
+        None => PmOptions::default_voxel(&packing),
+    };
+    let suctions = parse_list::<Pressure>("--suctions", &args.suctions, Pressure::si)?;
+    if let Some(s) = suctions.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+        return Err(bad(
+            "--suctions",
+            &args.suctions,
+            format!("{s} Pa: suctions must be ≥ 0"),
+        ));
+    }
+    let gamma = quantity::<SurfaceTension>("--gamma", &args.gamma, SurfaceTension::si)?;
+    if !(gamma.is_finite() && gamma > 0.0) {
+        return Err(bad("--gamma", &args.gamma, "must be positive"));
+    }
+    let walls = match args.walls.as_str() {
+        "solid" => Walls::Solid,
+        "open" => Walls::Open,
+        w => return Err(bad("--walls", w, "expected `solid` or `open`")),
+    };
+    let opening = match args.opening.as_str() {
+        "balls" => Opening::Balls,
+        "thickness" => Opening::Thickness,
+        o => return Err(bad("--opening", o, "expected `balls` or `thickness`")),
+    };
+    let access = parse_access(&args.access)?;
+    if !(args.sample_spacing.is_finite() && args.sample_spacing > 0.0) {
+        return Err(bad(
+            "--sample-spacing",
+            &args.sample_spacing.to_string(),
+            "must be positive",
+        ));
+    }
+    let json_path = args
+        .json
+        .clone()
+        .unwrap_or_else(|| args.out.with_extension("json"));
+    for p in [&args.out, &json_path] {
+        let dir = p
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        if !dir.is_dir() {
+            return Err(bad(
+                "--out",
+                &p.display().to_string(),
+                "its folder does not exist",
+            ));
+        }
+    }
+    let mut images = Vec::new();
+    if let Some(text) = &args.vti {
+        for s in parse_list::<Pressure>("--vti", text, Pressure::si)? {
+            if !suctions.contains(&s) {
+                return Err(bad(
+                    "--vti",
+                    text,
+                    format!("{s} Pa is not one of --suctions"),
+                ));
+            }
+            images.push(PhaseImage {
+                suction: s,
+                path: phase_image_path(&args.out, s),
+            });
+        }
+    }
+    let limit = match &args.max_memory {
+        Some(t) => Some(parse_bytes(t)?),
+        None => available_memory(),
+    };
+    let opts = PmOptions {
+        voxel,
+        walls,
+        access,
+        opening,
+        sample_spacing: args.sample_spacing,
+        memory_limit: limit,
+        images,
+    };
+    let est = memory_estimate(&packing, &bounds, suctions.len(), &opts);
+    eprintln!(
+        "pm: grid {}×{}×{} = {} voxels, about {:.2} GB, {} threads",
+        est.dims[0],
+        est.dims[1],
+        est.dims[2],
+        est.voxels,
+        est.bytes as f64 / 1e9,
+        rayon::current_num_threads()
+    );
+    let curve =
+        drainage_curve(&packing, &bounds, &suctions, gamma, &opts).map_err(|e| match e {
+            PmError::Invalid { .. } | PmError::TooLarge { .. } => refuse(e),
+            e => anyhow::Error::new(e),
+        })?;
+    write_atomic(&args.out, csv_table(&curve).as_bytes())
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    let json = summary_json(&args, &bounds, gamma, &opts, &curve);
+    write_atomic(&json_path, serde_json::to_string_pretty(&json)?.as_bytes())
+        .with_context(|| format!("writing {}", json_path.display()))?;
+    print_summary(&curve, args.fit);
+    Ok(())
+}
+
+fn csv_table(c: &PmCurve) -> String {
+    let mut s = String::from(
+        "suction_Pa,Sr,interface_area_m2,interface_area_faces_m2,seconds,extrapolated\n",
+    );
+    for st in &c.steps {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{}",
+            st.suction,
+            st.sr,
+            st.interface_area,
+            st.interface_area_faces,
+            st.seconds,
+            st.extrapolated
+        );
+    }
+    s
+}
+
+fn summary_json(
+    args: &PmArgs,
+    bounds: &Aabb,
+    gamma: f64,
+    opts: &PmOptions,
+    c: &PmCurve,
+) -> serde_json::Value {
+    let steps: Vec<_> = c
+        .steps
+        .iter()
+        .map(|s| {
+            serde_json::json!({
+                "suction_Pa": s.suction,
+                "radius_m": if s.radius.is_finite() { Some(s.radius) } else { None },
+                "Sr": if s.sr.is_finite() { Some(s.sr) } else { None },
+                "Sr_voxel": s.sr_voxel,
+                "extrapolated": s.extrapolated,
+                "liquid_voxels": s.liquid_voxels,
+                "interface_area_m2": s.interface_area,
+                "interface_area_faces_m2": s.interface_area_faces,
+                "seconds": s.seconds,
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "program": "unsatdem",
+        "version": unsatdem::VERSION,
+        "command": "pm",
+        "packing": args.packing.display().to_string(),
+        "spheres": c.steps.first().map_or(0, |s| s.particle_area.len()),
+        "box_m": [bounds.lo.to_array(), bounds.hi.to_array()],
+        "voxel_m": c.voxel,
+        "grid": c.dims,
+        "grid_origin_m": c.origin,
+        "walls": opts.walls,
+        "access": opts.access,
+        "opening": opts.opening,
+        "gamma_N_per_m": gamma,
+        "sample_spacing_voxels": opts.sample_spacing,
+        "threads": rayon::current_num_threads(),
+        "pore_voxels": c.pore_voxels,
+        "porosity_voxel": c.porosity,
+        "max_pore_radius_m": c.max_pore_radius,
+        "solid_area_m2": c.solid_area,
+        "solid_area_faces_m2": c.solid_area_faces,
+        "surface_samples": c.surface_samples,
+        "memory_estimate_bytes": c.memory.bytes,
+        "setup_seconds": c.setup_seconds,
+        "seconds": c.seconds,
+        "fit": c.fit,
+        "fit_error": c.fit_error,
+        "fit_points": c.fit_points,
+        "steps": steps,
+    })
+}
+
+fn print_summary(c: &PmCurve, fit: bool) {
+    println!("suction_Pa        Sr   interface_m2  extrapolated");
+    for s in &c.steps {
+        println!(
+            "{:>10} {:>9.5} {:>14.5e}  {}",
+            s.suction,
+            s.sr,
+            s.interface_area,
+            if s.extrapolated { "yes" } else { "" }
+        );
+    }
+    println!(
+        "porosity {:.4}, solid area {:.5e} m², {:.2} s",
+        c.porosity, c.solid_area, c.seconds
+    );
+    if fit {
+        match (&c.fit, &c.fit_error) {
+            (Some(f), _) => println!(
+                "van Genuchten: alpha = {:.5e} 1/Pa, n = {:.4}, m = {:.4}, R² = {:.5}, air entry {:.4e} Pa, residual suction {:.4e} Pa",
+                f.alpha, f.n, f.m, f.r2, f.air_entry, f.residual_suction
+            ),
+            (None, Some(e)) => println!("van Genuchten: no fit ({e})"),
+            (None, None) => {}
+        }
+    }
 }

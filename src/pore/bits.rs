@@ -1,0 +1,79 @@
+//! Voxel sets packed 64 to a word along z: line l = i·ny + j holds words l·W .. (l+1)·W, W = ⌈nz/64⌉,
+//! voxel k of the line at bit k % 64 of word k / 64. Padding bits past nz are always zero.
+
+use super::grid::Grid;
+use rayon::prelude::*;
+
+/// Lines per parallel task.
+const LINES_PER_TASK: usize = 256;
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BitGrid {
+    pub words: usize,
+    pub data: Vec<u64>,
+}
+
+impl BitGrid {
+    pub fn empty(grid: &Grid) -> Self {
+        let words = grid.dims[2].div_ceil(64);
+        Self {
+            words,
+            data: vec![0; grid.dims[0] * grid.dims[1] * words],
+        }
+    }
+
+    /// The set {v : keep(values[v])} of a per-voxel array in grid order.
+    pub fn from_fn<T: Sync>(grid: &Grid, values: &[T], keep: impl Fn(&T) -> bool + Sync) -> Self {
+        let nz = grid.dims[2];
+        let mut out = Self::empty(grid);
+        let w = out.words;
+        out.data
+            .par_chunks_mut(w * LINES_PER_TASK)
+            .enumerate()
+            .for_each(|(t, chunk)| {
+                for (n, line) in chunk.chunks_mut(w).enumerate() {
+                    let l = t * LINES_PER_TASK + n;
+                    let vals = &values[l * nz..(l + 1) * nz];
+                    for (word, c) in line.iter_mut().zip(vals.chunks(64)) {
+                        let mut x = 0u64;
+                        for (b, v) in c.iter().enumerate() {
+                            x |= (keep(v) as u64) << b;
+                        }
+                        *word = x;
+                    }
+                }
+            });
+        out
+    }
+
+    #[inline]
+    pub fn get(&self, grid: &Grid, v: usize) -> bool {
+        let nz = grid.dims[2];
+        let (l, k) = (v / nz, v % nz);
+        self.data[l * self.words + k / 64] >> (k % 64) & 1 == 1
+    }
+
+    #[inline]
+    pub fn set(&mut self, grid: &Grid, v: usize) {
+        let nz = grid.dims[2];
+        let (l, k) = (v / nz, v % nz);
+        self.data[l * self.words + k / 64] |= 1 << (k % 64);
+    }
+
+    /// |self ∖ other|.
+    pub fn count_minus(&self, other: &BitGrid) -> u64 {
+        self.data
+            .par_iter()
+            .zip(&other.data)
+            .map(|(a, b)| (a & !b).count_ones() as u64)
+            .sum()
+    }
+
+    /// self ∩= other.
+    pub fn and_assign(&mut self, other: &BitGrid) {
+        self.data
+            .par_iter_mut()
+            .zip(&other.data)
+            .for_each(|(a, b)| *a &= b);
+    }
+}

@@ -1,0 +1,342 @@
+//! [`drainage_curve`]: validation, set-up (voxels, distance map, surface samples), the drainage steps and
+//! the van Genuchten fit, assembled into a [`PmCurve`].
+
+use super::area::sample_surfaces;
+use super::bits::BitGrid;
+use super::edt::{MAX_DIM, edt_sq};
+use super::grid::Grid;
+use super::opening::opening_gas;
+use super::stats::{StepCounts, SurfaceIndex, liquid_in_levels, step_counts};
+use super::thickness::paint_levels;
+use super::van_genuchten::{fit_van_genuchten, vg_saturation};
+use super::voxel::{SOLID, voxelize};
+use super::vti::{PHASE_GAS, PHASE_LIQUID, PHASE_SOLID, write_phase_vti};
+use super::{Access, Opening, PmCurve, PmError, PmOptions, PmStep, Walls, memory_estimate};
+use crate::geometry::{Aabb, Packing};
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Most suction steps of one curve (levels are stored in one byte).
+pub const MAX_STEPS: usize = 240;
+/// Support suctions added for the fit when a requested suction is beyond the resolution...
+const SUPPORT: usize = 8;
+/// ...and fewer requested suctions than this are resolved.
+const MIN_RESOLVED: usize = 6;
+
+fn invalid(field: &'static str, value: impl std::fmt::Display, reason: &str) -> PmError {
+    PmError::Invalid {
+        field,
+        value: value.to_string(),
+        reason: reason.to_string(),
+    }
+}
+
+/// Check every input before any work.
+fn validate(
+    packing: &Packing,
+    bounds: &Aabb,
+    suctions: &[f64],
+    gamma: f64,
+    opts: &PmOptions,
+) -> Result<(), PmError> {
+    let h = opts.voxel;
+    if !(h.is_finite() && h > 0.0) {
+        return Err(invalid("voxel", h, "must be a positive length"));
+    }
+    let finite_box = bounds.lo.is_finite() && bounds.hi.is_finite();
+    if !finite_box || !bounds.is_valid() {
+        return Err(invalid(
+            "box",
+            format!("{:?}..{:?}", bounds.lo, bounds.hi),
+            "needs x0 < x1, y0 < y1, z0 < z1, finite",
+        ));
+    }
+    if !(gamma.is_finite() && gamma > 0.0) {
+        return Err(invalid(
+            "gamma",
+            gamma,
+            "must be a positive surface tension",
+        ));
+    }
+    if suctions.is_empty() {
+        return Err(invalid("suctions", "[]", "give at least one suction"));
+    }
+    if let Some(&s) = suctions.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+        return Err(invalid("suctions", s, "suctions must be finite and ≥ 0"));
+    }
+    if suctions.len() > MAX_STEPS - SUPPORT {
+        return Err(invalid(
+            "suctions",
+            suctions.len(),
+            &format!("at most {} suctions per curve", MAX_STEPS - SUPPORT),
+        ));
+    }
+    let sp = opts.sample_spacing;
+    if !(sp.is_finite() && sp > 0.0) {
+        return Err(invalid("sample_spacing", sp, "must be positive"));
+    }
+    if let Access::Faces(f) = opts.access
+        && !f.iter().any(|&x| x)
+    {
+        return Err(invalid("access", "faces=", "name at least one inlet face"));
+    }
+    if opts.opening == Opening::Thickness && opts.access != Access::None {
+        return Err(invalid(
+            "opening",
+            "thickness",
+            "the local-thickness opening has no access limitation; use the ball opening",
+        ));
+    }
+    for img in &opts.images {
+        if !suctions.contains(&img.suction) {
+            return Err(invalid(
+                "images",
+                img.suction,
+                "an image suction must be one of the curve's suctions",
+            ));
+        }
+    }
+    for (i, (c, &r)) in packing.centres.iter().zip(&packing.radii).enumerate() {
+        if !(c.is_finite() && r.is_finite() && r > 0.0) {
+            return Err(invalid(
+                "packing",
+                format!("sphere {i}: centre {c:?}, radius {r}"),
+                "centres must be finite and radii positive",
+            ));
+        }
+    }
+    let size = bounds.size();
+    for a in 0..3 {
+        let n = (size[a] / h).round();
+        if n > MAX_DIM as f64 {
+            return Err(invalid(
+                "voxel",
+                h,
+                &format!(
+                    "gives {n} voxels along {}; at most {MAX_DIM}",
+                    ["x", "y", "z"][a]
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Meniscus radius r = 2γ/s (SPEC 4), infinite at s = 0.
+fn meniscus_radius(s: f64, gamma: f64) -> f64 {
+    if s > 0.0 {
+        2.0 * gamma / s
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The drainage curve of `packing` in `bounds` at `suctions` (Pa, any order), surface tension `gamma`
+/// (N/m). See the module doc and `docs/pore.md`.
+pub fn drainage_curve(
+    packing: &Packing,
+    bounds: &Aabb,
+    suctions: &[f64],
+    gamma: f64,
+    opts: &PmOptions,
+) -> Result<PmCurve, PmError> {
+    let t0 = Instant::now();
+    validate(packing, bounds, suctions, gamma, opts)?;
+    let h = opts.voxel;
+    let memory = memory_estimate(packing, bounds, suctions.len() + SUPPORT, opts);
+    if let Some(limit) = opts.memory_limit
+        && memory.bytes > limit
+    {
+        return Err(PmError::TooLarge {
+            dims: memory.dims,
+            voxels: memory.voxels,
+            bytes: memory.bytes,
+            limit,
+            suggested_voxel: memory.suggested_voxel(h, limit),
+        });
+    }
+    let grid = Grid::over(bounds, h);
+    if grid.len() > u32::MAX as usize {
+        return Err(invalid("voxel", h, "more than 2³² voxels"));
+    }
+    let walls = match opts.walls {
+        Walls::Solid => [true; 6],
+        Walls::Open => [false; 6],
+    };
+    let (centres, radii) = (&packing.centres, &packing.radii);
+    let mut map = voxelize(&grid, centres, radii);
+    let d2 = edt_sq(&map, &grid, walls);
+    let samples = sample_surfaces(&grid, &map, bounds, centres, radii, opts.sample_spacing * h);
+    let surface = SurfaceIndex::build(&map, &grid);
+    let d2_max = d2.par_iter().copied().max().unwrap_or(0);
+    let max_pore_radius = (d2_max as f64).sqrt() * h;
+
+    // Levels: the distinct suctions ascending (radii descending), with support points for the fit when
+    // some requested suction is beyond the resolution (r < 2h) and few requested ones are resolved.
+    let mut levels: Vec<f64> = suctions.to_vec();
+    let beyond = suctions
+        .iter()
+        .any(|&s| meniscus_radius(s, gamma) < 2.0 * h);
+    let resolved_requested = suctions
+        .iter()
+        .filter(|&&s| s > 0.0 && meniscus_radius(s, gamma) >= 2.0 * h)
+        .count();
+    let d_max = (d2_max as f64).sqrt();
+    if beyond && resolved_requested < MIN_RESOLVED && d_max > 2.0 {
+        for j in 0..SUPPORT {
+            // Radii from the largest pore down to 2h, geometric.
+            let t = j as f64 / (SUPPORT - 1) as f64;
+            let r = 2.0 * h * (d_max / 2.0).powf(1.0 - t);
+            levels.push(2.0 * gamma / r);
+        }
+    }
+    levels.sort_by(f64::total_cmp);
+    levels.dedup();
+    let r2: Vec<f64> = levels
+        .iter()
+        .map(|&s| (meniscus_radius(s, gamma) / h).powi(2))
+        .collect();
+    let setup_seconds = t0.elapsed().as_secs_f64();
+
+    let image_level = |s: f64| levels.iter().position(|&l| l == s);
+    let write_image = |s: f64, phase: &dyn Fn(usize) -> u8| -> Result<(), PmError> {
+        for img in opts.images.iter().filter(|i| i.suction == s) {
+            write_phase_vti(&img.path, &grid, phase, s).map_err(|source| PmError::Io {
+                path: img.path.display().to_string(),
+                source,
+            })?;
+        }
+        Ok(())
+    };
+    let mut work: Vec<i32> = Vec::new();
+    let (counts, step_seconds): (Vec<StepCounts>, Vec<f64>) = match (opts.access, opts.opening) {
+        (Access::None, Opening::Thickness) => {
+            work.resize(grid.len(), 0);
+            let mut secs = paint_levels(&mut map, &d2, &mut work, &grid, &r2);
+            let mut rows = Vec::with_capacity(levels.len());
+            for (k, sec) in secs.iter_mut().enumerate() {
+                let t = Instant::now();
+                let k = k as u8;
+                let liquid = liquid_in_levels(&map, k);
+                rows.push(step_counts(liquid, |v| map[v] > k, &surface, &samples));
+                *sec += t.elapsed().as_secs_f64();
+                let level = &map;
+                write_image(levels[k as usize], &|v| match level[v] {
+                    SOLID => PHASE_SOLID,
+                    l if l <= k => PHASE_GAS,
+                    _ => PHASE_LIQUID,
+                })?;
+            }
+            (rows, secs)
+        }
+        (access, _) => {
+            let inlets = match access {
+                Access::None => None,
+                Access::Faces(f) => Some(f),
+            };
+            let pore_bits = BitGrid::from_fn(&grid, &map, |&m| m != SOLID);
+            let mut rows = Vec::with_capacity(levels.len());
+            let mut secs = Vec::with_capacity(levels.len());
+            for (k, &r2k) in r2.iter().enumerate() {
+                let t = Instant::now();
+                let gas = opening_gas(&d2, &pore_bits, &grid, r2k, inlets, &mut work);
+                let liquid = pore_bits.count_minus(&gas);
+                rows.push(step_counts(
+                    liquid,
+                    |v| !gas.get(&grid, v),
+                    &surface,
+                    &samples,
+                ));
+                secs.push(t.elapsed().as_secs_f64());
+                write_image(levels[k], &|v| {
+                    if map[v] == SOLID {
+                        PHASE_SOLID
+                    } else if gas.get(&grid, v) {
+                        PHASE_GAS
+                    } else {
+                        PHASE_LIQUID
+                    }
+                })?;
+            }
+            (rows, secs)
+        }
+    };
+    drop(work);
+
+    let pore = surface.pore;
+    let face_area = h * h;
+    let point_area: Vec<f64> = (0..radii.len())
+        .map(|s| samples.point_area(s, radii[s]))
+        .collect();
+    let resolved = |s: f64| meniscus_radius(s, gamma) >= 2.0 * h;
+    let sr_voxel = |c: &StepCounts| {
+        if pore == 0 {
+            0.0
+        } else {
+            c.liquid as f64 / pore as f64
+        }
+    };
+    let fit_points: Vec<(f64, f64)> = levels
+        .iter()
+        .zip(&counts)
+        .filter(|(s, _)| **s > 0.0 && resolved(**s))
+        .map(|(&s, c)| (s, sr_voxel(c)))
+        .collect();
+    let (fit, fit_error) = match fit_van_genuchten(&fit_points) {
+        Ok(f) => (Some(f), None),
+        Err(e) => (None, Some(e.to_string())),
+    };
+    let steps = suctions
+        .iter()
+        .map(|&s| {
+            let k = image_level(s).expect("every suction is a level");
+            let c = &counts[k];
+            let particle_area: Vec<f64> = c
+                .wet
+                .iter()
+                .zip(&point_area)
+                .map(|(&w, &a)| w as f64 * a)
+                .collect();
+            let extrapolated = !resolved(s);
+            let srv = sr_voxel(c);
+            let sr = if !extrapolated {
+                srv
+            } else {
+                fit.map_or(f64::NAN, |f| vg_saturation(s, f.alpha, f.n))
+            };
+            PmStep {
+                suction: s,
+                radius: meniscus_radius(s, gamma),
+                sr,
+                sr_voxel: srv,
+                extrapolated,
+                liquid_voxels: c.liquid,
+                interface_area: particle_area.iter().sum(),
+                interface_area_faces: c.faces as f64 * face_area,
+                particle_area,
+                seconds: step_seconds[k],
+            }
+        })
+        .collect();
+    let solid_area: f64 = (0..radii.len())
+        .map(|s| samples.points(s) as f64 * point_area[s])
+        .sum();
+    Ok(PmCurve {
+        steps,
+        dims: grid.dims,
+        origin: grid.origin.to_array(),
+        voxel: h,
+        pore_voxels: pore,
+        porosity: pore as f64 / grid.len() as f64,
+        max_pore_radius,
+        solid_area,
+        solid_area_faces: surface.faces_total as f64 * face_area,
+        surface_samples: samples.total(),
+        fit,
+        fit_error,
+        fit_points,
+        setup_seconds,
+        seconds: t0.elapsed().as_secs_f64(),
+        memory,
+    })
+}
