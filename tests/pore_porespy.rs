@@ -26,6 +26,8 @@ fn data(name: &str) -> PathBuf {
 struct Row {
     suction: f64,
     sr: f64,
+    /// Liquid–solid voxel faces × h² (5 significant digits).
+    faces: f64,
     r_vox: f64,
     n_void: u64,
 }
@@ -40,6 +42,7 @@ fn rows(packing: &str, voxel: &str, mode: &str) -> Vec<Row> {
             out.push(Row {
                 suction: r[3].parse().unwrap(),
                 sr: r[4].parse().unwrap(),
+                faces: r[5].parse().unwrap(),
                 r_vox: r[6].parse().unwrap(),
                 n_void: r[8].parse().unwrap(),
             });
@@ -111,6 +114,20 @@ fn compare(label: &str, c: &PmCurve, refs: &[Row], min_r_vox: f64) -> f64 {
     worst
 }
 
+/// The voxel-face count must be PoreSpy's (same voxels, same phases): equal to its 5 printed digits.
+fn compare_faces(label: &str, c: &PmCurve, refs: &[Row]) {
+    for (s, r) in c.steps.iter().zip(refs) {
+        let d = (s.interface_area_faces - r.faces).abs();
+        assert!(
+            d <= 5e-5 * r.faces.max(1e-30),
+            "{label} {} Pa: faces {} vs {}",
+            r.suction,
+            s.interface_area_faces,
+            r.faces
+        );
+    }
+}
+
 /// All checks of one (packing, voxel).
 fn check(packing: &str, voxel: &str, drainage_tol: f64) {
     let h: f64 = voxel.parse().unwrap();
@@ -141,6 +158,8 @@ fn check(packing: &str, voxel: &str, drainage_tol: f64) {
     let e6 = compare(&format!("{tag} six faces vs ref_hm_in6"), &in6, &six, 0.0);
     let one = rows(packing, voxel, "ref_hm_in1");
     let e1 = compare(&format!("{tag} face x- vs ref_hm_in1"), &in1, &one, 0.0);
+    compare_faces(&tag, &in6, &six);
+    compare_faces(&tag, &in1, &one);
     let ps6 = rows(packing, voxel, "ps_drainage_in6");
     let d6 = compare(
         &format!("{tag} six faces vs ps_drainage_in6"),

@@ -27,13 +27,13 @@ pub struct PmArgs {
     #[arg(long)]
     packing: PathBuf,
     /// Sample box x0,y0,z0,x1,y1,z1 (lengths; default: the packing's `# box` line).
-    #[arg(long = "box")]
+    #[arg(long = "box", allow_hyphen_values = true)]
     bounds: Option<String>,
     /// Voxel size (default R_min/6), e.g. `1um`.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     voxel: Option<String>,
     /// Suctions, comma-separated, e.g. `5kPa,10kPa,20kPa`.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     suctions: String,
     /// `none` (default) or `faces=x-,x+,y-,y+,z-,z+` (gas inlets, any subset).
     #[arg(long, default_value = "none")]
@@ -48,7 +48,7 @@ pub struct PmArgs {
     #[arg(long)]
     fit: bool,
     /// Surface tension (default 0.0728 N/m).
-    #[arg(long, default_value = "0.0728 N/m")]
+    #[arg(long, default_value = "0.0728 N/m", allow_hyphen_values = true)]
     gamma: String,
     /// Output CSV.
     #[arg(long)]

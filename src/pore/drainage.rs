@@ -159,10 +159,13 @@ pub fn drainage_curve(
     if grid.len() > u32::MAX as usize {
         return Err(invalid("voxel", h, "more than 2³² voxels"));
     }
-    let walls = match opts.walls {
-        Walls::Solid => [true; 6],
-        Walls::Open => [false; 6],
-    };
+    // Gas enters through the inlet faces, so they are open even between solid walls.
+    let mut walls = [opts.walls == Walls::Solid; 6];
+    if let Access::Faces(f) = opts.access {
+        for (w, inlet) in walls.iter_mut().zip(f) {
+            *w &= !inlet;
+        }
+    }
     let (centres, radii) = (&packing.centres, &packing.radii);
     let mut map = voxelize(&grid, centres, radii);
     let d2 = edt_sq(&map, &grid, walls);

@@ -73,6 +73,7 @@ pub enum Access {
     #[default]
     None,
     /// Keep only seed clusters 6-connected to pore voxels on these faces [x−, x+, y−, y+, z−, z+].
+    /// Inlet faces are open for the distance transform whatever [`Walls`] says (gas enters there).
     Faces([bool; 6]),
 }
 
