@@ -47,6 +47,20 @@ impl Samples {
         self.counts.iter().map(|&c| c as u64).sum()
     }
 
+    /// The same samples with every voxel index mapped by `f` (points of [`ALWAYS_WET`] kept).
+    pub fn remapped(&self, f: impl Fn(u32) -> u32 + Sync) -> Self {
+        Self {
+            starts: self.starts.clone(),
+            voxels: self
+                .voxels
+                .par_iter()
+                .map(|&v| if v == ALWAYS_WET { v } else { f(v) })
+                .collect(),
+            counts: self.counts.clone(),
+            lattice: self.lattice.clone(),
+        }
+    }
+
     /// Area per lattice point of sphere `s`.
     pub fn point_area(&self, s: usize, radius: f64) -> f64 {
         4.0 * std::f64::consts::PI * radius * radius / self.lattice[s] as f64

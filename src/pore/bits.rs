@@ -46,18 +46,16 @@ impl BitGrid {
         out
     }
 
-    #[inline]
-    pub fn get(&self, grid: &Grid, v: usize) -> bool {
-        let nz = grid.dims[2];
-        let (l, k) = (v / nz, v % nz);
-        self.data[l * self.words + k / 64] >> (k % 64) & 1 == 1
+    /// Bit position of voxel `v` (for [`Self::test`]); positions fit u32 when the grid does.
+    pub fn position(&self, grid: &Grid, v: u32) -> u32 {
+        let nz = grid.dims[2] as u32;
+        (v / nz) * (self.words as u32 * 64) + v % nz
     }
 
+    /// Whether the voxel at bit position `p` is in the set.
     #[inline]
-    pub fn set(&mut self, grid: &Grid, v: usize) {
-        let nz = grid.dims[2];
-        let (l, k) = (v / nz, v % nz);
-        self.data[l * self.words + k / 64] |= 1 << (k % 64);
+    pub fn test(&self, p: u32) -> bool {
+        self.data[(p >> 6) as usize] >> (p & 63) & 1 == 1
     }
 
     /// |self ∖ other|.

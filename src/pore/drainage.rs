@@ -238,23 +238,22 @@ pub fn drainage_curve(
                 Access::Faces(f) => Some(f),
             };
             let pore_bits = BitGrid::from_fn(&grid, &map, |&m| m != SOLID);
+            // Voxel indices as bit positions, computed once.
+            let pos = |v: u32| pore_bits.position(&grid, v);
+            let (surface_b, samples_b) = (surface.remapped(pos), samples.remapped(pos));
             let mut rows = Vec::with_capacity(levels.len());
             let mut secs = Vec::with_capacity(levels.len());
             for (k, &r2k) in r2.iter().enumerate() {
                 let t = Instant::now();
                 let gas = opening_gas(&d2, &pore_bits, &grid, r2k, inlets, &mut work);
                 let liquid = pore_bits.count_minus(&gas);
-                rows.push(step_counts(
-                    liquid,
-                    |v| !gas.get(&grid, v),
-                    &surface,
-                    &samples,
-                ));
+                let is_liquid = |p: usize| !gas.test(p as u32);
+                rows.push(step_counts(liquid, is_liquid, &surface_b, &samples_b));
                 secs.push(t.elapsed().as_secs_f64());
                 write_image(levels[k], &|v| {
                     if map[v] == SOLID {
                         PHASE_SOLID
-                    } else if gas.get(&grid, v) {
+                    } else if gas.test(pore_bits.position(&grid, v as u32)) {
                         PHASE_GAS
                     } else {
                         PHASE_LIQUID

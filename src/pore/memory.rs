@@ -5,8 +5,9 @@ use super::grid::Grid;
 use crate::geometry::Aabb;
 use serde::Serialize;
 
-/// What a curve will allocate (bytes), dominated by 9 bytes per voxel: the level map (u8), the squared
-/// distance map (i32) and one scratch array (i32).
+/// What a curve will allocate (bytes), an upper bound dominated by 9.5 bytes per voxel: the level map
+/// (u8), the squared distance map (i32), a scratch array (i32, only for the local-thickness map and the
+/// separable dilation) and four voxel bit sets; plus the surface samples and the surface index.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct MemoryEstimate {
     pub dims: [usize; 3],
@@ -41,7 +42,10 @@ pub fn estimate(
     let [nx, ny, nz] = grid.dims.map(|d| d as u64);
     let largest_face = (nx * ny).max(ny * nz).max(nx * nz);
     let bytes = voxels * 9
-        + samples * 4
+        + voxels / 2
+        // Samples (voxel, count, remapped voxel) and the surface index (at most a quarter of the voxels).
+        + samples * 12
+        + voxels / 4 * 9
         // Breadth-first frontier of the access fill, sphere rows, per-step per-sphere areas.
         + largest_face * 6 * 4
         + radii.len() as u64 * (32 + 12 * steps as u64);

@@ -64,68 +64,93 @@ pub fn opening_gas(
     gas
 }
 
-/// The seeds 6-connected to a seed on an inlet face (breadth-first; the set reached does not depend on
-/// the visiting order).
+/// Bits of `s` connected to `x` (x ⊆ s) through runs of `s` towards higher bits (occluded fill).
+#[inline]
+fn fill_up(mut x: u64, mut s: u64) -> u64 {
+    for shift in [1, 2, 4, 8, 16, 32] {
+        x |= s & (x << shift);
+        s &= s << shift;
+    }
+    x
+}
+
+/// As [`fill_up`], towards lower bits.
+#[inline]
+fn fill_down(mut x: u64, mut s: u64) -> u64 {
+    for shift in [1, 2, 4, 8, 16, 32] {
+        x |= s & (x >> shift);
+        s &= s >> shift;
+    }
+    x
+}
+
+/// The seeds 6-connected to a seed on an inlet face. A breadth-first fill over words: each queue entry
+/// is a word of a line with the bits that reached it, spread along the line's runs 64 voxels at a time.
+/// The set reached does not depend on the visiting order.
 fn flood_from_inlets(seeds: &BitGrid, grid: &Grid, inlets: [bool; 6]) -> BitGrid {
     let [nx, ny, nz] = grid.dims;
+    let w = seeds.words;
     let mut kept = BitGrid::empty(grid);
-    let mut queue: VecDeque<u32> = VecDeque::new();
-    let visit = |kept: &mut BitGrid, q: &mut VecDeque<u32>, l: usize| {
-        if seeds.get(grid, l) && !kept.get(grid, l) {
-            kept.set(grid, l);
-            q.push_back(l as u32);
+    let mut queue: VecDeque<(u32, u32, u64)> = VecDeque::new();
+    let all = |line: usize, q: &mut VecDeque<(u32, u32, u64)>| {
+        for k in 0..w {
+            q.push_back((line as u32, k as u32, u64::MAX));
         }
     };
-    // Seeds on the inlet faces start the fill (a voxel on two faces is visited once).
-    let faces: [(usize, usize); 6] = [
-        (0, 0),
-        (0, nx - 1),
-        (1, 0),
-        (1, ny - 1),
-        (2, 0),
-        (2, nz - 1),
-    ];
-    for (f, &(axis, layer)) in faces.iter().enumerate() {
-        if !inlets[f] {
-            continue;
+    // Inlet seeds: whole lines on the x and y faces, the first or last voxel of every line on z faces.
+    for j in 0..ny {
+        if inlets[0] {
+            all(j, &mut queue);
         }
-        let (na, nb) = match axis {
-            0 => (ny, nz),
-            1 => (nx, nz),
-            _ => (nx, ny),
-        };
-        for a in 0..na {
-            for b in 0..nb {
-                let l = match axis {
-                    0 => grid.index(layer, a, b),
-                    1 => grid.index(a, layer, b),
-                    _ => grid.index(a, b, layer),
-                };
-                visit(&mut kept, &mut queue, l);
-            }
+        if inlets[1] {
+            all((nx - 1) * ny + j, &mut queue);
         }
     }
-    let slab = grid.slab();
-    while let Some(l) = queue.pop_front() {
-        let l = l as usize;
-        let [i, j, k] = grid.coords(l);
+    for i in 0..nx {
+        if inlets[2] {
+            all(i * ny, &mut queue);
+        }
+        if inlets[3] {
+            all(i * ny + ny - 1, &mut queue);
+        }
+    }
+    for l in 0..nx * ny {
+        if inlets[4] {
+            queue.push_back((l as u32, 0, 1));
+        }
+        if inlets[5] {
+            queue.push_back((l as u32, (w - 1) as u32, 1 << ((nz - 1) % 64)));
+        }
+    }
+    while let Some((line, q, reach)) = queue.pop_front() {
+        let (line, q) = (line as usize, q as usize);
+        let wi = line * w + q;
+        let s = seeds.data[wi];
+        let x = reach & s;
+        if x & !kept.data[wi] == 0 {
+            continue;
+        }
+        let new = (fill_up(x, s) | fill_down(x, s)) & !kept.data[wi];
+        kept.data[wi] |= new;
+        if q > 0 && new & 1 == 1 {
+            queue.push_back((line as u32, (q - 1) as u32, 1 << 63));
+        }
+        if q + 1 < w && new >> 63 == 1 {
+            queue.push_back((line as u32, (q + 1) as u32, 1));
+        }
+        let (i, j) = (line / ny, line % ny);
+        let mut spread = |l: usize| queue.push_back((l as u32, q as u32, new));
         if i > 0 {
-            visit(&mut kept, &mut queue, l - slab);
+            spread(line - ny);
         }
         if i + 1 < nx {
-            visit(&mut kept, &mut queue, l + slab);
+            spread(line + ny);
         }
         if j > 0 {
-            visit(&mut kept, &mut queue, l - nz);
+            spread(line - 1);
         }
         if j + 1 < ny {
-            visit(&mut kept, &mut queue, l + nz);
-        }
-        if k > 0 {
-            visit(&mut kept, &mut queue, l - 1);
-        }
-        if k + 1 < nz {
-            visit(&mut kept, &mut queue, l + 1);
+            spread(line + 1);
         }
     }
     kept

@@ -65,6 +65,18 @@ impl SurfaceIndex {
     }
 }
 
+impl SurfaceIndex {
+    /// The same index with every voxel index mapped by `f`.
+    pub fn remapped(&self, f: impl Fn(u32) -> u32 + Sync) -> Self {
+        Self {
+            voxels: self.voxels.par_iter().map(|&v| f(v)).collect(),
+            faces: self.faces.clone(),
+            pore: self.pore,
+            faces_total: self.faces_total,
+        }
+    }
+}
+
 /// Counts of step k.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct StepCounts {
