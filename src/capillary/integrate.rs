@@ -20,6 +20,8 @@ pub const MAX_CAPS: usize = CAP_MASK as usize + 1;
 pub struct LatticeScratch {
     state: Vec<u64>,
     caps: Vec<CapTest>,
+    /// sin and cos of each cap's reach θ + δ.
+    reach: Vec<(f64, f64)>,
     spans: Vec<Span>,
     line: Vec<LineSums>,
     line_chunks: Vec<u32>,
@@ -47,6 +49,7 @@ impl LatticeScratch {
         Self {
             state: vec![0; lattice.len()],
             caps: Vec::new(),
+            reach: Vec::new(),
             spans: Vec::new(),
             line: Vec::new(),
             line_chunks: vec![0; lattice.len() / CHUNK + 1],
@@ -163,26 +166,40 @@ fn integrate(
     let p = lattice.len();
     assert_eq!(scratch.state.len(), p, "scratch built for another lattice");
     let delta = half_spacing_angle(p);
+    let (sd, cd) = delta.sin_cos();
     scratch.caps.clear();
-    scratch.caps.extend(caps.iter().map(|c| CapTest {
-        axis: c.axis,
-        theta: c.theta,
-        cos_in: if c.theta > delta {
-            (c.theta - delta).cos()
-        } else {
-            2.0
-        },
-        cos_out: if c.theta + delta < PI {
-            (c.theta + delta).cos()
-        } else {
-            -2.0
-        },
-    }));
+    scratch.reach.clear();
+    for c in caps {
+        // cos(θ ∓ δ) and sin(θ + δ) from sin θ, cos θ: one libm call per cap.
+        let (st, ct) = c.theta.sin_cos();
+        scratch.caps.push(CapTest {
+            axis: c.axis,
+            theta: c.theta,
+            cos_in: if c.theta > delta {
+                ct * cd + st * sd
+            } else {
+                2.0
+            },
+            cos_out: if c.theta + delta < PI {
+                ct * cd - st * sd
+            } else {
+                -2.0
+            },
+        });
+        scratch.reach.push((st * cd + ct * sd, ct * cd - st * sd));
+    }
     let (xs, ys, zs) = (&lattice.x[..], &lattice.y[..], &lattice.z[..]);
     let state = &mut scratch.state[..];
     for (k, c) in scratch.caps.iter().enumerate() {
         scratch.spans.clear();
-        lattice.spans_within(c.axis, c.theta + delta, &mut scratch.spans);
+        let (sin_rho, cos_rho) = scratch.reach[k];
+        lattice.spans_within_trig(
+            c.axis,
+            c.theta + delta,
+            sin_rho,
+            cos_rho,
+            &mut scratch.spans,
+        );
         for span in &scratch.spans {
             let (a, b) = (span.start, span.end);
             let (st, x, y, z) = (&mut state[a..b], &xs[a..b], &ys[a..b], &zs[a..b]);

@@ -21,9 +21,10 @@ pub fn fibonacci_lattice(p: usize) -> Vec<DVec3> {
         .collect()
 }
 
-/// Bands per √P. A band about two lattice spacings high balances the per-band cost of a query against the
-/// points it tests in vain at the cap's edge.
-const BANDS_PER_SQRT_P: f64 = 0.2;
+/// Bands per √P (9 bands at P = 4001, each about seven lattice spacings high). Each band's longitude range
+/// is cut to the cap's widest extent within the band, so tall bands waste few tests and keep the per-band
+/// cost of a query low; 0.1–0.15 was the measured optimum on the reference packing.
+const BANDS_PER_SQRT_P: f64 = 0.15;
 
 /// arccos with |error| ≤ 7e-5 rad (Abramowitz & Stegun 4.4.45), used only for conservative query bounds.
 pub(crate) fn acos_approx(x: f64) -> f64 {
@@ -35,6 +36,31 @@ pub(crate) fn acos_approx(x: f64) -> f64 {
 
 /// Bound on |acos_approx − acos| plus rounding, padded (checked densely in a unit test).
 pub(crate) const ACOS_PAD: f64 = 2e-4;
+
+/// Longitude in [0, 2π) of a unit vector from atan with |error| ≤ 1e-5 rad (Abramowitz & Stegun 4.4.47),
+/// used only for conservative query bounds (padded by LON_PAD).
+fn lon_approx(u: DVec3) -> f64 {
+    let (ax, ay) = (u.x.abs(), u.y.abs());
+    let (num, den) = if ay > ax { (ax, ay) } else { (ay, ax) };
+    if den == 0.0 {
+        return 0.0;
+    }
+    let t = num / den;
+    let t2 = t * t;
+    let mut a = t
+        * (0.999_866
+            + t2 * (-0.330_299_5 + t2 * (0.180_141 + t2 * (-0.085_133 + t2 * 0.020_835_1))));
+    if ay > ax {
+        a = 0.5 * PI - a;
+    }
+    if u.x < 0.0 {
+        a = PI - a;
+    }
+    if u.y < 0.0 { TAU - a } else { a }
+}
+
+/// Bound on |lon_approx − lon| plus rounding, padded (checked densely in a unit test).
+const LON_PAD: f64 = 3e-5;
 
 /// A band of the binned lattice.
 #[derive(Debug, Clone, Copy)]
@@ -185,11 +211,31 @@ impl Lattice {
     /// Appends to `out` runs of sorted positions that together hold every point within angle `rho` of the
     /// unit vector `n` (and some more); no position is listed twice.
     pub fn spans_within(&self, n: DVec3, rho: f64, out: &mut Vec<Span>) {
-        self.for_each_span_within(n, rho, |s| out.push(s));
+        let (sin_rho, cos_rho) = rho.sin_cos();
+        self.spans_within_trig(n, rho, sin_rho, cos_rho, out);
+    }
+
+    /// `spans_within` with sin ρ and cos ρ given.
+    pub fn spans_within_trig(
+        &self,
+        n: DVec3,
+        rho: f64,
+        sin_rho: f64,
+        cos_rho: f64,
+        out: &mut Vec<Span>,
+    ) {
+        self.for_each_span_within(n, rho, sin_rho, cos_rho, |s| out.push(s));
     }
 
     /// Calls `f(span)` with the runs of `spans_within`.
-    pub fn for_each_span_within(&self, n: DVec3, rho: f64, mut f: impl FnMut(Span)) {
+    fn for_each_span_within(
+        &self,
+        n: DVec3,
+        rho: f64,
+        sin_rho: f64,
+        cos_rho: f64,
+        mut f: impl FnMut(Span),
+    ) {
         // Slack so that points on the boundary are never lost to rounding; the caller's exact test decides.
         const PAD: f64 = 1e-9;
         if rho + PAD >= PI {
@@ -199,7 +245,8 @@ impl Lattice {
         let nb = self.bands.len();
         let nz = n.z.clamp(-1.0, 1.0);
         let sn = (n.x * n.x + n.y * n.y).sqrt(); // sin of the colatitude φ_n of n
-        let (sin_rho, cos_rho) = (rho + PAD).sin_cos();
+        // sin and cos of ρ + PAD (PAD² is below rounding).
+        let (sin_rho, cos_rho) = (sin_rho + PAD * cos_rho, cos_rho - PAD * sin_rho);
         // z range of the cap: cos(φ_n ∓ ρ), or a pole when φ_n ≤ ρ (north) or φ_n ≥ π − ρ (south).
         let z_top = if nz >= cos_rho {
             1.0
@@ -215,7 +262,7 @@ impl Lattice {
             .saturating_sub(1)
             .min(nb - 1);
         let k_hi = ((((z_top + 1.0) / self.dz) as usize) + 1).min(nb - 1);
-        let lon_n = lon_of(n);
+        let lon_n = lon_approx(n);
         let inv_sn = 1.0 / sn;
         // The longitude half-width w of the cap at height z has cos w = X(z) = (cos ρ − z·n_z)/(√(1−z²)·sin φ_n);
         // X has one critical point, z* = n_z/cos ρ, so its minimum over a band is at an end or at z*.
@@ -239,7 +286,7 @@ impl Lattice {
             let w = if x_min <= -1.0 || !sn.is_normal() {
                 PI
             } else {
-                acos_approx(x_min) + ACOS_PAD
+                acos_approx(x_min) + ACOS_PAD + LON_PAD
             };
             if w >= PI {
                 f(s0..s1);
@@ -282,6 +329,21 @@ mod tests {
             worst = worst.max((acos_approx(x) - x.acos()).abs());
         }
         assert!(worst < 0.5 * ACOS_PAD, "{worst:e}");
+    }
+
+    #[test]
+    fn lon_approx_error_is_within_its_pad() {
+        let mut worst = 0.0f64;
+        for k in 0..2_000_000 {
+            let a = TAU * k as f64 / 2_000_000.0;
+            for z in [0.0, 0.7, -0.999] {
+                let r = (1.0f64 - z * z).sqrt();
+                let u = DVec3::new(r * a.cos(), r * a.sin(), z);
+                let e = (lon_approx(u) - lon_of(u)).abs();
+                worst = worst.max(e.min(TAU - e));
+            }
+        }
+        assert!(worst < 0.5 * LON_PAD, "{worst:e}");
     }
 
     #[test]

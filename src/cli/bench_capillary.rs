@@ -19,6 +19,17 @@ struct Case {
     seconds_per_update: f64,
 }
 
+/// CPU time of all threads of this process so far (s), from Linux's per-task scheduler statistics; `None`
+/// elsewhere. On a shared machine it shows the work done, which wall-clock time hides.
+fn process_cpu_seconds() -> Option<f64> {
+    let mut ns = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        ns += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(ns as f64 * 1e-9)
+}
+
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -55,19 +66,24 @@ pub fn run(
     for &s in suctions {
         for &t in threads {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build()?;
-            let (mut total, mut split) = (Vec::new(), Vec::new());
+            let (mut total, mut split, mut cpu) = (Vec::new(), Vec::new(), Vec::new());
             let mut caps = (0usize, 0usize, 0usize);
             pool.install(|| -> anyhow::Result<()> {
                 for rep in 0..=REPEATS {
+                    let c0 = process_cpu_seconds();
                     let t0 = Instant::now();
                     let ifs = interfaces(c, r, s, gamma, opts.no_toroidal_root)?;
                     let t1 = Instant::now();
                     let parts = model.integrate(&ifs, r, s)?;
                     let t2 = Instant::now();
+                    let c2 = process_cpu_seconds();
                     if rep == 0 {
                         let max = parts.iter().map(|p| p.n_caps as usize).max().unwrap_or(0);
                         caps = (ifs.total_caps(), max, ifs.bridges.len());
                         continue;
+                    }
+                    if let (Some(a), Some(b)) = (c0, c2) {
+                        cpu.push(b - a);
                     }
                     total.push((t2 - t0).as_secs_f64());
                     split.push(((t1 - t0).as_secs_f64(), (t2 - t1).as_secs_f64()));
@@ -78,10 +94,15 @@ pub fn run(
             let mut a: Vec<f64> = split.iter().map(|x| x.0).collect();
             let mut b: Vec<f64> = split.iter().map(|x| x.1).collect();
             if !json {
+                let cpu_text = if cpu.is_empty() {
+                    String::new()
+                } else {
+                    format!(", CPU {:.4} s", median(&mut cpu))
+                };
                 println!(
                     "suction {:>7.0} Pa  threads {t}  P {lattice}  particles {}: {:.4} s per update \
-                     (median of {REPEATS}; interfaces {:.4} s, lattice {:.4} s); bridges {}, caps per \
-                     particle mean {:.2} max {}",
+                     (median of {REPEATS}; interfaces {:.4} s, lattice {:.4} s{cpu_text}); bridges {}, \
+                     caps per particle mean {:.2} max {}",
                     s,
                     r.len(),
                     secs,
