@@ -1,9 +1,9 @@
 //! Lattice integration of one particle's caps (SPEC 3.5–3.6): classify the Fibonacci points as inside, on
 //! the contact line or dry, and sum the pressure force, the surface-tension force and the lattice torque.
 //!
-//! The work is one pass per cap over the lattice points it can reach (`Lattice::for_each_span_within`),
-//! one pass over the lattice for the weighted point sums, and one over the contact-line points. The same
-//! code is compiled twice, for the baseline CPU and with AVX2 (chosen at run time); neither uses fused
+//! The work is one pass per cap over the lattice points it can reach (`Lattice::spans_within`),
+//! one pass over the lattice for the weighted point sums, and one over the contact-line points. The first
+//! two are `kernels`, built for the baseline CPU and with AVX2 (chosen at run time); neither uses fused
 //! multiply–add, so both give bitwise the same result.
 
 use super::kernels::{self, CAP_BITS, CAP_MASK, CHUNK, CapTest, LANES, MANY, MULTI, PointSums};
