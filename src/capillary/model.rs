@@ -32,7 +32,7 @@ pub fn validate_options(opts: &CapillaryOptions) -> Result<(), CapillaryError> {
         });
     }
     let p = opts.lattice;
-    if p % 2 == 0 || p < MIN_LATTICE {
+    if p.is_multiple_of(2) || p < MIN_LATTICE {
         return Err(CapillaryError::Option {
             field: "lattice",
             value: p.to_string(),

@@ -50,6 +50,15 @@ pub struct Args {
     /// Where the generated default packing is cached.
     #[arg(long)]
     pub cache: Option<PathBuf>,
+    /// Time one full capillary update (interfaces and lattice forces) instead of DEM steps.
+    #[arg(long)]
+    pub capillary: bool,
+    /// Suctions of the capillary benchmark.
+    #[arg(long, value_delimiter = ',', default_value = "20kPa,50kPa,100kPa")]
+    pub suctions: Vec<unsatdem::units::Pressure>,
+    /// Lattice points of the capillary benchmark.
+    #[arg(long, default_value_t = 4001)]
+    pub lattice: usize,
 }
 
 /// One timing.
@@ -85,11 +94,15 @@ fn default_cache() -> PathBuf {
 }
 
 /// The dense default packing: generated from the silt PSD with a fixed seed, prepared at 10 kPa, cached.
-fn default_packing(cache: &Path) -> Result<Packing> {
-    let file = cache.join(format!(
+fn default_packing_file(cache: &Path) -> PathBuf {
+    cache.join(format!(
         "bench-dense-{DEFAULT_N}-v{}.csv",
         unsatdem::VERSION
-    ));
+    ))
+}
+
+fn default_packing(cache: &Path) -> Result<Packing> {
+    let file = default_packing_file(cache);
     if file.exists() {
         return read_packing(&file).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()));
     }
@@ -149,6 +162,19 @@ fn build_world(p: &Packing, bounds: Aabb, peers: bool) -> Result<World> {
 }
 
 pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
+    if a.capillary {
+        let cache = a.cache.clone().unwrap_or_else(default_cache);
+        let path = match &a.packing {
+            Some(p) => p.clone(),
+            None => {
+                default_packing(&cache)?;
+                default_packing_file(&cache)
+            }
+        };
+        let suctions: Vec<f64> = a.suctions.iter().map(|p| p.0).collect();
+        let threads = threads.map_or_else(|| vec![1, 2], |t| vec![t]);
+        return super::bench_capillary::run(&path, &suctions, &threads, a.lattice, a.json);
+    }
     let packing = match &a.packing {
         Some(f) => {
             read_packing(f).map_err(|e| refuse(format!("--packing {}: {e}", f.display())))?

@@ -2,8 +2,10 @@
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::time::Instant;
+use unsatdem::analysis::Analysis;
 use unsatdem::lab::{Run, RunError, RunIo};
 use unsatdem::output::run_dir::RunDir;
+use unsatdem::snapshot::Snapshot;
 
 pub struct Progress {
     dir: RunDir,
@@ -45,6 +47,20 @@ impl RunIo for Progress {
         self.dir.stage_end(run, stage)
     }
 
+    fn desaturation(&mut self, run: &Run) -> Result<(), RunError> {
+        self.dir.desaturation(run)
+    }
+
+    fn snapshot(
+        &mut self,
+        run: &Run,
+        label: &str,
+        snap: &Snapshot,
+        analysis: &Analysis,
+    ) -> Result<(), RunError> {
+        self.dir.snapshot(run, label, snap, analysis)
+    }
+
     fn progress(&mut self, run: &Run) {
         if self.bar.is_hidden() {
             return;
@@ -57,9 +73,20 @@ impl RunIo for Progress {
             .stages
             .get(run.stage)
             .map_or("done", |s| s.kind());
+        let detail = match &run.state {
+            unsatdem::lab::stage::StageState::TriaxialShear(sh) => format!(
+                " ε_a = {:.4}, q = {:.3e} Pa",
+                1.0 - w.walls.size()[sh.axis] / sh.length0,
+                run.series.last().and_then(|r| r.q).unwrap_or(0.0)
+            ),
+            _ if run.coupling.suction > 0.0 => {
+                format!(" s = {:.0} kPa", run.coupling.suction / 1e3)
+            }
+            _ => String::new(),
+        };
         self.bar.set_position(run.stage as u64);
         self.bar.set_message(format!(
-            "{kind}: step {} σ = {:.3e}/{:.3e}/{:.3e} Pa, e = {:.4}, UFR {:.2e}, {:.0} steps/s",
+            "{kind}{detail}: step {} σ = {:.3e}/{:.3e}/{:.3e} Pa, e = {:.4}, UFR {:.2e}, {:.0} steps/s",
             w.step,
             w.walls.pair_stress(0),
             w.walls.pair_stress(1),

@@ -74,8 +74,21 @@ fn start(s: Scenario, base: &Path, out: &Path, force: bool, abort: Option<u64>) 
             out.display()
         )));
     }
-    let world = initial_world(&s, base).map_err(refuse)?;
-    let mut run = Run::new(s, world);
+    let mut run = match s.sample.from.clone() {
+        Some(from) => {
+            let dir = base.join(&from);
+            let previous = RunDir::open(&dir)
+                .load()
+                .map_err(|e| refuse(format!("sample.from = {from:?}: {e}")))?;
+            if !previous.finished {
+                return Err(refuse(format!(
+                    "sample.from = {from:?}: that run has not finished"
+                )));
+            }
+            Run::branch(s, previous)
+        }
+        None => Run::new(s.clone(), initial_world(&s, base).map_err(refuse)?),
+    };
     let dir = RunDir::create(out, &run).with_context(|| format!("creating {}", out.display()))?;
     drive(&mut run, dir, abort)
 }

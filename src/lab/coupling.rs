@@ -3,7 +3,9 @@
 //! next update — every `update_interval` steps, or adaptively when bridge gaps have changed. s = 0 is the
 //! saturated state: no update ever runs and the step loop is exactly the dry one.
 
-use crate::capillary::{CapillaryError, CapillaryModel, CapillaryOptions, CapillaryResult, TorqueMode};
+use crate::capillary::{
+    CapillaryError, CapillaryModel, CapillaryOptions, CapillaryResult, TorqueMode,
+};
 use crate::dem::World;
 use crate::geometry::pairs_within;
 use crate::scenario::{Capillary, UpdateMode};
@@ -140,8 +142,16 @@ impl Coupling {
         if suction > 0.0 {
             self.update_now(world)?;
         } else {
-            world.particles.ext_force.iter_mut().for_each(|f| *f = DVec3::ZERO);
-            world.particles.ext_torque.iter_mut().for_each(|t| *t = DVec3::ZERO);
+            world
+                .particles
+                .ext_force
+                .iter_mut()
+                .for_each(|f| *f = DVec3::ZERO);
+            world
+                .particles
+                .ext_torque
+                .iter_mut()
+                .for_each(|t| *t = DVec3::ZERO);
         }
         Ok(())
     }
@@ -226,7 +236,9 @@ impl Coupling {
             step,
             sum_force,
             force_change: match self.last_change {
-                Some(prev) if prev.sum_force > 0.0 => (sum_force - prev.sum_force).abs() / prev.sum_force,
+                Some(prev) if prev.sum_force > 0.0 => {
+                    (sum_force - prev.sum_force).abs() / prev.sum_force
+                }
                 Some(prev) if prev.sum_force == sum_force => 0.0,
                 _ => f64::INFINITY,
             },
@@ -239,7 +251,8 @@ impl Coupling {
         self.last_change = Some(change);
         self.volume_at_update = volume;
         self.positions_at_update.clear();
-        self.positions_at_update.extend_from_slice(&world.particles.pos);
+        self.positions_at_update
+            .extend_from_slice(&world.particles.pos);
         self.box_at_update = (world.walls.lo, world.walls.hi);
         if self.update == UpdateMode::Adaptive {
             let r = self.meniscus_radius();

@@ -101,7 +101,11 @@ impl Run {
             None
         };
         let mut snap = self.world.snapshot(reference, axis, suction);
-        snap.capillary = self.coupling.result(&self.world).map_err(|e| RunError::Other(e.to_string()))?.cloned();
+        snap.capillary = self
+            .coupling
+            .result(&self.world)
+            .map_err(|e| RunError::Other(e.to_string()))?
+            .cloned();
         Ok(snap)
     }
 
@@ -136,15 +140,25 @@ impl Run {
             bounds: None,
         };
         let bounds = Aabb::new(w.walls.lo, w.walls.hi);
-        let voxel = self.scenario.pm.voxel.map_or_else(|| PmOptions::default_voxel(&packing), |v| v.0);
+        let voxel = self
+            .scenario
+            .pm
+            .voxel
+            .map_or_else(|| PmOptions::default_voxel(&packing), |v| v.0);
         let mut opts = PmOptions::new(voxel);
         opts.walls = match self.scenario.pm.walls {
             PmWalls::Solid => Walls::Solid,
             PmWalls::Open => Walls::Open,
         };
         opts.access = parse_access(&self.scenario.pm.access);
-        let curve = drainage_curve(&packing, &bounds, &[s], self.coupling.options.surface_tension, &opts)
-            .map_err(|e| RunError::Other(format!("pore morphology at s = {s} Pa: {e}")))?;
+        let curve = drainage_curve(
+            &packing,
+            &bounds,
+            &[s],
+            self.coupling.options.surface_tension,
+            &opts,
+        )
+        .map_err(|e| RunError::Other(format!("pore morphology at s = {s} Pa: {e}")))?;
         let step = &curve.steps[0];
         Ok(Some(Saturation {
             sr: step.sr,

@@ -1,10 +1,15 @@
 //! A run: the scenario's stages driven over one DEM world, step by step, as small state machines. The whole
 //! `Run` is the checkpoint: resuming it gives bitwise the result of an uninterrupted run.
 
+use super::coupling::Coupling;
+use super::record::DesatRow;
 use super::series::SeriesRow;
 use super::stage::{StageState, StageSummary};
+use crate::analysis::Analysis;
 use crate::dem::{DemError, World};
 use crate::scenario::Scenario;
+use crate::snapshot::Snapshot;
+use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, thiserror::Error)]
@@ -34,6 +39,20 @@ pub trait RunIo {
     fn stage_end(&mut self, run: &Run, stage: usize) -> Result<(), RunError>;
     /// A row was added to the series.
     fn series_row(&mut self, _run: &Run) -> Result<(), RunError> {
+        Ok(())
+    }
+    /// A desaturation step was recorded.
+    fn desaturation(&mut self, _run: &Run) -> Result<(), RunError> {
+        Ok(())
+    }
+    /// A snapshot is due: write its files.
+    fn snapshot(
+        &mut self,
+        _run: &Run,
+        _label: &str,
+        _snap: &Snapshot,
+        _analysis: &Analysis,
+    ) -> Result<(), RunError> {
         Ok(())
     }
     /// Called after every check of the stop criteria.
@@ -70,12 +89,19 @@ pub struct Run {
     /// Σ 4/3·π·R³.
     pub solid_volume: f64,
     pub finished: bool,
+    /// Capillary forces held by the DEM (SPEC 3.7).
+    pub coupling: Coupling,
+    /// Equilibrated desaturation steps.
+    pub desat_rows: Vec<DesatRow>,
+    /// Reference positions of the displacements (start of the current test).
+    pub displacement_ref: Vec<DVec3>,
     /// Wall-clock seconds spent stepping, over all sittings (not part of the bitwise-reproducible outputs).
     pub compute_seconds: f64,
 }
 
 impl Run {
     pub fn new(scenario: Scenario, world: World) -> Self {
+        let coupling = Coupling::new(&scenario.capillary);
         let solid_volume = world.particles.solid_volume();
         let volume_ref = world.walls.volume();
         Self {
@@ -88,6 +114,34 @@ impl Run {
             volume_ref,
             solid_volume,
             finished: false,
+            coupling,
+            desat_rows: Vec::new(),
+            displacement_ref: Vec::new(),
+            compute_seconds: 0.0,
+        }
+    }
+
+    /// A new run of `scenario` that starts from the final state of `previous` (SPEC 5.5 `sample.from`):
+    /// the complete mechanical state, contact histories and held capillary forces included, so that the
+    /// branched test is the same as the chained run.
+    pub fn branch(scenario: Scenario, previous: Run) -> Self {
+        let solid_volume = previous.solid_volume;
+        let volume_ref = previous.world.walls.volume();
+        let mut coupling = previous.coupling;
+        coupling.reconfigure(&scenario.capillary);
+        Self {
+            scenario,
+            world: previous.world,
+            stage: 0,
+            state: StageState::Start,
+            series: Vec::new(),
+            summaries: Vec::new(),
+            volume_ref,
+            solid_volume,
+            finished: false,
+            coupling,
+            desat_rows: Vec::new(),
+            displacement_ref: Vec::new(),
             compute_seconds: 0.0,
         }
     }
@@ -120,34 +174,33 @@ impl Run {
             if matches!(self.state, StageState::Start) {
                 self.begin_stage()?;
             }
-            let next = self.world.step + 1;
-            // Monitors (UFR, energy) only where a check or a series row reads them.
-            self.world.monitor =
-                next.is_multiple_of(check_every) || next.is_multiple_of(self.series_every());
+            // Monitors (UFR, energy) only where a check, a row or a capillary update reads them.
+            self.world.monitor = self.monitor_next();
             self.world.step()?;
             let step = self.world.step;
             if abort_at_step == Some(step) {
                 std::process::exit(137);
             }
-            if step.is_multiple_of(self.series_every()) {
-                let row = self.series_row();
-                self.series.push(row);
-                io.series_row(self)?;
+            let updated = self
+                .coupling
+                .after_step(&mut self.world)
+                .map_err(|e| RunError::Other(e.to_string()))?;
+            if self.after_step(updated, io)? {
+                let done = self.stage;
+                self.compute_seconds = base_seconds + started.elapsed().as_secs_f64();
+                self.end_stage()?;
+                io.stage_end(self, done)?;
+                io.checkpoint(self)?;
             }
             if step.is_multiple_of(check_every) {
                 self.compute_seconds = base_seconds + started.elapsed().as_secs_f64();
-                if self.check_stage()? {
-                    let done = self.stage;
-                    self.end_stage();
-                    io.stage_end(self, done)?;
-                    io.checkpoint(self)?;
-                }
                 io.progress(self);
             }
             if out.checkpoint_every > 0
                 && step.is_multiple_of(out.checkpoint_every)
                 && !self.finished
             {
+                self.compute_seconds = base_seconds + started.elapsed().as_secs_f64();
                 io.checkpoint(self)?;
             }
         }
@@ -155,13 +208,14 @@ impl Run {
         Ok(())
     }
 
-    fn end_stage(&mut self) {
-        let summary = self.stage_summary();
+    fn end_stage(&mut self) -> Result<(), RunError> {
+        let summary = self.stage_summary()?;
         self.summaries.push(summary);
         self.stage += 1;
         self.state = StageState::Start;
         if self.stage >= self.scenario.stages.len() {
             self.finished = true;
         }
+        Ok(())
     }
 }

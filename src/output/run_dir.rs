@@ -2,10 +2,14 @@
 //! `checkpoint.bin`, each written atomically as the run goes.
 
 use super::checkpoint::{CheckpointError, read_checkpoint, write_checkpoint};
+use super::snapshot_files::write_snapshot;
 use super::write_atomic;
+use crate::analysis::Analysis;
 use crate::geometry::{Aabb, Packing, write_packing};
+use crate::lab::record::desaturation_csv;
 use crate::lab::run::{Run, RunError, RunIo};
 use crate::lab::series::series_csv;
+use crate::snapshot::Snapshot;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 
@@ -82,6 +86,38 @@ impl RunIo for RunDir {
         self.write_packing(run)?;
         self.write_series(run)?;
         self.write_summary(run)?;
+        Ok(())
+    }
+
+    fn desaturation(&mut self, run: &Run) -> Result<(), RunError> {
+        write_atomic(
+            &self.path.join("desaturation.csv"),
+            desaturation_csv(&run.desat_rows).as_bytes(),
+        )?;
+        Ok(())
+    }
+
+    fn snapshot(
+        &mut self,
+        run: &Run,
+        label: &str,
+        snap: &Snapshot,
+        analysis: &Analysis,
+    ) -> Result<(), RunError> {
+        if run.scenario.output.vtk {
+            write_snapshot(
+                &self.path,
+                label,
+                snap,
+                analysis,
+                run.scenario.output.vtk_caps,
+            )?;
+        } else {
+            let dir = self.path.join("snapshots").join(label);
+            std::fs::create_dir_all(&dir)?;
+            let text = serde_json::to_string_pretty(analysis).expect("analysis serialises");
+            write_atomic(&dir.join("analysis.json"), text.as_bytes())?;
+        }
         Ok(())
     }
 }
