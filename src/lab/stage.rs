@@ -51,6 +51,8 @@ pub struct Shear {
     pub warned_inertia: bool,
     /// The suctions the sample went through before shearing.
     pub path: Vec<f64>,
+    /// Sr by pore morphology at the start of shear (1 at s = 0; None without PM).
+    pub sr0: Option<f64>,
 }
 
 /// What a finished stage reports (SPEC 5.2–5.4).
@@ -88,6 +90,23 @@ pub struct StageSummary {
     pub peak_axial_strain: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub residual_q: Option<f64>,
+    /// Mean contact stress p^c at the peak and over the residual window (SPEC 6).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p_peak: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p_residual: Option<f64>,
+    /// χ and Sr at the start of shear and over the residual window (end of the test for Sr).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub chi_start: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub chi_residual: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sr_start: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sr_residual: Option<f64>,
+    /// Mean Z over the residual window.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub z_residual: Option<f64>,
     /// Capillary updates and the seconds they took (timing, not reproducible).
     pub capillary_updates: u64,
 }
@@ -449,6 +468,7 @@ impl Run {
         self.world.walls.control[axis] = WallControl::Strain { rate, length0 };
         self.displacement_ref = self.world.particles.pos.clone();
         self.volume_ref = self.world.walls.volume();
+        let sr0 = self.saturation()?.map(|x| x.sr);
         let sh = Shear {
             start_step,
             shear_start: self.world.step,
@@ -460,6 +480,7 @@ impl Run {
             next_snapshot: 0,
             warned_inertia: false,
             path,
+            sr0,
         };
         self.state = StageState::TriaxialShear(sh.clone());
         self.record_shear(sh, io)?;
@@ -632,7 +653,31 @@ impl Run {
                 s.peak_q = Some(sp.peak_q);
                 s.peak_axial_strain = Some(sp.peak_axial_strain);
                 s.residual_q = Some(sp.residual_q);
+                s.p_peak = Some(sp.p_peak);
+                s.p_residual = Some(sp.p_residual);
             }
+            let shear: Vec<&SeriesRow> = self
+                .series
+                .iter()
+                .filter(|r| r.step >= sh.shear_start && r.axial_strain.is_some())
+                .collect();
+            let end = shear.last().and_then(|r| r.axial_strain).unwrap_or(0.0);
+            let window: Vec<&&SeriesRow> = shear
+                .iter()
+                .filter(|r| {
+                    r.axial_strain.unwrap_or(0.0)
+                        >= end - crate::analysis::envelope::RESIDUAL_WINDOW
+                })
+                .collect();
+            let mean = |f: &dyn Fn(&SeriesRow) -> Option<f64>| {
+                let v: Vec<f64> = window.iter().filter_map(|r| f(r)).collect();
+                (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+            };
+            s.chi_start = shear.first().and_then(|r| r.chi);
+            s.chi_residual = mean(&|r| r.chi);
+            s.z_residual = mean(&|r| Some(r.z));
+            s.sr_start = sh.sr0;
+            s.sr_residual = self.saturation()?.map(|x| x.sr);
         }
         Ok(s)
     }
