@@ -4,6 +4,7 @@
 pub mod alloc;
 mod bench_capillary;
 mod bench_cmd;
+mod campaign_cmd;
 mod capillary_cmd;
 mod pm_cmd;
 mod progress;
@@ -53,6 +54,8 @@ enum Command {
     Capillary(capillary_cmd::Args),
     /// Pore-morphology drainage curve (water retention) of a packing (SPEC 4).
     Pm(pm_cmd::Args),
+    /// Run a campaign: a matrix of tests over shared preparations, parallel and resumable (SPEC 5.6).
+    Campaign(campaign_cmd::Args),
     /// Write DIR/report.html (figures, tables, scenario) from a run or campaign folder (SPEC 7).
     Report(report_cmd::Args),
 }
@@ -91,6 +94,7 @@ pub fn main() -> ExitCode {
         Command::Capillary(a) => capillary_cmd::run(a),
         Command::Pm(a) => pm_cmd::run(a),
         Command::Report(a) => report_cmd::run(a),
+        Command::Campaign(a) => campaign_cmd::run(a, cli.threads),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
