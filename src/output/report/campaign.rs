@@ -55,7 +55,13 @@ fn job_folder(dir: &Path, job: &str) -> Option<PathBuf> {
 pub fn campaign_figures(dir: &Path, t: &Table) -> Result<(Vec<ReportFigure>, String), ReportError> {
     let mut figs = Vec::new();
     let mut html = String::new();
-    let dens = t.text("density");
+    // Tests of the extra matrix axes of a campaign (column `variant`) are grouped apart.
+    let dens: Vec<String> = t
+        .text("density")
+        .into_iter()
+        .zip(t.text("variant"))
+        .map(|(d, v)| if v.is_empty() { d } else { format!("{d} ({v})") })
+        .collect();
     let groups = group_by(&dens);
     let mut fit_rows = Vec::new();
     for (state, p, q) in [
@@ -151,6 +157,8 @@ pub fn campaign_figures(dir: &Path, t: &Table) -> Result<(Vec<ReportFigure>, Str
         });
     }
     figs.extend(curves_of_jobs(dir, t, &groups)?);
+    let (desat_figs, desat_html) = desaturation_jobs(dir)?;
+    figs.extend(desat_figs);
     let cols = [
         "sigma3",
         "suction",
@@ -202,6 +210,42 @@ pub fn campaign_figures(dir: &Path, t: &Table) -> Result<(Vec<ReportFigure>, Str
         ],
         &rows,
     ));
+    html.push_str(&desat_html);
+    Ok((figs, html))
+}
+
+/// The desaturation tests of a campaign: every DIR/jobs/<job>/desaturation.csv, figures named after the job.
+fn desaturation_jobs(dir: &Path) -> Result<(Vec<ReportFigure>, String), ReportError> {
+    let Ok(entries) = std::fs::read_dir(dir.join("jobs")) else {
+        return Ok((Vec::new(), String::new()));
+    };
+    let mut folders: Vec<PathBuf> = entries
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.join("desaturation.csv").is_file())
+        .collect();
+    folders.sort();
+    let (mut figs, mut html) = (Vec::new(), String::new());
+    for folder in folders {
+        let job = folder
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let Some(t) = Table::read(&folder.join("desaturation.csv"))? else {
+            continue;
+        };
+        let fit = super::read_summary(&folder)?.and_then(|s| s.swcc_fit);
+        let (f, h) = super::run::desaturation_figures(&t, fit.as_ref())?;
+        figs.extend(f.into_iter().map(|mut x| {
+            x.id = format!("{job}-{}", x.id);
+            x.caption = format!("{job}: {}", x.caption);
+            x
+        }));
+        html.push_str(&format!(
+            "<h3>Desaturation test <code>{}</code></h3>\n{h}",
+            super::html::escape(&job)
+        ));
+    }
     Ok((figs, html))
 }
 
