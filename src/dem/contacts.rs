@@ -13,19 +13,18 @@ pub struct PairState {
     pub j: u32,
     /// Tangential spring force on j (on i it is the opposite), perpendicular to `normal`; zero when open.
     pub shear: DVec3,
-    /// Contact normal (i → j) at the step that last updated `shear`.
+    /// Contact normal (i → j) at the step that last updated `shear`; zero while the pair is open.
     pub normal: DVec3,
 }
 
-/// What the pair pass leaves for particle j in the gather pass of the same step (not part of the state).
+/// What the pair pass leaves for particle j in the gather pass of the same step (not part of the state);
+/// zero for an open pair, so that the gather adds it without a test.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PairOut {
-    /// Total contact force on j (N); meaningful only when `half_overlap > 0`.
+    /// Total contact force on j (N).
     pub force: DVec3,
-    /// Contact torque on j (N·m); meaningful only in contact.
+    /// Contact torque on j (N·m).
     pub torque_j: DVec3,
-    /// δ/2, with δ the overlap; 0 when not in contact.
-    pub half_overlap: f64,
 }
 
 /// What the pair pass sums for particle i over its own row (partners j > i, ascending).
@@ -38,6 +37,9 @@ pub struct RowSum {
     pub contacts: u32,
 }
 
+/// Bit of `Contacts::partners` set while a pair may hold a history or a non-zero output.
+pub(crate) const TOUCHED: u32 = 1 << 31;
+
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Contacts {
     pub pairs: Vec<PairState>,
@@ -47,15 +49,21 @@ pub struct Contacts {
     pub ref_pos: Vec<DVec3>,
     /// Verlet skin (m).
     pub skin: f64,
+    /// Pair-pass outputs in gather order: the pairs in which particle j is the second particle, by
+    /// ascending i, at `incoming_start[j]..incoming_start[j + 1]` (the transpose of the rows).
     #[serde(skip)]
     pub out: Vec<PairOut>,
     #[serde(skip)]
     pub rows: Vec<RowSum>,
-    /// For each particle, the indices of the pairs in which it is j, by ascending i (transpose of rows).
     #[serde(skip)]
     pub incoming_start: Vec<u32>,
+    /// Each pair's place in `out`: a permutation of 0..pairs.len().
     #[serde(skip)]
-    pub incoming: Vec<u32>,
+    slot: Vec<u32>,
+    /// Each pair's j, with `TOUCHED` set while the pair may hold a history or a non-zero output: the pair
+    /// pass tests contact from this compact array and reads a pair's history only when needed.
+    #[serde(skip)]
+    partners: Vec<u32>,
 }
 
 impl Contacts {
@@ -107,27 +115,41 @@ impl Contacts {
         self.index(n);
     }
 
-    /// Rebuild the derived arrays (after a rebuild or a restart from a checkpoint).
+    /// Rebuild the derived arrays (after a rebuild, a restart from a checkpoint, or an edit of `pairs`).
     pub fn index(&mut self, n: usize) {
+        assert!(
+            n < TOUCHED as usize,
+            "too many particles for 31-bit indices"
+        );
         self.out.clear();
         self.out.resize(self.pairs.len(), PairOut::default());
         self.rows.clear();
         self.rows.resize(n, RowSum::default());
         let mut counts = vec![0u32; n + 1];
         for p in &self.pairs {
+            assert!(
+                p.i < p.j && (p.j as usize) < n,
+                "pair ({}, {}) of {n} particles",
+                p.i,
+                p.j
+            );
             counts[p.j as usize + 1] += 1;
         }
         for k in 0..n {
             counts[k + 1] += counts[k];
         }
         let mut fill = counts.clone();
-        self.incoming.clear();
-        self.incoming.resize(self.pairs.len(), 0);
-        for (idx, p) in self.pairs.iter().enumerate() {
-            let slot = &mut fill[p.j as usize];
-            self.incoming[*slot as usize] = idx as u32;
-            *slot += 1;
-        }
+        self.slot.clear();
+        self.slot.extend(self.pairs.iter().map(|p| {
+            let s = &mut fill[p.j as usize];
+            *s += 1;
+            *s - 1
+        }));
+        self.partners.clear();
+        self.partners.extend(self.pairs.iter().map(|p| {
+            let held = p.shear != DVec3::ZERO || p.normal != DVec3::ZERO;
+            p.j | if held { TOUCHED } else { 0 }
+        }));
         self.incoming_start = counts;
     }
 
@@ -135,11 +157,40 @@ impl Contacts {
         self.row_start[i] as usize..self.row_start[i + 1] as usize
     }
 
-    pub fn incoming(&self, j: usize) -> &[u32] {
-        &self.incoming[self.incoming_start[j] as usize..self.incoming_start[j + 1] as usize]
+    /// The outputs of the pairs in which `j` is the second particle, by ascending first particle.
+    pub fn incoming(&self, j: usize) -> &[PairOut] {
+        &self.out[self.incoming_start[j] as usize..self.incoming_start[j + 1] as usize]
     }
 
     pub fn is_indexed(&self, n: usize) -> bool {
-        self.row_start.len() == n + 1 && self.out.len() == self.pairs.len() && self.rows.len() == n
+        let m = self.pairs.len();
+        self.row_start.len() == n + 1
+            && self.incoming_start.len() == n + 1
+            && self.rows.len() == n
+            && self.out.len() == m
+            && self.slot.len() == m
+            && self.partners.len() == m
     }
+
+    /// The arrays the pair pass works on.
+    pub(crate) fn pass_arrays(&mut self) -> PassArrays<'_> {
+        PassArrays {
+            row_start: &self.row_start,
+            pairs: &mut self.pairs,
+            partners: &mut self.partners,
+            slot: &self.slot,
+            out: &mut self.out,
+            rows: &mut self.rows,
+        }
+    }
+}
+
+/// Borrowed pieces of `Contacts` for the pair pass.
+pub(crate) struct PassArrays<'a> {
+    pub row_start: &'a [u32],
+    pub pairs: &'a mut [PairState],
+    pub partners: &'a mut [u32],
+    pub slot: &'a [u32],
+    pub out: &'a mut [PairOut],
+    pub rows: &'a mut [RowSum],
 }

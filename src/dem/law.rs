@@ -1,14 +1,15 @@
 //! Contact force laws (SPEC 2.2). A law gives the stiffnesses, damping and friction of a pair; the kernel in
 //! `pair_force.rs` is generic over it, so a new law plugs in here without touching the step loop.
 
+use super::lanes::Real;
 use serde::{Deserialize, Serialize};
 
-/// What the contact kernel asks of a force law for one pair.
+/// What the contact kernel asks of a force law for one pair (or one pair per lane: see `Real`).
 pub trait PairLaw: Sync {
     /// Normal and tangential spring stiffness (N/m) for radii `ra`, `rb`.
-    fn stiffness(&self, ra: f64, rb: f64) -> (f64, f64);
+    fn stiffness<T: Real>(&self, ra: T, rb: T) -> (T, T);
     /// Viscous normal and tangential damping coefficients (N·s/m) for effective mass `m_eff` and `kn`.
-    fn damping(&self, m_eff: f64, kn: f64) -> (f64, f64);
+    fn damping<T: Real>(&self, m_eff: T, kn: T) -> (T, T);
     /// Coulomb friction coefficient μ.
     fn friction(&self) -> f64;
     /// Whether `damping` can be non-zero (lets the kernel skip the relative-velocity work).
@@ -29,14 +30,18 @@ pub struct RadiusScaled {
 
 impl PairLaw for RadiusScaled {
     #[inline(always)]
-    fn stiffness(&self, ra: f64, rb: f64) -> (f64, f64) {
+    fn stiffness<T: Real>(&self, ra: T, rb: T) -> (T, T) {
         // SPEC 2.2: K_n = k_r·R*, R* = 2·R_A·R_B/(R_A + R_B); K_s = (K_s/K_n)·K_n.
-        let kn = self.kn_over_r * 2.0 * ra * rb / (ra + rb);
-        (kn, self.ks_over_kn * kn)
+        let kn = T::splat(self.kn_over_r * 2.0) * ra * rb / (ra + rb);
+        (kn, T::splat(self.ks_over_kn) * kn)
     }
     #[inline(always)]
-    fn damping(&self, m_eff: f64, kn: f64) -> (f64, f64) {
-        (2.0 * self.normal_damping_ratio * (m_eff * kn).sqrt(), 0.0)
+    fn damping<T: Real>(&self, m_eff: T, kn: T) -> (T, T) {
+        // SPEC 2.2 option: c_n = 2ζ·sqrt(m*·K_n).
+        (
+            T::splat(2.0 * self.normal_damping_ratio) * (m_eff * kn).sqrt(),
+            T::splat(0.0),
+        )
     }
     #[inline(always)]
     fn friction(&self) -> f64 {
@@ -63,12 +68,15 @@ pub struct Global {
 
 impl PairLaw for Global {
     #[inline(always)]
-    fn stiffness(&self, _ra: f64, _rb: f64) -> (f64, f64) {
-        (self.kn, self.kt)
+    fn stiffness<T: Real>(&self, _ra: T, _rb: T) -> (T, T) {
+        (T::splat(self.kn), T::splat(self.kt))
     }
     #[inline(always)]
-    fn damping(&self, m_eff: f64, _kn: f64) -> (f64, f64) {
-        (self.gamma_n * m_eff, self.gamma_t * m_eff)
+    fn damping<T: Real>(&self, m_eff: T, _kn: T) -> (T, T) {
+        (
+            T::splat(self.gamma_n) * m_eff,
+            T::splat(self.gamma_t) * m_eff,
+        )
     }
     #[inline(always)]
     fn friction(&self) -> f64 {

@@ -2,14 +2,17 @@
 //! with servo control, neighbour lists and leapfrog integration.
 
 mod contacts;
+mod lanes;
 mod law;
 mod pair_force;
+mod pair_pass;
 mod particles;
 mod snapshot;
 mod walls;
 mod world;
 
 pub use contacts::{Contacts, PairOut, PairState};
+pub use lanes::{F2, Real, V3};
 pub use law::{ContactLaw, Global, PairLaw, RadiusScaled};
 pub use particles::Particles;
 pub use walls::{WallControl, WallLoad, Walls};

@@ -1,130 +1,130 @@
 //! The contact kernel (SPEC 2.2): linear normal spring, incremental tangential spring carried objectively
-//! from step to step, Coulomb limit. Sign convention: `shear` and every force stored here act on particle j
-//! of the pair (i < j); particle i receives the opposite force.
+//! from step to step, Coulomb limit. Sign convention: `shear` and every force computed here act on particle
+//! j of the pair (i < j); particle i receives the opposite force. The kernel is generic over the number
+//! type, so one contact (`f64`) and two contacts side by side (`F2`) run the same arithmetic.
 
-use super::contacts::{PairOut, PairState};
+use super::lanes::{Real, V3};
 use super::law::PairLaw;
-use glam::DVec3;
 
-/// Particle fields the kernel reads.
-pub struct PairInputs<'a> {
-    pub pos: &'a [DVec3],
-    pub vel: &'a [DVec3],
-    pub omega: &'a [DVec3],
-    pub radius: &'a [f64],
-    pub mass: &'a [f64],
-    pub dt: f64,
+/// One contact (or one per lane) as the kernel reads it; `d = x_j − x_i` with |d| < R_i + R_j.
+#[derive(Clone, Copy)]
+pub struct ContactIn<T> {
+    pub d: V3<T>,
+    pub ra: T,
+    pub rb: T,
+    /// v_j − v_i (half-step velocities).
+    pub dv: V3<T>,
+    pub wa: V3<T>,
+    pub wb: V3<T>,
+    pub ma: T,
+    pub mb: T,
+    /// Tangential spring force on j and the normal it was last carried to (both zero for a new contact).
+    pub shear: V3<T>,
+    pub normal: V3<T>,
 }
 
-/// Rotate `v` by the rotation taking unit vector `a` onto unit vector `b` (Rodrigues, axis a × b).
+/// What the kernel gives back: the new history and the forces and torques of the pair.
+#[derive(Clone, Copy)]
+pub struct ContactOut<T> {
+    pub shear: V3<T>,
+    pub normal: V3<T>,
+    /// Total contact force on j.
+    pub force: V3<T>,
+    pub torque_i: V3<T>,
+    pub torque_j: V3<T>,
+}
+
+/// Rotate `v` by the rotation taking unit vector `a` onto unit vector `b` (Rodrigues, axis a × b); the
+/// zero vector (a new contact's history) stays zero.
 #[inline(always)]
-fn rotate_between(v: DVec3, a: DVec3, b: DVec3) -> DVec3 {
+pub fn rotate_between<T: Real>(v: V3<T>, a: V3<T>, b: V3<T>) -> V3<T> {
     let k = a.cross(b);
     let c = a.dot(b);
-    if c <= -1.0 + 1e-12 {
-        // Opposite normals cannot follow from one step of a stable run; drop the direction.
-        return -v;
-    }
-    v * c + k.cross(v) + k * (k.dot(v) / (1.0 + c))
+    let one = T::splat(1.0);
+    let turned = v.scale(c) + k.cross(v) + k.scale(k.dot(v) / (one + c));
+    // Opposite normals cannot follow from one step of a stable run; drop the direction.
+    V3::select(c.le(T::splat(-1.0 + 1e-12)), -v, turned)
 }
 
-/// Rotate `v` about unit axis `n` by angle `phi` (small angles by series, exact to round-off).
+/// Rotate `v`, perpendicular to unit axis `n`, about `n` by angle `phi`: v·cos φ + (n × v)·sin φ (the
+/// axial part n·(n·v)(1 − cos φ) of Rodrigues' formula vanishes for a tangential vector).
 #[inline(always)]
-fn rotate_about(v: DVec3, n: DVec3, phi: f64) -> DVec3 {
-    let (s, c) = if phi.abs() < 1e-3 {
-        let p2 = phi * phi;
-        (phi * (1.0 - p2 / 6.0), 1.0 - 0.5 * p2 * (1.0 - p2 / 12.0))
-    } else {
-        phi.sin_cos()
-    };
-    v * c + n.cross(v) * s + n * (n.dot(v) * (1.0 - c))
+pub fn rotate_about<T: Real>(v: V3<T>, n: V3<T>, phi: T) -> V3<T> {
+    let (s, c) = phi.sin_cos_small();
+    v.scale(c) + n.cross(v).scale(s)
 }
 
-/// Update one pair: its history and what the gather pass needs for j. Returns the torque on i, or `None`
-/// when the pair is not in contact.
+/// Update one contact (or one per lane).
 #[inline(always)]
-pub fn pair_force<L: PairLaw>(
-    law: &L,
-    inp: &PairInputs,
-    st: &mut PairState,
-    out: &mut PairOut,
-) -> Option<DVec3> {
-    let (a, b) = (st.i as usize, st.j as usize);
-    let (ra, rb) = (inp.radius[a], inp.radius[b]);
-    let dvec = inp.pos[b] - inp.pos[a];
-    let d2 = dvec.length_squared();
-    let rs = ra + rb;
-    if d2 >= rs * rs {
-        // A liquid bridge is not a contact; the history of an open contact is dropped (SPEC 2.2). Only what
-        // changed is written: most Verlet pairs stay open for many steps.
-        if st.shear != DVec3::ZERO {
-            st.shear = DVec3::ZERO;
-        }
-        if out.half_overlap != 0.0 {
-            out.half_overlap = 0.0;
-        }
-        return None;
-    }
-    let d = d2.sqrt();
-    let n = dvec / d;
-    let overlap = rs - d;
-    let (kn, ks) = law.stiffness(ra, rb);
-    let (wa, wb) = (inp.omega[a], inp.omega[b]);
-    let mut shear = st.shear;
-    if shear != DVec3::ZERO {
-        // SPEC 2.2: carry the history into the current tangent plane, then turn it with the pair's twist.
-        shear = rotate_between(shear, st.normal, n);
-        shear = rotate_about(shear, n, 0.5 * (wa + wb).dot(n) * inp.dt);
-    }
-    // SPEC 2.2: velocity of j's contact point relative to i's.
-    let arm_a = ra - 0.5 * overlap;
-    let arm_b = rb - 0.5 * overlap;
-    let v_rel = inp.vel[b] - inp.vel[a] + wb.cross(-arm_b * n) - wa.cross(arm_a * n);
-    let v_n = v_rel.dot(n);
-    let v_t = v_rel - v_n * n;
-    shear -= ks * inp.dt * v_t;
+pub fn contact<T: Real, L: PairLaw>(law: &L, dt: f64, c: &ContactIn<T>) -> ContactOut<T> {
+    let d2 = c.d.dot(c.d);
+    let dist = d2.sqrt();
+    let inv_d = T::splat(1.0) / dist;
+    let n = c.d.scale(inv_d);
+    let overlap = c.ra + c.rb - dist;
+    let (kn, ks) = law.stiffness(c.ra, c.rb);
+    let half = T::splat(0.5);
+    // SPEC 2.2: carry the history into the current tangent plane, then turn it with the pair's twist.
+    let shear = rotate_between(c.shear, c.normal, n);
+    let twist = half * (c.wa + c.wb).dot(n) * T::splat(dt);
+    let mut shear = rotate_about(shear, n, twist);
+    // SPEC 2.2: velocity of j's contact point relative to i's,
+    // v_j − v_i + ω_j × (−(R_j − δ/2)·n) − ω_i × ((R_i − δ/2)·n) = v_j − v_i + n × (arm_i·ω_i + arm_j·ω_j).
+    let arm_a = c.ra - half * overlap;
+    let arm_b = c.rb - half * overlap;
+    let spin = n.cross(c.wa.scale(arm_a) + c.wb.scale(arm_b));
+    // n × (…) has no normal part: v_n comes from the centre velocities alone.
+    let v_n = c.dv.dot(n);
+    let v_t = c.dv - n.scale(v_n) + spin;
+    shear = shear - v_t.scale(ks * T::splat(dt));
     let mut f_n = kn * overlap;
     let mut f_t = shear;
     if law.is_viscous() {
-        let (ma, mb) = (inp.mass[a], inp.mass[b]);
-        let (cn, ct) = law.damping(ma * mb / (ma + mb), kn);
-        f_n -= cn * v_n;
-        f_t -= ct * v_t;
+        let (cn, ct) = law.damping(c.ma * c.mb / (c.ma + c.mb), kn);
+        f_n = f_n - cn * v_n;
+        f_t = f_t - v_t.scale(ct);
     }
     // Coulomb: |F_t| ≤ μ·|F_n|; a sliding contact is scaled back onto the cone.
-    let limit = law.friction() * f_n.abs();
-    let ft2 = f_t.length_squared();
-    if ft2 > limit * limit {
-        let scale = limit / ft2.sqrt();
-        f_t *= scale;
-        shear = f_t;
-    }
-    st.shear = shear;
-    st.normal = n;
-    out.force = f_n * n + f_t;
+    let limit = T::splat(law.friction()) * f_n.abs();
+    let ft2 = f_t.dot(f_t);
+    let sliding = ft2.gt(limit * limit);
+    let f_t = f_t.scale(T::select(sliding, limit / ft2.sqrt(), T::splat(1.0)));
+    let shear = V3::select(sliding, f_t, shear);
     // Torques about the centres from F_t at the contact point: −(R − δ/2)·(n × F_t) on both particles.
     let moment = n.cross(f_t);
-    out.torque_j = -arm_b * moment;
-    out.half_overlap = 0.5 * overlap;
-    Some(-arm_a * moment)
+    ContactOut {
+        shear,
+        normal: n,
+        force: n.scale(f_n) + f_t,
+        torque_i: moment.scale(-arm_a),
+        torque_j: moment.scale(-arm_b),
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::DVec3;
+
+    fn v(x: DVec3) -> V3<f64> {
+        x.into()
+    }
 
     #[test]
     fn rotations_are_exact_isometries() {
         let a = DVec3::new(1.0, 2.0, 2.0) / 3.0;
         let b = DVec3::new(0.0, 0.6, 0.8);
-        let v = a.any_orthonormal_vector() * 3.0;
-        let w = rotate_between(v, a, b);
+        let t = a.any_orthonormal_vector() * 3.0;
+        let w: DVec3 = rotate_between(v(t), v(a), v(b)).into();
         assert!((w.length() - 3.0).abs() < 1e-14);
         assert!(w.dot(b).abs() < 1e-14);
-        let u = rotate_about(w, b, 0.3);
+        let u: DVec3 = rotate_about(v(w), v(b), 0.3).into();
         assert!((u.length() - 3.0).abs() < 1e-14);
         assert!((u.dot(w) / 9.0 - 0.3f64.cos()).abs() < 1e-14);
-        let small = rotate_about(w, b, 1e-4);
+        assert!(u.dot(b).abs() < 1e-14);
+        let small: DVec3 = rotate_about(v(w), v(b), 1e-4).into();
         assert!((small.dot(w) / 9.0 - 1e-4f64.cos()).abs() < 1e-15);
+        let fresh: DVec3 = rotate_between(V3::splat(0.0), V3::splat(0.0), v(b)).into();
+        assert_eq!(fresh, DVec3::ZERO);
     }
 }

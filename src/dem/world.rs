@@ -3,9 +3,9 @@
 //! held external forces, applies local damping and integrates (leapfrog). Global sums use fixed-size chunks
 //! combined in index order, so the result never depends on the number of threads.
 
-use super::contacts::{Contacts, PairOut, PairState, RowSum};
+use super::contacts::{Contacts, RowSum};
 use super::law::{ContactLaw, PairLaw};
-use super::pair_force::{PairInputs, pair_force};
+use super::pair_pass::{PassInputs, pair_pass};
 use super::particles::Particles;
 use super::walls::{WallLoad, Walls};
 use glam::DVec3;
@@ -250,26 +250,16 @@ impl World {
 
     fn pair_pass<L: PairLaw>(&mut self, law: &L) {
         let p = &self.particles;
-        let inp = PairInputs {
-            pos: &p.pos,
-            vel: &p.vel,
-            omega: &p.omega,
-            radius: &p.radius,
-            mass: &p.mass,
+        let n = p.len();
+        let inp = PassInputs {
+            pos: &p.pos[..n],
+            vel: &p.vel[..n],
+            omega: &p.omega[..n],
+            radius: &p.radius[..n],
+            mass: &p.mass[..n],
             dt: self.dt,
         };
-        let c = &mut self.contacts;
-        let n = p.len();
-        rows_pass(
-            law,
-            &inp,
-            0..n,
-            &c.row_start,
-            &mut c.pairs,
-            &mut c.out,
-            &mut c.rows,
-            self.monitor,
-        );
+        pair_pass(law, &inp, self.contacts.pass_arrays(), self.monitor);
     }
 
     fn gather_and_integrate(&mut self) {
@@ -282,9 +272,18 @@ impl World {
         let (lo, hi) = (self.walls.lo, self.walls.hi);
         let vmax2 = (0.1 * self.r_min / dt).powi(2);
         let contacts = &self.contacts;
+        let (out, incoming_start) = (&contacts.out, &contacts.incoming_start[..n + 1]);
         let p = &mut self.particles;
-        let (radius, inv_m, inv_i, mass) = (&p.radius, &p.inv_mass, &p.inv_inertia, &p.mass);
-        let (ext_f, ext_t) = (&p.ext_force, &p.ext_torque);
+        let fixed = Fixed {
+            radius: &p.radius[..n],
+            inv_mass: &p.inv_mass[..n],
+            inv_inertia: &p.inv_inertia[..n],
+            mass: &p.mass[..n],
+            ext_force: &p.ext_force[..n],
+            ext_torque: &p.ext_torque[..n],
+            ref_pos: &contacts.ref_pos[..n],
+            rows: &contacts.rows[..n],
+        };
         p.pos
             .par_chunks_mut(CHUNK)
             .zip(p.vel.par_chunks_mut(CHUNK))
@@ -294,23 +293,24 @@ impl World {
             .for_each(|(c, (((xs, vs), ws), sums))| {
                 *sums = ChunkSums::default();
                 let base = c * CHUNK;
-                for k in 0..xs.len() {
+                let m = xs.len();
+                let (vs, ws) = (&mut vs[..m], &mut ws[..m]);
+                let f = fixed.chunk(base..base + m);
+                let starts = &incoming_start[base..base + m + 1];
+                for k in 0..m {
                     let g = base + k;
-                    let r = radius[g];
-                    let mut f = DVec3::ZERO;
-                    let mut t = DVec3::ZERO;
-                    // Partners below g by ascending index, then the row sum of the partners above g: a fixed
-                    // order for every particle, whatever the thread count.
-                    for &pi in contacts.incoming(g) {
-                        let o = &contacts.out[pi as usize];
-                        if o.half_overlap > 0.0 {
-                            f += o.force;
-                            t += o.torque_j;
-                        }
+                    let r = f.radius[k];
+                    let mut force = DVec3::ZERO;
+                    let mut torque = DVec3::ZERO;
+                    // Partners below g by ascending index (an open pair adds zero), then the row sum of the
+                    // partners above g: a fixed order for every particle, whatever the thread count.
+                    for o in &out[starts[k] as usize..starts[k + 1] as usize] {
+                        force += o.force;
+                        torque += o.torque_j;
                     }
-                    let row = &contacts.rows[g];
-                    f += row.force;
-                    t += row.torque;
+                    let row = &f.rows[k];
+                    force += row.force;
+                    torque += row.torque;
                     let x = xs[k];
                     let kw = wall_law.stiffness(r);
                     for a in 0..3 {
@@ -318,7 +318,7 @@ impl World {
                         let d_lo = r - (x[a] - lo[a]);
                         if d_lo > 0.0 {
                             let fw = kw * d_lo;
-                            f[a] += fw;
+                            force[a] += fw;
                             sums.wall.force[2 * a] += fw;
                             sums.wall.contacts[2 * a] += 1;
                             sums.wall.stiffness[2 * a] += kw;
@@ -326,30 +326,30 @@ impl World {
                         let d_hi = r - (hi[a] - x[a]);
                         if d_hi > 0.0 {
                             let fw = kw * d_hi;
-                            f[a] -= fw;
+                            force[a] -= fw;
                             sums.wall.force[2 * a + 1] += fw;
                             sums.wall.contacts[2 * a + 1] += 1;
                             sums.wall.stiffness[2 * a + 1] += kw;
                         }
                     }
-                    f += ext_f[g];
-                    t += ext_t[g];
+                    force += f.ext_force[k];
+                    torque += f.ext_torque[k];
                     let (v, w) = (vs[k], ws[k]);
                     // SPEC 2.4: local damping −α·|F_i|·sign(v_i) per component, v the half-step velocity.
-                    let fd = f - alpha * f.abs() * sign(v);
-                    let td = t - alpha * t.abs() * sign(w);
-                    let v = v + dt * inv_m[g] * fd;
-                    let w = w + dt * inv_i[g] * td;
+                    let fd = force - damping(alpha, force, v);
+                    let td = torque - damping(alpha, torque, w);
+                    let v = v + dt * f.inv_mass[k] * fd;
+                    let w = w + dt * f.inv_inertia[k] * td;
                     let x = x + dt * v;
                     vs[k] = v;
                     ws[k] = w;
                     xs[k] = x;
                     if monitor {
-                        sums.net += f.length();
+                        sums.net += force.length();
                         sums.contact += row.contact_force;
                         sums.contacts += row.contacts as u64;
-                        sums.ke += 0.5 * mass[g] * v.length_squared()
-                            + 0.5 * w.length_squared() / inv_i[g];
+                        sums.ke += 0.5 * f.mass[k] * v.length_squared()
+                            + 0.5 * w.length_squared() / f.inv_inertia[k];
                     }
                     if sums.runaway.is_none() {
                         // A NaN or infinity anywhere in x or ω makes the sum non-finite.
@@ -359,63 +359,45 @@ impl World {
                             sums.runaway = Some((g, "moves more than 0.1·R_min in one step"));
                         }
                     }
-                    sums.max_disp2 = sums
-                        .max_disp2
-                        .max((x - contacts.ref_pos[g]).length_squared());
+                    sums.max_disp2 = sums.max_disp2.max((x - f.ref_pos[k]).length_squared());
                 }
             });
     }
 }
 
-/// Rows handled by one task of the pair pass.
-const ROWS_PER_TASK: usize = 256;
-
-/// The pair pass over rows `rows`: splits the pair arrays at row boundaries (recursively, in parallel), and
-/// within a task handles each row in order, summing particle i's own contact forces as it goes.
-#[allow(clippy::too_many_arguments)]
-fn rows_pass<L: PairLaw>(
-    law: &L,
-    inp: &PairInputs,
-    rows: std::ops::Range<usize>,
-    row_start: &[u32],
-    pairs: &mut [PairState],
-    out: &mut [PairOut],
-    sums: &mut [RowSum],
-    monitor: bool,
-) {
-    if rows.len() <= ROWS_PER_TASK {
-        let base = row_start[rows.start] as usize;
-        for (k, i) in rows.enumerate() {
-            let mut s = RowSum::default();
-            let range = row_start[i] as usize - base..row_start[i + 1] as usize - base;
-            for (st, o) in pairs[range.clone()].iter_mut().zip(&mut out[range]) {
-                if let Some(t_i) = pair_force(law, inp, st, o) {
-                    s.force -= o.force;
-                    s.torque += t_i;
-                    if monitor {
-                        s.contact_force += o.force.length();
-                        s.contacts += 1;
-                    }
-                }
-            }
-            sums[k] = s;
-        }
-        return;
-    }
-    let mid = rows.start + rows.len() / 2;
-    let split = (row_start[mid] - row_start[rows.start]) as usize;
-    let (pa, pb) = pairs.split_at_mut(split);
-    let (oa, ob) = out.split_at_mut(split);
-    let (sa, sb) = sums.split_at_mut(mid - rows.start);
-    rayon::join(
-        || rows_pass(law, inp, rows.start..mid, row_start, pa, oa, sa, monitor),
-        || rows_pass(law, inp, mid..rows.end, row_start, pb, ob, sb, monitor),
-    );
+/// The particle fields the gather reads, all of one length.
+struct Fixed<'a> {
+    radius: &'a [f64],
+    inv_mass: &'a [f64],
+    inv_inertia: &'a [f64],
+    mass: &'a [f64],
+    ext_force: &'a [DVec3],
+    ext_torque: &'a [DVec3],
+    ref_pos: &'a [DVec3],
+    rows: &'a [RowSum],
 }
 
-/// Componentwise sign with sign(0) = 0.
+impl<'a> Fixed<'a> {
+    /// The same fields for particles `r`, all of length `r.len()`.
+    #[inline(always)]
+    fn chunk(&self, r: std::ops::Range<usize>) -> Fixed<'a> {
+        let m = r.len();
+        Fixed {
+            radius: &self.radius[r.clone()][..m],
+            inv_mass: &self.inv_mass[r.clone()][..m],
+            inv_inertia: &self.inv_inertia[r.clone()][..m],
+            mass: &self.mass[r.clone()][..m],
+            ext_force: &self.ext_force[r.clone()][..m],
+            ext_torque: &self.ext_torque[r.clone()][..m],
+            ref_pos: &self.ref_pos[r.clone()][..m],
+            rows: &self.rows[r][..m],
+        }
+    }
+}
+
+/// α·|F_i|·sign(v_i) per component, sign(0) = 0: |F_i|·α with the sign of v_i, or +0 where v_i = 0.
 #[inline(always)]
-fn sign(v: DVec3) -> DVec3 {
-    let s = |x: f64| ((x > 0.0) as i32 - (x < 0.0) as i32) as f64;
-    DVec3::new(s(v.x), s(v.y), s(v.z))
+fn damping(alpha: f64, f: DVec3, v: DVec3) -> DVec3 {
+    let m = (alpha * f.abs()).copysign(v);
+    DVec3::select(v.cmpeq(DVec3::ZERO), DVec3::ZERO, m)
 }
