@@ -168,7 +168,9 @@ fn task<L: PairLaw>(
     let inp = &inp.same_length();
     let (pos, radius) = (inp.pos, inp.radius);
     let base = row_start[rows.start] as usize;
-    let mut pending = [Pending::default(); BATCH];
+    // One spare entry: every pair is written at `pending[np]`, and only a contact advances `np`, so the
+    // test has no branch to mispredict.
+    let mut pending = [Pending::default(); BATCH + 1];
     let mut np = 0;
     for (r, i) in rows.clone().enumerate() {
         t.sums[r] = RowSum::default();
@@ -179,31 +181,32 @@ fn task<L: PairLaw>(
             let j = (pj & !TOUCHED) as usize;
             let d = pos[j] - xi;
             let reach = ri + radius[j];
-            if d.length_squared() < reach * reach {
-                if pj & TOUCHED == 0 {
+            let touching = d.length_squared() < reach * reach;
+            pending[np] = Pending {
+                k: k as u32,
+                r: r as u32,
+                i: i as u32,
+                j: j as u32,
+                d,
+            };
+            np += touching as usize;
+            if touching != (pj & TOUCHED != 0) {
+                if touching {
                     t.partners[k] = pj | TOUCHED;
+                } else {
+                    // A liquid bridge is not a contact; the history of an open contact is dropped (SPEC 2.2).
+                    // Only what changed is written: most open pairs stay open for many steps.
+                    t.partners[k] = pj & !TOUCHED;
+                    let st = &mut t.pairs[k];
+                    st.shear = DVec3::ZERO;
+                    st.normal = DVec3::ZERO;
+                    // SAFETY: `slot[k]` belongs to pair k of this task (see `SharedOut`).
+                    unsafe { t.out.set(t.slot[k] as usize, PairOut::default()) };
                 }
-                pending[np] = Pending {
-                    k: k as u32,
-                    r: r as u32,
-                    i: i as u32,
-                    j: j as u32,
-                    d,
-                };
-                np += 1;
-                if np == BATCH {
-                    flush(law, inp, &pending, &mut t);
-                    np = 0;
-                }
-            } else if pj & TOUCHED != 0 {
-                // A liquid bridge is not a contact; the history of an open contact is dropped (SPEC 2.2).
-                // Only what changed is written: most open pairs stay open for many steps.
-                t.partners[k] = pj & !TOUCHED;
-                let st = &mut t.pairs[k];
-                st.shear = DVec3::ZERO;
-                st.normal = DVec3::ZERO;
-                // SAFETY: `slot[k]` belongs to pair k of this task (see `SharedOut`).
-                unsafe { t.out.set(t.slot[k] as usize, PairOut::default()) };
+            }
+            if np == BATCH {
+                flush(law, inp, &pending[..BATCH], &mut t);
+                np = 0;
             }
         }
     }
