@@ -37,7 +37,7 @@ pub struct RowSum {
     pub contacts: u32,
 }
 
-/// Bit of `Contacts::partners` set while a pair may hold a history or a non-zero output.
+/// Bit of the second index in `Contacts::ends` set while a pair may hold a history or a non-zero output.
 pub(crate) const TOUCHED: u32 = 1 << 31;
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -60,10 +60,13 @@ pub struct Contacts {
     /// Each pair's place in `out`: a permutation of 0..pairs.len().
     #[serde(skip)]
     slot: Vec<u32>,
-    /// Each pair's j, with `TOUCHED` set while the pair may hold a history or a non-zero output: the pair
-    /// pass tests contact from this compact array and reads a pair's history only when needed.
+    /// The particle each entry of `out` belongs to (its pair's j), ascending.
     #[serde(skip)]
-    partners: Vec<u32>,
+    pub owner: Vec<u32>,
+    /// Each pair's [i, j], with `TOUCHED` set in j while the pair may hold a history or a non-zero output:
+    /// the pair pass tests contact from this compact array and reads a pair's history only when needed.
+    #[serde(skip)]
+    ends: Vec<[u32; 2]>,
 }
 
 impl Contacts {
@@ -145,11 +148,16 @@ impl Contacts {
             *s += 1;
             *s - 1
         }));
-        self.partners.clear();
-        self.partners.extend(self.pairs.iter().map(|p| {
+        self.ends.clear();
+        self.ends.extend(self.pairs.iter().map(|p| {
             let held = p.shear != DVec3::ZERO || p.normal != DVec3::ZERO;
-            p.j | if held { TOUCHED } else { 0 }
+            [p.i, p.j | if held { TOUCHED } else { 0 }]
         }));
+        self.owner.clear();
+        self.owner.resize(self.pairs.len(), 0);
+        for j in 0..n {
+            self.owner[counts[j] as usize..counts[j + 1] as usize].fill(j as u32);
+        }
         self.incoming_start = counts;
     }
 
@@ -169,7 +177,8 @@ impl Contacts {
             && self.rows.len() == n
             && self.out.len() == m
             && self.slot.len() == m
-            && self.partners.len() == m
+            && self.owner.len() == m
+            && self.ends.len() == m
     }
 
     /// The arrays the pair pass works on.
@@ -177,7 +186,7 @@ impl Contacts {
         PassArrays {
             row_start: &self.row_start,
             pairs: &mut self.pairs,
-            partners: &mut self.partners,
+            ends: &mut self.ends,
             slot: &self.slot,
             out: &mut self.out,
             rows: &mut self.rows,
@@ -189,7 +198,7 @@ impl Contacts {
 pub(crate) struct PassArrays<'a> {
     pub row_start: &'a [u32],
     pub pairs: &'a mut [PairState],
-    pub partners: &'a mut [u32],
+    pub ends: &'a mut [[u32; 2]],
     pub slot: &'a [u32],
     pub out: &'a mut [PairOut],
     pub rows: &'a mut [RowSum],

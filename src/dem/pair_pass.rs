@@ -90,11 +90,11 @@ impl<'a> SharedOut<'a> {
     }
 }
 
-/// What one task works on: its pairs (their histories, partners and slots), the shared outputs and its
+/// What one task works on: its pairs (their histories, ends and slots), the shared outputs and its
 /// rows' sums.
 struct TaskOut<'a, 'o> {
     pairs: &'a mut [PairState],
-    partners: &'a mut [u32],
+    ends: &'a mut [[u32; 2]],
     slot: &'a [u32],
     out: &'a SharedOut<'o>,
     sums: &'a mut [RowSum],
@@ -108,7 +108,7 @@ pub fn pair_pass<L: PairLaw>(law: &L, inp: &PassInputs, a: PassArrays, monitor: 
     let m = a.pairs.len();
     let t = TaskOut {
         pairs: a.pairs,
-        partners: &mut a.partners[..m],
+        ends: &mut a.ends[..m],
         slot: &a.slot[..m],
         out: &out,
         sums: a.rows,
@@ -126,19 +126,19 @@ fn rows_pass<L: PairLaw>(
     t: TaskOut,
 ) {
     if rows.len() <= ROWS_PER_TASK {
-        task(law, inp, rows, row_start, t);
+        task(law, inp, rows, t);
         return;
     }
     let mid = rows.start + rows.len() / 2;
     let split = (row_start[mid] - row_start[rows.start]) as usize;
     let (pa, pb) = t.pairs.split_at_mut(split);
-    let (ja, jb) = t.partners.split_at_mut(split);
+    let (ja, jb) = t.ends.split_at_mut(split);
     let (la, lb) = t.slot.split_at(split);
     let (sa, sb) = t.sums.split_at_mut(mid - rows.start);
     let (out, monitor) = (t.out, t.monitor);
     let ta = TaskOut {
         pairs: pa,
-        partners: ja,
+        ends: ja,
         slot: la,
         out,
         sums: sa,
@@ -146,7 +146,7 @@ fn rows_pass<L: PairLaw>(
     };
     let tb = TaskOut {
         pairs: pb,
-        partners: jb,
+        ends: jb,
         slot: lb,
         out,
         sums: sb,
@@ -158,56 +158,48 @@ fn rows_pass<L: PairLaw>(
     );
 }
 
-fn task<L: PairLaw>(
-    law: &L,
-    inp: &PassInputs,
-    rows: Range<usize>,
-    row_start: &[u32],
-    mut t: TaskOut,
-) {
+fn task<L: PairLaw>(law: &L, inp: &PassInputs, rows: Range<usize>, mut t: TaskOut) {
     let inp = &inp.same_length();
     let (pos, radius) = (inp.pos, inp.radius);
-    let base = row_start[rows.start] as usize;
     // One spare entry: every pair is written at `pending[np]`, and only a contact advances `np`, so the
-    // test has no branch to mispredict.
+    // test has no branch to mispredict; nor has the loop, which runs over the task's pairs, not its rows.
     let mut pending = [Pending::default(); BATCH + 1];
     let mut np = 0;
-    for (r, i) in rows.clone().enumerate() {
-        t.sums[r] = RowSum::default();
-        let (xi, ri) = (pos[i], radius[i]);
-        let range = row_start[i] as usize - base..row_start[i + 1] as usize - base;
-        for k in range {
-            let pj = t.partners[k];
-            let j = (pj & !TOUCHED) as usize;
-            let d = pos[j] - xi;
-            let reach = ri + radius[j];
-            let touching = d.length_squared() < reach * reach;
-            pending[np] = Pending {
-                k: k as u32,
-                r: r as u32,
-                i: i as u32,
-                j: j as u32,
-                d,
-            };
-            np += touching as usize;
-            if touching != (pj & TOUCHED != 0) {
-                if touching {
-                    t.partners[k] = pj | TOUCHED;
-                } else {
-                    // A liquid bridge is not a contact; the history of an open contact is dropped (SPEC 2.2).
-                    // Only what changed is written: most open pairs stay open for many steps.
-                    t.partners[k] = pj & !TOUCHED;
-                    let st = &mut t.pairs[k];
-                    st.shear = DVec3::ZERO;
-                    st.normal = DVec3::ZERO;
-                    // SAFETY: `slot[k]` belongs to pair k of this task (see `SharedOut`).
-                    unsafe { t.out.set(t.slot[k] as usize, PairOut::default()) };
-                }
+    for s in t.sums.iter_mut() {
+        *s = RowSum::default();
+    }
+    let first = rows.start;
+    for k in 0..t.pairs.len() {
+        let [i, pj] = t.ends[k];
+        let (i, j) = (i as usize, (pj & !TOUCHED) as usize);
+        let d = pos[j] - pos[i];
+        let reach = radius[i] + radius[j];
+        let touching = d.length_squared() < reach * reach;
+        pending[np] = Pending {
+            k: k as u32,
+            r: i.wrapping_sub(first) as u32,
+            i: i as u32,
+            j: j as u32,
+            d,
+        };
+        np += touching as usize;
+        if touching != (pj & TOUCHED != 0) {
+            if touching {
+                t.ends[k][1] = pj | TOUCHED;
+            } else {
+                // A liquid bridge is not a contact; the history of an open contact is dropped (SPEC 2.2).
+                // Only what changed is written: most open pairs stay open for many steps.
+                t.ends[k][1] = pj & !TOUCHED;
+                let st = &mut t.pairs[k];
+                st.shear = DVec3::ZERO;
+                st.normal = DVec3::ZERO;
+                // SAFETY: `slot[k]` belongs to pair k of this task (see `SharedOut`).
+                unsafe { t.out.set(t.slot[k] as usize, PairOut::default()) };
             }
-            if np == BATCH {
-                flush(law, inp, &pending[..BATCH], &mut t);
-                np = 0;
-            }
+        }
+        if np == BATCH {
+            flush(law, inp, &pending[..BATCH], &mut t);
+            np = 0;
         }
     }
     flush(law, inp, &pending[..np], &mut t);

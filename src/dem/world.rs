@@ -3,7 +3,7 @@
 //! held external forces, applies local damping and integrates (leapfrog). Global sums use fixed-size chunks
 //! combined in index order, so the result never depends on the number of threads.
 
-use super::contacts::{Contacts, RowSum};
+use super::contacts::{Contacts, PairOut, RowSum};
 use super::law::{ContactLaw, PairLaw};
 use super::pair_pass::{PassInputs, pair_pass};
 use super::particles::Particles;
@@ -272,7 +272,11 @@ impl World {
         let (lo, hi) = (self.walls.lo, self.walls.hi);
         let vmax2 = (0.1 * self.r_min / dt).powi(2);
         let contacts = &self.contacts;
-        let (out, incoming_start) = (&contacts.out, &contacts.incoming_start[..n + 1]);
+        let (out, owner, incoming_start) = (
+            &contacts.out[..],
+            &contacts.owner[..contacts.out.len()],
+            &contacts.incoming_start[..n + 1],
+        );
         let p = &mut self.particles;
         let fixed = Fixed {
             radius: &p.radius[..n],
@@ -296,21 +300,23 @@ impl World {
                 let m = xs.len();
                 let (vs, ws) = (&mut vs[..m], &mut ws[..m]);
                 let f = fixed.chunk(base..base + m);
-                let starts = &incoming_start[base..base + m + 1];
+                // Each particle sums its partners below it by ascending index (an open pair adds zero),
+                // then the row sum of its partners above it: a fixed order for every particle, whatever the
+                // thread count. The first sums run as one flat loop over the chunk's outputs (they are
+                // stored by owner), which has no per-particle trip count to mispredict.
+                let mut acc = [PairOut::default(); CHUNK];
+                let slots = incoming_start[base] as usize..incoming_start[base + m] as usize;
+                for (o, &j) in out[slots.clone()].iter().zip(&owner[slots]) {
+                    let a = &mut acc[j as usize - base];
+                    a.force += o.force;
+                    a.torque_j += o.torque_j;
+                }
                 for k in 0..m {
                     let g = base + k;
                     let r = f.radius[k];
-                    let mut force = DVec3::ZERO;
-                    let mut torque = DVec3::ZERO;
-                    // Partners below g by ascending index (an open pair adds zero), then the row sum of the
-                    // partners above g: a fixed order for every particle, whatever the thread count.
-                    for o in &out[starts[k] as usize..starts[k + 1] as usize] {
-                        force += o.force;
-                        torque += o.torque_j;
-                    }
                     let row = &f.rows[k];
-                    force += row.force;
-                    torque += row.torque;
+                    let mut force = acc[k].force + row.force;
+                    let mut torque = acc[k].torque_j + row.torque;
                     let x = xs[k];
                     let kw = wall_law.stiffness(r);
                     for a in 0..3 {
