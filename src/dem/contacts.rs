@@ -80,18 +80,19 @@ impl Contacts {
     /// Rebuild the pair list at the current positions, carrying every existing history over.
     pub fn rebuild(&mut self, pos: &[DVec3], radius: &[f64]) {
         let n = pos.len();
-        // Only open-contact histories need carrying: keep those, free the old list before the new one exists.
-        let kept: Vec<PairState> = if self.row_start.len() == n + 1 {
-            self.pairs
-                .iter()
-                .filter(|p| p.shear != DVec3::ZERO)
-                .copied()
-                .collect()
+        // Only histories need carrying: keep those pairs, in place, and free everything derived from the old
+        // list before the new one exists (this is the peak of the memory a run needs).
+        let mut kept = std::mem::take(&mut self.pairs);
+        if self.row_start.len() == n + 1 {
+            kept.retain(|p| p.shear != DVec3::ZERO);
+            kept.shrink_to_fit();
         } else {
-            Vec::new()
-        };
-        self.pairs = Vec::new();
+            kept = Vec::new();
+        }
         self.out = Vec::new();
+        self.slot = Vec::new();
+        self.owner = Vec::new();
+        self.ends = Vec::new();
         let list = pairs_within(pos, radius, self.skin);
         let mut pairs = Vec::with_capacity(list.len());
         let mut k = 0;
@@ -113,6 +114,7 @@ impl Contacts {
         drop(kept);
         self.pairs = pairs;
         self.row_start = list.starts;
+        drop(list.partners);
         self.ref_pos.clear();
         self.ref_pos.extend_from_slice(pos);
         self.index(n);
