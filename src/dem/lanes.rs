@@ -277,14 +277,22 @@ mod sse2 {
                 self.abs().0,
                 _mm_set1_pd(SERIES_LIMIT)
             )));
-            if small == 0b11 {
-                series(self)
-            } else {
-                let (a, b) = self.lanes();
-                let ((sa, ca), (sb, cb)) = (a.sin_cos_small(), b.sin_cos_small());
-                (F2::new(sa, sb), F2::new(ca, cb))
+            let r = series(self);
+            if small != 0b11 {
+                return by_lanes(self);
             }
+            r
         }
+    }
+
+    /// (sin, cos) lane by lane, when a lane is beyond the series: rare, and kept out of line so that the
+    /// common path keeps its registers.
+    #[cold]
+    #[inline(never)]
+    fn by_lanes(phi: F2) -> (F2, F2) {
+        let (a, b) = phi.lanes();
+        let ((sa, ca), (sb, cb)) = (a.sin_cos_small(), b.sin_cos_small());
+        (F2::new(sa, sb), F2::new(ca, cb))
     }
 
     /// Lane-wise vector of two `DVec3`.
