@@ -1,7 +1,8 @@
 //! The number types the contact kernel computes in: `f64` for one contact, `F2` for two contacts side by
-//! side in the two f64 lanes of an SSE2 register (the baseline of every x86-64 processor; elsewhere a plain
-//! pair of f64). Every lane operation is the correctly rounded IEEE operation of the scalar code and nothing
-//! is fused, so a contact gets bitwise the same result whichever lane, batch or thread computes it.
+//! side in the two f64 lanes of an SSE2 register (the baseline of every x86-64 processor), `F4` for four in
+//! an AVX register (used only where the processor reports AVX; elsewhere plain arrays of f64). Every lane
+//! operation is the correctly rounded IEEE operation of the scalar code and nothing is fused (no FMA), so a
+//! contact gets bitwise the same result whichever width, lane, batch, thread or machine computes it.
 
 use glam::DVec3;
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -175,9 +176,31 @@ impl From<V3<f64>> for DVec3 {
     }
 }
 
+/// Number types holding `N` contacts side by side, with their moves to and from memory.
+pub trait Lanes<const N: usize>: Real {
+    fn gather(x: [f64; N]) -> Self;
+    fn gather3(v: [&DVec3; N]) -> V3<Self>;
+    fn scatter3(v: V3<Self>) -> [DVec3; N];
+}
+
+impl Lanes<1> for f64 {
+    #[inline(always)]
+    fn gather(x: [f64; 1]) -> Self {
+        x[0]
+    }
+    #[inline(always)]
+    fn gather3(v: [&DVec3; 1]) -> V3<Self> {
+        (*v[0]).into()
+    }
+    #[inline(always)]
+    fn scatter3(v: V3<Self>) -> [DVec3; 1] {
+        [v.into()]
+    }
+}
+
 #[cfg(target_arch = "x86_64")]
 mod sse2 {
-    use super::{Real, SERIES_LIMIT, V3, series};
+    use super::{Lanes, Real, SERIES_LIMIT, V3, series};
     use glam::DVec3;
     use std::arch::x86_64::*;
     use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -201,11 +224,11 @@ mod sse2 {
             F2(sse2!(_mm_set_pd(b, a)))
         }
         #[inline(always)]
-        pub fn lanes(self) -> (f64, f64) {
-            sse2!((
+        pub fn lanes(self) -> [f64; 2] {
+            sse2!([
                 _mm_cvtsd_f64(self.0),
                 _mm_cvtsd_f64(_mm_unpackhi_pd(self.0, self.0)),
-            ))
+            ])
         }
     }
 
@@ -290,160 +313,330 @@ mod sse2 {
     #[cold]
     #[inline(never)]
     fn by_lanes(phi: F2) -> (F2, F2) {
-        let (a, b) = phi.lanes();
+        let [a, b] = phi.lanes();
         let ((sa, ca), (sb, cb)) = (a.sin_cos_small(), b.sin_cos_small());
         (F2::new(sa, sb), F2::new(ca, cb))
     }
 
-    /// Lane-wise vector of two `DVec3`.
-    #[inline(always)]
-    pub fn load2(a: &DVec3, b: &DVec3) -> V3<F2> {
-        V3 {
-            x: F2::new(a.x, b.x),
-            y: F2::new(a.y, b.y),
-            z: F2::new(a.z, b.z),
+    impl Lanes<2> for F2 {
+        #[inline(always)]
+        fn gather(x: [f64; 2]) -> Self {
+            F2::new(x[0], x[1])
+        }
+        #[inline(always)]
+        fn gather3(v: [&DVec3; 2]) -> V3<Self> {
+            V3 {
+                x: F2::new(v[0].x, v[1].x),
+                y: F2::new(v[0].y, v[1].y),
+                z: F2::new(v[0].z, v[1].z),
+            }
+        }
+        #[inline(always)]
+        fn scatter3(v: V3<Self>) -> [DVec3; 2] {
+            let (x, y, z) = (v.x.lanes(), v.y.lanes(), v.z.lanes());
+            [DVec3::new(x[0], y[0], z[0]), DVec3::new(x[1], y[1], z[1])]
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    use super::{Lanes, Real, SERIES_LIMIT, V3, series};
+    use glam::DVec3;
+    use std::arch::x86_64::*;
+    use std::ops::{Add, Div, Mul, Neg, Sub};
+
+    /// Calls AVX intrinsics, which take no pointers here.
+    macro_rules! avx {
+        ($e:expr) => {
+            // SAFETY: an `F4` exists only in code that runs after the processor reported AVX (the wide
+            // pair pass, entered through `is_x86_feature_detected!("avx")`).
+            unsafe { $e }
+        };
+    }
+
+    /// Four f64 lanes in one AVX register. Only the wide pair pass, which checks for AVX first, makes them.
+    #[derive(Debug, Clone, Copy)]
+    #[repr(transparent)]
+    pub struct F4(__m256d);
+
+    impl F4 {
+        #[inline(always)]
+        pub fn lanes(self) -> [f64; 4] {
+            let mut a = [0.0; 4];
+            // SAFETY: as `avx!`; the store writes the four f64 of `a`.
+            unsafe { _mm256_storeu_pd(a.as_mut_ptr(), self.0) };
+            a
         }
     }
 
-    /// The two `DVec3` of a lane-wise vector.
-    #[inline(always)]
-    pub fn split2(v: V3<F2>) -> (DVec3, DVec3) {
-        let (x, y, z) = (v.x.lanes(), v.y.lanes(), v.z.lanes());
-        (DVec3::new(x.0, y.0, z.0), DVec3::new(x.1, y.1, z.1))
+    impl Add for F4 {
+        type Output = Self;
+        #[inline(always)]
+        fn add(self, o: Self) -> Self {
+            F4(avx!(_mm256_add_pd(self.0, o.0)))
+        }
+    }
+    impl Sub for F4 {
+        type Output = Self;
+        #[inline(always)]
+        fn sub(self, o: Self) -> Self {
+            F4(avx!(_mm256_sub_pd(self.0, o.0)))
+        }
+    }
+    impl Mul for F4 {
+        type Output = Self;
+        #[inline(always)]
+        fn mul(self, o: Self) -> Self {
+            F4(avx!(_mm256_mul_pd(self.0, o.0)))
+        }
+    }
+    impl Div for F4 {
+        type Output = Self;
+        #[inline(always)]
+        fn div(self, o: Self) -> Self {
+            F4(avx!(_mm256_div_pd(self.0, o.0)))
+        }
+    }
+    impl Neg for F4 {
+        type Output = Self;
+        #[inline(always)]
+        fn neg(self) -> Self {
+            F4(avx!(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0))))
+        }
+    }
+
+    impl Real for F4 {
+        type Mask = __m256d;
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            F4(avx!(_mm256_set1_pd(x)))
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            F4(avx!(_mm256_sqrt_pd(self.0)))
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            F4(avx!(_mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0)))
+        }
+        #[inline(always)]
+        fn gt(self, o: Self) -> __m256d {
+            avx!(_mm256_cmp_pd::<_CMP_GT_OS>(self.0, o.0))
+        }
+        #[inline(always)]
+        fn le(self, o: Self) -> __m256d {
+            avx!(_mm256_cmp_pd::<_CMP_LE_OS>(self.0, o.0))
+        }
+        #[inline(always)]
+        fn select(m: __m256d, a: Self, b: Self) -> Self {
+            F4(avx!(_mm256_blendv_pd(b.0, a.0, m)))
+        }
+        #[inline(always)]
+        fn sin_cos_small(self) -> (Self, Self) {
+            let small = avx!(_mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LT_OS>(
+                self.abs().0,
+                _mm256_set1_pd(SERIES_LIMIT)
+            )));
+            let r = series(self);
+            if small != 0b1111 {
+                return by_lanes(self);
+            }
+            r
+        }
+    }
+
+    /// (sin, cos) lane by lane, when a lane is beyond the series (see the SSE2 twin).
+    #[cold]
+    #[inline(never)]
+    fn by_lanes(phi: F4) -> (F4, F4) {
+        let sc = phi.lanes().map(f64::sin_cos_small);
+        (
+            F4::gather(sc.map(|(s, _)| s)),
+            F4::gather(sc.map(|(_, c)| c)),
+        )
+    }
+
+    impl Lanes<4> for F4 {
+        #[inline(always)]
+        fn gather(x: [f64; 4]) -> Self {
+            F4(avx!(_mm256_setr_pd(x[0], x[1], x[2], x[3])))
+        }
+        #[inline(always)]
+        fn gather3(v: [&DVec3; 4]) -> V3<Self> {
+            V3 {
+                x: F4::gather(v.map(|p| p.x)),
+                y: F4::gather(v.map(|p| p.y)),
+                z: F4::gather(v.map(|p| p.z)),
+            }
+        }
+        #[inline(always)]
+        fn scatter3(v: V3<Self>) -> [DVec3; 4] {
+            let (x, y, z) = (v.x.lanes(), v.y.lanes(), v.z.lanes());
+            std::array::from_fn(|l| DVec3::new(x[l], y[l], z[l]))
+        }
     }
 }
 
 #[cfg(not(target_arch = "x86_64"))]
 mod portable {
-    use super::{Real, V3};
+    use super::{Lanes, Real, V3};
     use glam::DVec3;
     use std::ops::{Add, Div, Mul, Neg, Sub};
 
-    /// Two f64 lanes.
+    /// `N` f64 lanes as a plain array.
     #[derive(Debug, Clone, Copy)]
-    pub struct F2([f64; 2]);
+    pub struct Fx<const N: usize>([f64; N]);
+
+    pub type F2 = Fx<2>;
+    pub type F4 = Fx<4>;
+
+    impl<const N: usize> Fx<N> {
+        pub fn lanes(self) -> [f64; N] {
+            self.0
+        }
+        fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+            Fx(std::array::from_fn(|l| f(self.0[l], o.0[l])))
+        }
+    }
 
     impl F2 {
-        #[inline(always)]
         pub fn new(a: f64, b: f64) -> Self {
-            F2([a, b])
-        }
-        #[inline(always)]
-        pub fn lanes(self) -> (f64, f64) {
-            (self.0[0], self.0[1])
-        }
-        #[inline(always)]
-        fn map2(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
-            F2([f(self.0[0], o.0[0]), f(self.0[1], o.0[1])])
+            Fx([a, b])
         }
     }
 
-    impl Add for F2 {
+    impl<const N: usize> Add for Fx<N> {
         type Output = Self;
         fn add(self, o: Self) -> Self {
-            self.map2(o, |a, b| a + b)
+            self.zip(o, |a, b| a + b)
         }
     }
-    impl Sub for F2 {
+    impl<const N: usize> Sub for Fx<N> {
         type Output = Self;
         fn sub(self, o: Self) -> Self {
-            self.map2(o, |a, b| a - b)
+            self.zip(o, |a, b| a - b)
         }
     }
-    impl Mul for F2 {
+    impl<const N: usize> Mul for Fx<N> {
         type Output = Self;
         fn mul(self, o: Self) -> Self {
-            self.map2(o, |a, b| a * b)
+            self.zip(o, |a, b| a * b)
         }
     }
-    impl Div for F2 {
+    impl<const N: usize> Div for Fx<N> {
         type Output = Self;
         fn div(self, o: Self) -> Self {
-            self.map2(o, |a, b| a / b)
+            self.zip(o, |a, b| a / b)
         }
     }
-    impl Neg for F2 {
+    impl<const N: usize> Neg for Fx<N> {
         type Output = Self;
         fn neg(self) -> Self {
-            F2([-self.0[0], -self.0[1]])
+            Fx(self.0.map(|a| -a))
         }
     }
 
-    impl Real for F2 {
-        type Mask = [bool; 2];
+    impl<const N: usize> Real for Fx<N> {
+        type Mask = [bool; N];
         fn splat(x: f64) -> Self {
-            F2([x, x])
+            Fx([x; N])
         }
         fn sqrt(self) -> Self {
-            F2([self.0[0].sqrt(), self.0[1].sqrt()])
+            Fx(self.0.map(f64::sqrt))
         }
         fn abs(self) -> Self {
-            F2([self.0[0].abs(), self.0[1].abs()])
+            Fx(self.0.map(f64::abs))
         }
-        fn gt(self, o: Self) -> [bool; 2] {
-            [self.0[0] > o.0[0], self.0[1] > o.0[1]]
+        fn gt(self, o: Self) -> [bool; N] {
+            std::array::from_fn(|l| self.0[l] > o.0[l])
         }
-        fn le(self, o: Self) -> [bool; 2] {
-            [self.0[0] <= o.0[0], self.0[1] <= o.0[1]]
+        fn le(self, o: Self) -> [bool; N] {
+            std::array::from_fn(|l| self.0[l] <= o.0[l])
         }
-        fn select(m: [bool; 2], a: Self, b: Self) -> Self {
-            F2([
-                if m[0] { a.0[0] } else { b.0[0] },
-                if m[1] { a.0[1] } else { b.0[1] },
-            ])
+        fn select(m: [bool; N], a: Self, b: Self) -> Self {
+            Fx(std::array::from_fn(|l| if m[l] { a.0[l] } else { b.0[l] }))
         }
         fn sin_cos_small(self) -> (Self, Self) {
-            let (a, b) = (self.0[0].sin_cos_small(), self.0[1].sin_cos_small());
-            (F2([a.0, b.0]), F2([a.1, b.1]))
+            let sc = self.0.map(f64::sin_cos_small);
+            (Fx(sc.map(|(s, _)| s)), Fx(sc.map(|(_, c)| c)))
         }
     }
 
-    pub fn load2(a: &DVec3, b: &DVec3) -> V3<F2> {
-        V3 {
-            x: F2::new(a.x, b.x),
-            y: F2::new(a.y, b.y),
-            z: F2::new(a.z, b.z),
+    impl<const N: usize> Lanes<N> for Fx<N> {
+        fn gather(x: [f64; N]) -> Self {
+            Fx(x)
         }
-    }
-
-    pub fn split2(v: V3<F2>) -> (DVec3, DVec3) {
-        let (x, y, z) = (v.x.lanes(), v.y.lanes(), v.z.lanes());
-        (DVec3::new(x.0, y.0, z.0), DVec3::new(x.1, y.1, z.1))
+        fn gather3(v: [&DVec3; N]) -> V3<Self> {
+            V3 {
+                x: Fx(v.map(|p| p.x)),
+                y: Fx(v.map(|p| p.y)),
+                z: Fx(v.map(|p| p.z)),
+            }
+        }
+        fn scatter3(v: V3<Self>) -> [DVec3; N] {
+            std::array::from_fn(|l| DVec3::new(v.x.0[l], v.y.0[l], v.z.0[l]))
+        }
     }
 }
 
-#[cfg(not(target_arch = "x86_64"))]
-pub use portable::{F2, load2, split2};
 #[cfg(target_arch = "x86_64")]
-pub use sse2::{F2, load2, split2};
+pub use avx::F4;
+#[cfg(not(target_arch = "x86_64"))]
+pub use portable::{F2, F4};
+#[cfg(target_arch = "x86_64")]
+pub use sse2::F2;
+
+/// Whether the four-lane kernel may run here (x86-64 with AVX; the portable lanes run anywhere).
+#[inline]
+pub fn wide_lanes() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        true
+    }
+}
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// Every operation of `T`, lane by lane, against the scalar one on the same values.
+    fn same_bits_as_scalar<const N: usize, T: Lanes<N>>(lanes: impl Fn(T) -> [f64; N]) {
+        let xs = [0.3, -1.7e-4, 2.5e-3, 1e-300, 7.0, -0.0, 3e-4];
+        for shift in 0..xs.len() {
+            let a: [f64; N] = std::array::from_fn(|l| xs[(l + shift) % xs.len()]);
+            let b: [f64; N] = std::array::from_fn(|l| xs[(3 * l + 2 * shift + 1) % xs.len()]);
+            let (p, q) = (T::gather(a), T::gather(b));
+            let check = |v: T, f: &dyn Fn(f64, f64) -> f64| {
+                let got = lanes(v);
+                for l in 0..N {
+                    assert_eq!(got[l].to_bits(), f(a[l], b[l]).to_bits(), "lane {l} of {N}");
+                }
+            };
+            check(p + q, &|x, y| x + y);
+            check(p - q, &|x, y| x - y);
+            check(p * q, &|x, y| x * y);
+            check(p / q, &|x, y| x / y);
+            check(p.abs().sqrt(), &|x, _| x.abs().sqrt());
+            check(-p, &|x, _| -x);
+            check(T::select(p.gt(q), p, q), &|x, y| if x > y { x } else { y });
+            check(T::select(p.le(q), p, q), &|x, y| if x <= y { x } else { y });
+            check(p.sin_cos_small().0, &|x, _| x.sin_cos_small().0);
+            check(p.sin_cos_small().1, &|x, _| x.sin_cos_small().1);
+            let v: [DVec3; N] = std::array::from_fn(|l| DVec3::new(a[l], b[l], a[l] * b[l]));
+            assert_eq!(T::scatter3(T::gather3(v.each_ref())), v);
+        }
+    }
+
     #[test]
     fn lanes_give_the_scalar_bits() {
-        let xs = [0.3, -1.7e-4, 2.5e-3, 1e-300, 7.0, -0.0];
-        for &a in &xs {
-            for &b in &xs {
-                let (p, q) = (F2::new(a, b), F2::new(b, a));
-                let check = |v: F2, s: (f64, f64)| {
-                    let l = v.lanes();
-                    assert_eq!(l.0.to_bits(), s.0.to_bits());
-                    assert_eq!(l.1.to_bits(), s.1.to_bits());
-                };
-                check(p + q, (a + b, b + a));
-                check(p - q, (a - b, b - a));
-                check(p * q, (a * b, b * a));
-                check(p / q, (a / b, b / a));
-                check(p.abs().sqrt(), (a.abs().sqrt(), b.abs().sqrt()));
-                check(-p, (-a, -b));
-                check(F2::select(p.gt(q), p, q), (a.max(b), b.max(a)));
-                let (s, c) = p.sin_cos_small();
-                let ((sa, ca), (sb, cb)) = (a.sin_cos_small(), b.sin_cos_small());
-                check(s, (sa, sb));
-                check(c, (ca, cb));
-            }
+        same_bits_as_scalar::<2, F2>(F2::lanes);
+        if wide_lanes() {
+            same_bits_as_scalar::<4, F4>(F4::lanes);
         }
     }
 

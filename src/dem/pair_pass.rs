@@ -1,11 +1,11 @@
 //! The pair pass of a step (SPEC 2.2, 2.6): every Verlet pair once, rows split into fixed tasks run in
 //! parallel. Within a task a cheap test sorts the pairs into open ones (history dropped) and contacts; the
-//! contacts go through the kernel two at a time, one per SIMD lane, and each row sums its own contact forces
-//! in pair order. A contact's result does not depend on its lane or batch, so none of this depends on the
-//! number of threads.
+//! contacts go through the kernel four at a time (AVX) or two at a time (SSE2), one per SIMD lane, and each
+//! row sums its own contact forces in pair order. A contact's result does not depend on its lane, width or
+//! batch, so none of this depends on the number of threads or on the processor.
 
 use super::contacts::{PairOut, PairState, PassArrays, RowSum, TOUCHED};
-use super::lanes::{F2, load2, split2};
+use super::lanes::{F2, F4, Lanes, wide_lanes};
 use super::law::PairLaw;
 use super::pair_force::{ContactIn, ContactOut, contact};
 use glam::DVec3;
@@ -41,18 +41,17 @@ impl PassInputs<'_> {
 /// Rows handled by one task: fixed, so that the work split never depends on the thread count.
 const ROWS_PER_TASK: usize = 256;
 
-/// Contacts gathered before they go through the kernel.
-const BATCH: usize = 64;
+/// Pairs tested before their contacts go through the kernel.
+const BLOCK: usize = 128;
 
-/// A contact waiting for the kernel: its pair (index in the task's slice), its particles i and j, its row
-/// (in the task) and d = x_j − x_i.
+/// A contact waiting for the kernel: its pair (index in the task's slice), its row (in the task) and its
+/// particles i and j.
 #[derive(Clone, Copy, Default)]
 struct Pending {
     k: u32,
     r: u32,
     i: u32,
     j: u32,
-    d: DVec3,
 }
 
 /// `out` shared by the tasks of the pass. Each pair writes only `out[slot]` of its own slot, and the slots
@@ -126,7 +125,12 @@ fn rows_pass<L: PairLaw>(
     t: TaskOut,
 ) {
     if rows.len() <= ROWS_PER_TASK {
-        task(law, inp, rows, t);
+        if wide_lanes() {
+            // SAFETY: the processor has AVX (just checked).
+            unsafe { task_wide(law, inp, rows, t) };
+        } else {
+            task::<L, false>(law, inp, rows, t);
+        }
         return;
     }
     let mid = rows.start + rows.len() / 2;
@@ -158,112 +162,121 @@ fn rows_pass<L: PairLaw>(
     );
 }
 
-fn task<L: PairLaw>(law: &L, inp: &PassInputs, rows: Range<usize>, mut t: TaskOut) {
+/// A task compiled for AVX, with the four-lane kernel.
+#[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx"))]
+unsafe fn task_wide<L: PairLaw>(law: &L, inp: &PassInputs, rows: Range<usize>, t: TaskOut) {
+    task::<L, true>(law, inp, rows, t)
+}
+
+#[inline(always)]
+fn task<L: PairLaw, const WIDE: bool>(
+    law: &L,
+    inp: &PassInputs,
+    rows: Range<usize>,
+    mut t: TaskOut,
+) {
     let inp = &inp.same_length();
     let (pos, radius) = (inp.pos, inp.radius);
-    // One spare entry: every pair is written at `pending[np]`, and only a contact advances `np`, so the
-    // test has no branch to mispredict; nor has the loop, which runs over the task's pairs, not its rows.
-    let mut pending = [Pending::default(); BATCH + 1];
-    let mut np = 0;
+    // Pairs are tested a block at a time, then the block's contacts go through the kernel. Every pair is
+    // written at `pending[np]` and only a contact advances `np`, so the test has no branch to mispredict;
+    // nor has the loop, which runs over the task's pairs, not its rows.
+    let mut pending = [Pending::default(); BLOCK];
     for s in t.sums.iter_mut() {
         *s = RowSum::default();
     }
     let first = rows.start;
-    for k in 0..t.pairs.len() {
-        let [i, pj] = t.ends[k];
-        let (i, j) = (i as usize, (pj & !TOUCHED) as usize);
-        let d = pos[j] - pos[i];
-        let reach = radius[i] + radius[j];
-        let touching = d.length_squared() < reach * reach;
-        pending[np] = Pending {
-            k: k as u32,
-            r: i.wrapping_sub(first) as u32,
-            i: i as u32,
-            j: j as u32,
-            d,
-        };
-        np += touching as usize;
-        if touching != (pj & TOUCHED != 0) {
-            if touching {
-                t.ends[k][1] = pj | TOUCHED;
-            } else {
-                // A liquid bridge is not a contact; the history of an open contact is dropped (SPEC 2.2).
-                // Only what changed is written: most open pairs stay open for many steps.
-                t.ends[k][1] = pj & !TOUCHED;
-                let st = &mut t.pairs[k];
-                st.shear = DVec3::ZERO;
-                st.normal = DVec3::ZERO;
-                // SAFETY: `slot[k]` belongs to pair k of this task (see `SharedOut`).
-                unsafe { t.out.set(t.slot[k] as usize, PairOut::default()) };
+    let m = t.pairs.len();
+    for start in (0..m).step_by(BLOCK) {
+        let block = start..(start + BLOCK).min(m);
+        let mut np = 0;
+        for (k, e) in block.clone().zip(&mut t.ends[block]) {
+            let [i, pj] = *e;
+            let (i, j) = (i as usize, (pj & !TOUCHED) as usize);
+            let d = pos[j] - pos[i];
+            let reach = radius[i] + radius[j];
+            let touching = d.length_squared() < reach * reach;
+            pending[np] = Pending {
+                k: k as u32,
+                r: i.wrapping_sub(first) as u32,
+                i: i as u32,
+                j: j as u32,
+            };
+            np += touching as usize;
+            if touching != (pj & TOUCHED != 0) {
+                if touching {
+                    e[1] = pj | TOUCHED;
+                } else {
+                    // A liquid bridge is not a contact; the history of an open contact is dropped (SPEC
+                    // 2.2). Only what changed is written: most open pairs stay open for many steps.
+                    e[1] = pj & !TOUCHED;
+                    let st = &mut t.pairs[k];
+                    st.shear = DVec3::ZERO;
+                    st.normal = DVec3::ZERO;
+                    // SAFETY: `slot[k]` belongs to pair k of this task (see `SharedOut`).
+                    unsafe { t.out.set(t.slot[k] as usize, PairOut::default()) };
+                }
             }
         }
-        if np == BATCH {
-            flush(law, inp, &pending[..BATCH], &mut t);
-            np = 0;
-        }
+        flush::<L, WIDE>(law, inp, &pending[..np], &mut t);
     }
-    flush(law, inp, &pending[..np], &mut t);
 }
 
-/// Run the kernel on the pending contacts, two at a time, and add their forces to their rows in order.
+/// Run the kernel on the pending contacts, four (if `WIDE`) or two at a time, the rest one by one, and
+/// add their forces to their rows in order.
 #[inline(always)]
-fn flush<L: PairLaw>(law: &L, inp: &PassInputs, pending: &[Pending], t: &mut TaskOut) {
-    let mut twos = pending.chunks_exact(2);
-    for pq in &mut twos {
-        let (p, q) = (pq[0], pq[1]);
-        let (i0, i1) = (p.i as usize, q.i as usize);
-        let (j0, j1) = (p.j as usize, q.j as usize);
-        let (s0, s1) = (t.pairs[p.k as usize], t.pairs[q.k as usize]);
-        let two = |a: &[f64]| F2::new(a[i0], a[i1]);
-        let two_j = |a: &[f64]| F2::new(a[j0], a[j1]);
-        let c = ContactIn {
-            d: load2(&p.d, &q.d),
-            ra: two(inp.radius),
-            rb: two_j(inp.radius),
-            dv: load2(&inp.vel[j0], &inp.vel[j1]) - load2(&inp.vel[i0], &inp.vel[i1]),
-            wa: load2(&inp.omega[i0], &inp.omega[i1]),
-            wb: load2(&inp.omega[j0], &inp.omega[j1]),
-            ma: two(inp.mass),
-            mb: two_j(inp.mass),
-            shear: load2(&s0.shear, &s1.shear),
-            normal: load2(&s0.normal, &s1.normal),
-        };
-        let res = contact(law, inp.dt, &c);
-        let (shear, normal, force, ti, tj) = (
-            split2(res.shear),
-            split2(res.normal),
-            split2(res.force),
-            split2(res.torque_i),
-            split2(res.torque_j),
-        );
-        store(t, p, shear.0, normal.0, force.0, ti.0, tj.0);
-        store(t, q, shear.1, normal.1, force.1, ti.1, tj.1);
+fn flush<L: PairLaw, const WIDE: bool>(
+    law: &L,
+    inp: &PassInputs,
+    pending: &[Pending],
+    t: &mut TaskOut,
+) {
+    let mut rest = pending;
+    if WIDE {
+        let whole = rest.len() / 4 * 4;
+        eval::<4, F4, L>(law, inp, &rest[..whole], t);
+        rest = &rest[whole..];
     }
-    for &p in twos.remainder() {
-        let (i, j) = (p.i as usize, p.j as usize);
-        let s = t.pairs[p.k as usize];
-        let c: ContactIn<f64> = ContactIn {
-            d: p.d.into(),
-            ra: inp.radius[i],
-            rb: inp.radius[j],
-            dv: (inp.vel[j] - inp.vel[i]).into(),
-            wa: inp.omega[i].into(),
-            wb: inp.omega[j].into(),
-            ma: inp.mass[i],
-            mb: inp.mass[j],
-            shear: s.shear.into(),
-            normal: s.normal.into(),
+    let whole = rest.len() / 2 * 2;
+    eval::<2, F2, L>(law, inp, &rest[..whole], t);
+    eval::<1, f64, L>(law, inp, &rest[whole..], t);
+}
+
+/// The kernel on `ps` (a multiple of `N` contacts), `N` contacts at a time, one per lane.
+#[inline(always)]
+fn eval<const N: usize, T: Lanes<N>, L: PairLaw>(
+    law: &L,
+    inp: &PassInputs,
+    ps: &[Pending],
+    t: &mut TaskOut,
+) {
+    let g = |a: &[f64], at: [usize; N]| T::gather(at.map(|x| a[x]));
+    let g3 = |a: &[DVec3], at: [usize; N]| T::gather3(at.map(|x| &a[x]));
+    for b in ps.chunks_exact(N) {
+        let b: [Pending; N] = std::array::from_fn(|l| b[l]);
+        let (i, j) = (b.map(|p| p.i as usize), b.map(|p| p.j as usize));
+        let st = b.map(|p| &t.pairs[p.k as usize]);
+        let c = ContactIn {
+            d: g3(inp.pos, j) - g3(inp.pos, i),
+            ra: g(inp.radius, i),
+            rb: g(inp.radius, j),
+            dv: g3(inp.vel, j) - g3(inp.vel, i),
+            wa: g3(inp.omega, i),
+            wb: g3(inp.omega, j),
+            ma: g(inp.mass, i),
+            mb: g(inp.mass, j),
+            shear: T::gather3(st.map(|s| &s.shear)),
+            normal: T::gather3(st.map(|s| &s.normal)),
         };
-        let res: ContactOut<f64> = contact(law, inp.dt, &c);
-        store(
-            t,
-            p,
-            res.shear.into(),
-            res.normal.into(),
-            res.force.into(),
-            res.torque_i.into(),
-            res.torque_j.into(),
+        let res: ContactOut<T> = contact(law, inp.dt, &c);
+        let (shear, normal, force) = (
+            T::scatter3(res.shear),
+            T::scatter3(res.normal),
+            T::scatter3(res.force),
         );
+        let (ti, tj) = (T::scatter3(res.torque_i), T::scatter3(res.torque_j));
+        for l in 0..N {
+            store(t, b[l], shear[l], normal[l], force[l], ti[l], tj[l]);
+        }
     }
 }
 
@@ -300,17 +313,8 @@ mod tests {
     use crate::dem::lanes::V3;
     use crate::dem::law::Global;
 
-    /// Two contacts in the lanes give the bits of each contact alone.
-    #[test]
-    fn lanes_match_the_scalar_kernel() {
-        let law = Global {
-            kn: 1725.0,
-            kt: 1150.0,
-            friction: 0.5,
-            gamma_n: 2800.0,
-            gamma_t: 2800.0,
-        };
-        let mk = |s: f64| ContactIn::<f64> {
+    fn sample(s: f64) -> ContactIn<f64> {
+        ContactIn {
             d: DVec3::new(1.9e-5, 2e-7 * s, -3e-7).into(),
             ra: 1e-5,
             rb: 1e-5 * (1.0 + 0.1 * s.abs()),
@@ -319,46 +323,62 @@ mod tests {
             wb: DVec3::new(-1.0, 2.0 * s, 0.5).into(),
             ma: 1e-5,
             mb: 2e-5,
-            // The second contact slides.
+            // Negative s: a sliding contact.
             shear: DVec3::new(0.0, 1e-6 * s, if s < 0.0 { 1.0 } else { 2e-6 }).into(),
             normal: DVec3::new(1.0, 0.0, 0.0).into(),
+        }
+    }
+
+    /// `N` contacts in the lanes give the bits of each contact alone.
+    fn lanes_match<const N: usize, T: Lanes<N>>() {
+        let law = Global {
+            kn: 1725.0,
+            kt: 1150.0,
+            friction: 0.5,
+            gamma_n: 2800.0,
+            gamma_t: 2800.0,
         };
-        let (a, b) = (mk(1.0), mk(-3.0));
-        let f2 = |x: f64, y: f64| F2::new(x, y);
-        let l2 = |x: V3<f64>, y: V3<f64>| load2(&x.into(), &y.into());
+        let one: [ContactIn<f64>; N] = std::array::from_fn(|l| sample([1.0, -3.0, 0.5, -0.2][l]));
+        let g3 = |f: &dyn Fn(&ContactIn<f64>) -> V3<f64>| {
+            let v: [DVec3; N] = std::array::from_fn(|l| f(&one[l]).into());
+            T::gather3(v.each_ref())
+        };
+        let g = |f: &dyn Fn(&ContactIn<f64>) -> f64| T::gather(std::array::from_fn(|l| f(&one[l])));
         let c = ContactIn {
-            d: l2(a.d, b.d),
-            ra: f2(a.ra, b.ra),
-            rb: f2(a.rb, b.rb),
-            dv: l2(a.dv, b.dv),
-            wa: l2(a.wa, b.wa),
-            wb: l2(a.wb, b.wb),
-            ma: f2(a.ma, b.ma),
-            mb: f2(a.mb, b.mb),
-            shear: l2(a.shear, b.shear),
-            normal: l2(a.normal, b.normal),
+            d: g3(&|c| c.d),
+            ra: g(&|c| c.ra),
+            rb: g(&|c| c.rb),
+            dv: g3(&|c| c.dv),
+            wa: g3(&|c| c.wa),
+            wb: g3(&|c| c.wb),
+            ma: g(&|c| c.ma),
+            mb: g(&|c| c.mb),
+            shear: g3(&|c| c.shear),
+            normal: g3(&|c| c.normal),
         };
-        let two = contact(&law, 5.9e-6, &c);
-        for (lane, one) in [
-            (0, contact(&law, 5.9e-6, &a)),
-            (1, contact(&law, 5.9e-6, &b)),
-        ] {
-            let pick = |v: V3<F2>| {
-                let (p, q) = split2(v);
-                if lane == 0 { p } else { q }
-            };
-            let same = |x: V3<F2>, y: V3<f64>| {
-                let (x, y): (DVec3, DVec3) = (pick(x), y.into());
+        let many = contact(&law, 5.9e-6, &c);
+        for (l, c) in one.iter().enumerate() {
+            let single = contact(&law, 5.9e-6, c);
+            let same = |x: V3<T>, y: V3<f64>| {
+                let (x, y): (DVec3, DVec3) = (T::scatter3(x)[l], y.into());
                 assert_eq!(
                     x.to_array().map(f64::to_bits),
                     y.to_array().map(f64::to_bits)
                 );
             };
-            same(two.shear, one.shear);
-            same(two.normal, one.normal);
-            same(two.force, one.force);
-            same(two.torque_i, one.torque_i);
-            same(two.torque_j, one.torque_j);
+            same(many.shear, single.shear);
+            same(many.normal, single.normal);
+            same(many.force, single.force);
+            same(many.torque_i, single.torque_i);
+            same(many.torque_j, single.torque_j);
+        }
+    }
+
+    #[test]
+    fn lanes_match_the_scalar_kernel() {
+        lanes_match::<2, F2>();
+        if wide_lanes() {
+            lanes_match::<4, F4>();
         }
     }
 }
