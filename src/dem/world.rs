@@ -190,8 +190,8 @@ impl World {
         Ok(())
     }
 
-    /// One time step.
-    pub fn step(&mut self) -> Result<(), DemError> {
+    /// Build the neighbour list if due, or its derived arrays after a restart.
+    fn ensure_list(&mut self) {
         let n = self.particles.len();
         if self.needs_rebuild || self.contacts.row_start.len() != n + 1 {
             self.contacts
@@ -202,10 +202,22 @@ impl World {
             // Restarted from a checkpoint: same pairs, derived arrays only.
             self.contacts.index(n);
         }
+    }
+
+    /// The pair pass of a step alone: contact forces and tangential histories at the current positions
+    /// (the neighbour list is built first if due); nothing moves. For benchmarks and diagnostics: `step`
+    /// runs it itself.
+    pub fn contact_pass(&mut self) {
+        self.ensure_list();
         match self.law {
             ContactLaw::RadiusScaled(l) => self.pair_pass(&l),
             ContactLaw::Global(l) => self.pair_pass(&l),
         }
+    }
+
+    /// One time step.
+    pub fn step(&mut self) -> Result<(), DemError> {
+        self.contact_pass();
         self.gather_and_integrate();
         let mut total = ChunkSums::default();
         for s in &self.sums {
