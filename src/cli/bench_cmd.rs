@@ -61,7 +61,24 @@ struct Row {
     particle_steps_per_second: f64,
     peak_memory_bytes: usize,
     seconds: f64,
+    /// CPU time of all the process's threads over the timed steps (Linux), spinning included.
+    cpu_seconds: Option<f64>,
+    /// Neighbour-list builds during the timed steps.
+    rebuilds: u64,
+    /// Contacts per SIMD batch of the kernel (4 with AVX, else 2).
+    lanes: usize,
     workload: String,
+}
+
+/// CPU time of all threads of this process so far (s), from Linux's per-task scheduler statistics; `None`
+/// elsewhere. On a shared machine it shows the work done, which wall-clock time hides.
+fn process_cpu_seconds() -> Option<f64> {
+    let mut ns = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        ns += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(ns as f64 * 1e-9)
 }
 
 struct Quiet;
@@ -185,18 +202,24 @@ pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build()?;
         let before = alloc::current();
         alloc::reset_peak();
-        let (seconds, n, dt) = pool.install(|| -> Result<(f64, usize, f64)> {
+        let (seconds, cpu_seconds, rebuilds, n, dt) = pool.install(|| -> Result<_> {
             let mut w = build_world(&packing, bounds, a.peers)?;
             w.run(settle).context("settling")?;
             w.monitor = false;
+            let rebuilds = w.rebuilds;
+            let cpu = process_cpu_seconds();
             let start = Instant::now();
             w.run(steps).context("timed steps")?;
-            Ok((start.elapsed().as_secs_f64(), w.len(), w.dt))
+            let seconds = start.elapsed().as_secs_f64();
+            let cpu = cpu.zip(process_cpu_seconds()).map(|(a, b)| b - a);
+            Ok((seconds, cpu, w.rebuilds - rebuilds, w.len(), w.dt))
         })?;
         let peak = alloc::peak() - before;
+        let lanes = if unsatdem::dem::wide_lanes() { 4 } else { 2 };
         if !a.json {
+            let cpu = cpu_seconds.map_or(String::new(), |c| format!(", CPU {c:.2} s"));
             println!(
-                "threads {t}: {n} particles, {steps} steps (dt {dt:.3e} s) in {seconds:.2} s: {:.3e} particle-steps/s, peak heap {:.1} MB ({:.0} B/particle)",
+                "threads {t}: {n} particles, {steps} steps (dt {dt:.3e} s) in {seconds:.2} s{cpu}: {:.3e} particle-steps/s, peak heap {:.1} MB ({:.0} B/particle), {rebuilds} rebuilds, {lanes} lanes",
                 n as f64 * steps as f64 / seconds,
                 peak as f64 / 1e6,
                 peak as f64 / n as f64
@@ -209,6 +232,9 @@ pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
             particle_steps_per_second: n as f64 * steps as f64 / seconds,
             peak_memory_bytes: peak,
             seconds,
+            cpu_seconds,
+            rebuilds,
+            lanes,
             workload: workload.clone(),
         });
     }

@@ -12,7 +12,7 @@ mod walls;
 mod world;
 
 pub use contacts::{Contacts, PairOut, PairState};
-pub use lanes::{F2, Real, V3};
+pub use lanes::{Real, wide_lanes};
 pub use law::{ContactLaw, Global, PairLaw, RadiusScaled};
 pub use particles::Particles;
 pub use walls::{WallControl, WallLoad, Walls};
