@@ -587,9 +587,18 @@ pub use portable::{F2, F4};
 #[cfg(target_arch = "x86_64")]
 pub use sse2::F2;
 
+/// Tests set this to run the two-lane kernel where the four-lane one could run.
+#[cfg(test)]
+pub(crate) static NARROW_ONLY: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
 /// Whether the four-lane kernel may run here (x86-64 with AVX; the portable lanes run anywhere).
 #[inline]
 pub fn wide_lanes() -> bool {
+    #[cfg(test)]
+    if NARROW_ONLY.load(std::sync::atomic::Ordering::Relaxed) {
+        return false;
+    }
     #[cfg(target_arch = "x86_64")]
     {
         std::arch::is_x86_feature_detected!("avx")

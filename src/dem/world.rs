@@ -419,3 +419,86 @@ fn damping(alpha: f64, f: DVec3, v: DVec3) -> DVec3 {
     let m = (alpha * f.abs()).copysign(v);
     DVec3::select(v.cmpeq(DVec3::ZERO), DVec3::ZERO, m)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::lanes::{NARROW_ONLY, wide_lanes};
+    use crate::dem::law::RadiusScaled;
+    use crate::dem::walls::WallControl;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use std::sync::atomic::Ordering;
+
+    /// 512 spheres on a jittered lattice, pressed by a moving wall, with friction, normal damping and
+    /// random spins: contacts open, close, stick and slide.
+    fn world() -> World {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let (side, s) = (8, 2e-5);
+        let mut pos = Vec::new();
+        let mut radius = Vec::new();
+        for k in 0..side * side * side {
+            let c = DVec3::new(
+                (k % side) as f64,
+                ((k / side) % side) as f64,
+                (k / side / side) as f64,
+            );
+            let jitter = DVec3::new(rng.random(), rng.random(), rng.random()) * 0.06 - 0.03;
+            pos.push((c + 0.5 + jitter) * s);
+            radius.push(rng.random_range(0.47..0.55) * s);
+        }
+        let mut p = Particles::new(pos, radius, 2.71e9);
+        for w in &mut p.omega {
+            // Some twist angles beyond the series of the small-angle rotation.
+            *w = DVec3::new(rng.random(), rng.random(), rng.random()) * 300.0 - 150.0;
+        }
+        let mut walls = Walls::new(DVec3::ZERO, DVec3::splat(side as f64 * s), 3e3, 1e-8);
+        walls.control[2] = WallControl::Velocity { lo: 0.0, hi: 1e-3 };
+        let law = ContactLaw::RadiusScaled(RadiusScaled {
+            kn_over_r: 1.5e8,
+            ks_over_kn: 2.0 / 3.0,
+            friction: 0.5,
+            normal_damping_ratio: 0.05,
+        });
+        let wall_law = WallLaw {
+            kn_over_r: 1.5e8,
+            kn: 0.0,
+        };
+        let dt = 0.2 * timestep_scale(&law, 2.71e9, 0.47 * s, 0.55 * s);
+        World::new(p, walls, law, wall_law, dt, 0.3, 1e-6)
+    }
+
+    fn bits(w: &World) -> Vec<u64> {
+        let p = &w.particles;
+        let c = &w.contacts.pairs;
+        p.pos
+            .iter()
+            .chain(&p.vel)
+            .chain(&p.omega)
+            .chain(c.iter().map(|s| &s.shear))
+            .flat_map(|v| v.to_array().map(f64::to_bits))
+            .collect()
+    }
+
+    #[test]
+    fn four_and_two_lane_kernels_give_the_same_bits() {
+        if !wide_lanes() {
+            return;
+        }
+        let run = |narrow: bool| {
+            NARROW_ONLY.store(narrow, Ordering::Relaxed);
+            let mut w = world();
+            w.run(400).unwrap();
+            NARROW_ONLY.store(false, Ordering::Relaxed);
+            w
+        };
+        let (wide, narrow) = (run(false), run(true));
+        assert!(
+            wide.stats.contacts > 300,
+            "a dense sample: {:?}",
+            wide.stats
+        );
+        assert!(wide.rebuilds > 1, "rebuilds: {}", wide.rebuilds);
+        assert_eq!(bits(&wide), bits(&narrow));
+    }
+}
