@@ -478,7 +478,8 @@ mod avx {
     }
 }
 
-#[cfg(not(target_arch = "x86_64"))]
+// Compiled on x86-64 too when testing, so that its lanes are checked against the scalar code everywhere.
+#[cfg(any(not(target_arch = "x86_64"), test))]
 mod portable {
     use super::{Lanes, Real, V3};
     use glam::DVec3;
@@ -500,6 +501,7 @@ mod portable {
         }
     }
 
+    #[cfg(not(target_arch = "x86_64"))]
     impl F2 {
         pub fn new(a: f64, b: f64) -> Self {
             Fx([a, b])
@@ -647,6 +649,8 @@ mod tests {
         if wide_lanes() {
             same_bits_as_scalar::<4, F4>(F4::lanes);
         }
+        same_bits_as_scalar::<2, portable::F2>(portable::F2::lanes);
+        same_bits_as_scalar::<4, portable::F4>(portable::F4::lanes);
     }
 
     #[test]
