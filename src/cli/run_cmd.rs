@@ -9,8 +9,19 @@ use unsatdem::lab::setup::initial_world;
 use unsatdem::output::run_dir::{CHECKPOINT, RunDir};
 use unsatdem::scenario::Scenario;
 
-/// The embedded default scenario of `unsatdem demo`.
-pub const DEMO: &str = include_str!("../../scenarios/demo.toml");
+/// The embedded default of `unsatdem demo`: a preparation, then a desaturation test and a triaxial test
+/// that both branch from it (SPEC 5.5), run in that order into sub-folders of the output folder.
+pub const DEMO: [(&str, &str); 3] = [
+    ("prepare", include_str!("../../scenarios/demo/prepare.toml")),
+    (
+        "desaturation",
+        include_str!("../../scenarios/demo/desaturation.toml"),
+    ),
+    (
+        "triaxial",
+        include_str!("../../scenarios/demo/triaxial.toml"),
+    ),
+];
 
 #[derive(clap::Args)]
 pub struct RunArgs {
@@ -61,9 +72,36 @@ pub fn run(a: RunArgs) -> Result<()> {
 }
 
 pub fn demo(a: DemoArgs) -> Result<()> {
-    let s = Scenario::from_toml(DEMO, "embedded demo scenario").map_err(refuse)?;
+    let scenarios: Vec<(&str, Scenario)> = DEMO
+        .iter()
+        .map(|(name, text)| {
+            Ok((
+                *name,
+                Scenario::from_toml(text, &format!("embedded demo scenario {name}"))?,
+            ))
+        })
+        .collect::<Result<_, unsatdem::scenario::ScenarioError>>()
+        .map_err(refuse)?;
     eprintln!("unsatdem demo: writing results to {}", a.out.display());
-    start(s, Path::new("."), &a.out, true, None)
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let started = std::time::Instant::now();
+    let mut reports = Vec::new();
+    for (name, s) in scenarios {
+        eprintln!("-- {name}: {}", s.name);
+        let dir = a.out.join(name);
+        start(s, &a.out, &dir, true, None)?;
+        let report = unsatdem::output::report::write_report(&dir)
+            .with_context(|| format!("writing the report of {}", dir.display()))?;
+        reports.push(report);
+    }
+    eprintln!(
+        "demo finished in {:.0} s; reports:",
+        started.elapsed().as_secs_f64()
+    );
+    for r in reports {
+        eprintln!("  {}", r.display());
+    }
+    Ok(())
 }
 
 fn start(s: Scenario, base: &Path, out: &Path, force: bool, abort: Option<u64>) -> Result<()> {

@@ -55,7 +55,8 @@ pub struct Shear {
     pub sr0: Option<f64>,
 }
 
-/// What a finished stage reports (SPEC 5.2–5.4).
+/// What a finished stage reports (SPEC 5.2–5.4). Every field is always serialised: the struct is part of
+/// the binary checkpoint, whose format has no field names.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct StageSummary {
     pub kind: String,
@@ -80,32 +81,20 @@ pub struct StageSummary {
     pub box_lo: [f64; 3],
     pub box_hi: [f64; 3],
     /// Triaxial: void ratio at the start of shear, the suction path, peak and residual deviator stress.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub void_ratio_start_of_shear: Option<f64>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub suction_path: Vec<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub peak_q: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub peak_axial_strain: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub residual_q: Option<f64>,
     /// Mean contact stress p^c at the peak and over the residual window (SPEC 6).
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub p_peak: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub p_residual: Option<f64>,
     /// χ and Sr at the start of shear and over the residual window (end of the test for Sr).
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub chi_start: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub chi_residual: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub sr_start: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub sr_residual: Option<f64>,
     /// Mean Z over the residual window.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub z_residual: Option<f64>,
     /// Capillary updates and the seconds they took (timing, not reproducible).
     pub capillary_updates: u64,
