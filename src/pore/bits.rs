@@ -7,6 +7,27 @@ use rayon::prelude::*;
 /// Lines per parallel task.
 const LINES_PER_TASK: usize = 256;
 
+/// Bits b of `c[b]` kept (at most 64 values); full words through fixed-size blocks of 8 that the
+/// compiler turns into vector compares.
+#[inline]
+fn pack<T>(c: &[T], keep: &impl Fn(&T) -> bool) -> u64 {
+    let mut x = 0u64;
+    if c.len() == 64 {
+        for (g, block) in c.chunks_exact(8).enumerate() {
+            let mut byte = 0u64;
+            for (b, v) in block.iter().enumerate() {
+                byte |= (keep(v) as u64) << b;
+            }
+            x |= byte << (8 * g);
+        }
+    } else {
+        for (b, v) in c.iter().enumerate() {
+            x |= (keep(v) as u64) << b;
+        }
+    }
+    x
+}
+
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct BitGrid {
     pub words: usize,
@@ -35,11 +56,7 @@ impl BitGrid {
                     let l = t * LINES_PER_TASK + n;
                     let vals = &values[l * nz..(l + 1) * nz];
                     for (word, c) in line.iter_mut().zip(vals.chunks(64)) {
-                        let mut x = 0u64;
-                        for (b, v) in c.iter().enumerate() {
-                            x |= (keep(v) as u64) << b;
-                        }
-                        *word = x;
+                        *word = pack(c, &keep);
                     }
                 }
             });

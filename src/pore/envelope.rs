@@ -71,10 +71,17 @@ impl Envelope {
         if walls[0] {
             push(-1, 0);
         }
+        // With f ≥ 0, a zero between two zeros is never the lowest parabola away from its own position
+        // (a neighbour is nearer with the same f), and there the result is 0: skip it, fill it after.
+        let nonneg = cap > 0 && f.iter().all(|&x| x >= 0);
         for (q, &fq) in f.iter().enumerate() {
-            if fq != INF {
-                push(q as i64, fq as i64);
+            if fq == INF {
+                continue;
             }
+            if nonneg && fq == 0 && q > 0 && q + 1 < n && f[q - 1] == 0 && f[q + 1] == 0 {
+                continue;
+            }
+            push(q as i64, fq as i64);
         }
         if walls[1] {
             push(n as i64, 0);
@@ -93,6 +100,13 @@ impl Envelope {
             let d = u - st[k].v;
             let g = st[k].fv + d * d;
             *o = if g >= cap { INF } else { g as i32 };
+        }
+        if nonneg {
+            for (o, &fq) in out.iter_mut().zip(f) {
+                if fq == 0 {
+                    *o = 0;
+                }
+            }
         }
         true
     }
