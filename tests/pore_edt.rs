@@ -111,7 +111,11 @@ fn edt_is_independent_of_thread_count() {
             state ^= state << 13;
             state ^= state >> 7;
             state ^= state << 17;
-            if state % 97 == 0 { SOLID } else { LIQUID }
+            if state.is_multiple_of(97) {
+                SOLID
+            } else {
+                LIQUID
+            }
         })
         .collect();
     let run = |threads: usize| {

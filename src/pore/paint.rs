@@ -70,7 +70,7 @@ pub fn dilate_bits(seeds: &BitGrid, grid: &Grid, ball: &BallRows) -> BitGrid {
     let widths = ball.reach + 1;
     let mut out = BitGrid::empty(grid);
     // Padding bits past nz of the last word are cleared at the end of each line.
-    let last_mask = if nz % 64 == 0 {
+    let last_mask = if nz.is_multiple_of(64) {
         u64::MAX
     } else {
         (1u64 << (nz % 64)) - 1
