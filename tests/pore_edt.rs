@@ -4,7 +4,9 @@
 use glam::DVec3;
 use proptest::prelude::*;
 use unsatdem::pore::Grid;
-use unsatdem::pore::raw::{INF, LIQUID, SOLID, dilate_sq, edt_sq, power_cover};
+use unsatdem::pore::raw::{
+    BallRows, BitGrid, INF, LIQUID, SOLID, dilate_bits, dilate_sq, edt_sq, power_cover,
+};
 
 fn grid(dims: [usize; 3]) -> Grid {
     Grid {
@@ -81,6 +83,25 @@ proptest! {
         }).collect();
         dilate_sq(&mut work, &g, cap);
         prop_assert_eq!(work, want);
+    }
+
+    #[test]
+    fn bit_dilation_matches_brute_force(
+        (dims, seed) in (1usize..8, 1usize..8, 1usize..150).prop_flat_map(|(a, b, c)| {
+            (Just([a, b, c]), proptest::collection::vec(proptest::bool::weighted(0.03), a * b * c))
+        }),
+        max_d2 in 0i64..60,
+    ) {
+        // z-lines up to 150 voxels: several 64-bit words, carries across word boundaries.
+        let g = grid(dims);
+        let seeds = BitGrid::from_fn(&g, &seed, |&s| s);
+        let gas = dilate_bits(&seeds, &g, &BallRows::new(max_d2));
+        let cs = coords(&g);
+        let want: Vec<bool> = cs
+            .iter()
+            .map(|&u| cs.iter().zip(&seed).any(|(&v, &s)| s && d2(u, v) <= max_d2))
+            .collect();
+        prop_assert_eq!(gas, BitGrid::from_fn(&g, &want, |&b| b));
     }
 
     #[test]

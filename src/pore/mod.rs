@@ -42,8 +42,10 @@ pub use vti::{PHASE_GAS, PHASE_LIQUID, PHASE_SOLID};
 
 /// Low-level pieces, public for tests and benchmarks.
 pub mod raw {
+    pub use super::bits::BitGrid;
     pub use super::edt::{dilate_sq, edt_sq, power_cover};
     pub use super::envelope::INF;
+    pub use super::paint::{BallRows, dilate_bits};
     pub use super::voxel::{LIQUID, SOLID, voxelize};
 }
 

@@ -16,6 +16,9 @@ const PLANES_PER_TASK: usize = 16;
 /// The ball as rows (dx, dy, w), sorted by dx.
 pub struct BallRows {
     rows: Vec<(i64, i64, usize)>,
+    /// w of (dx, dy) at [(dx + reach)·(2·reach + 1) + dy + reach], where dx² + dy² ≤ max_d2.
+    widths: Vec<usize>,
+    max_d2: i64,
     pub reach: usize,
 }
 
@@ -43,8 +46,15 @@ impl BallRows {
                 }
             }
         }
+        let side = (2 * reach + 1) as usize;
+        let mut widths = vec![0; side * side];
+        for &(dx, dy, w) in &rows {
+            widths[(dx + reach) as usize * side + (dy + reach) as usize] = w;
+        }
         Self {
             rows,
+            widths,
+            max_d2,
             reach: reach as usize,
         }
     }
@@ -86,15 +96,16 @@ pub fn dilate_bits(seeds: &BitGrid, grid: &Grid, ball: &BallRows) -> BitGrid {
             // e[((p·ny + j)·widths + w)·words ..]: source plane s0 + p, line j, half-width w.
             let line_len = widths * words;
             let mut e = vec![0u64; (s1 - s0) * ny * line_len];
-            let mut any = vec![false; (s1 - s0) * ny];
-            for p in 0..s1 - s0 {
+            // The non-empty source lines of every source plane, ascending.
+            let mut nonempty: Vec<Vec<u32>> = vec![Vec::new(); s1 - s0];
+            for (p, list) in nonempty.iter_mut().enumerate() {
                 for j in 0..ny {
                     let src_line = (s0 + p) * ny + j;
                     let src = &seeds.data[src_line * words..(src_line + 1) * words];
                     if src.iter().all(|&x| x == 0) {
                         continue;
                     }
-                    any[p * ny + j] = true;
+                    list.push(j as u32);
                     let base = (p * ny + j) * line_len;
                     let el = &mut e[base..base + line_len];
                     el[..words].copy_from_slice(src);
@@ -110,23 +121,33 @@ pub fn dilate_bits(seeds: &BitGrid, grid: &Grid, ball: &BallRows) -> BitGrid {
                     }
                 }
             }
+            let reach = ball.reach as i64;
+            let side = (2 * reach + 1) as usize;
             for i in i0..i1 {
                 for j in 0..ny {
                     let o = ((i - i0) * ny + j) * words;
                     let acc = &mut chunk[o..o + words];
-                    for &(dx, dy, w) in &ball.rows {
-                        let si = i as i64 - dx;
-                        let sj = j as i64 - dy;
-                        if si < s0 as i64 || si >= s1 as i64 || sj < 0 || sj >= ny as i64 {
-                            continue;
-                        }
-                        let line = (si as usize - s0) * ny + sj as usize;
-                        if !any[line] {
-                            continue;
-                        }
-                        let src = &e[line * line_len + w * words..][..words];
-                        for (a, &s) in acc.iter_mut().zip(src) {
-                            *a |= s;
+                    let si_lo = (i as i64 - reach).max(s0 as i64) as usize;
+                    let si_hi = ((i as i64 + reach) as usize).min(s1 - 1);
+                    for si in si_lo..=si_hi {
+                        let dx = i as i64 - si as i64;
+                        let ry = isqrt(ball.max_d2 - dx * dx);
+                        let list = &nonempty[si - s0];
+                        let lo = j as i64 - ry;
+                        let first = list.partition_point(|&x| (x as i64) < lo);
+                        for &sj in &list[first..] {
+                            let dy = j as i64 - sj as i64;
+                            if dy < -ry {
+                                break;
+                            }
+                            // Half-width of the ball's z-segment at (dx, dy).
+                            let w =
+                                ball.widths[(dx + reach) as usize * side + (dy + reach) as usize];
+                            let line = (si - s0) * ny + sj as usize;
+                            let src = &e[line * line_len + w * words..][..words];
+                            for (a, &x) in acc.iter_mut().zip(src) {
+                                *a |= x;
+                            }
                         }
                     }
                     acc[words - 1] &= last_mask;
