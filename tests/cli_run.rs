@@ -105,6 +105,27 @@ fn bad_scenarios_exit_2_name_the_field_and_write_nothing() {
         ("[dem]\ntimestep_factor = 0.51", "dem.timestep_factor"),
         ("[sample]\nunknown_field = 1", "unknown_field"),
         ("[material]\nfriction = \"high\"", "material.friction"),
+        (
+            "[[stages]]\ntype = \"desaturation\"\nsuctions = [\"-10 kPa\"]",
+            "stages[0].suctions[0]",
+        ),
+        (
+            "[[stages]]\ntype = \"triaxial\"\nsigma3 = \"0 kPa\"",
+            "stages[0].sigma3",
+        ),
+        (
+            "[[stages]]\ntype = \"triaxial\"\ntarget_axial_strain = 0",
+            "stages[0].target_axial_strain",
+        ),
+        (
+            "[[stages]]\ntype = \"triaxial\"\naxis = \"w\"",
+            "stages[0].axis",
+        ),
+        (
+            "[capillary]\nupdate_interval = 0",
+            "capillary.update_interval",
+        ),
+        ("[capillary]\nsuction = -1", "capillary.suction"),
     ];
     for (k, (text, field)) in cases.iter().enumerate() {
         let f = root.join(format!("bad{k}.toml"));
@@ -143,4 +164,87 @@ fn check_prints_the_resolved_scenario() {
     assert!(text.contains("n = 42"));
     assert!(text.contains("kn_over_r = 150000000.0"));
     assert!(text.contains("timestep_factor = 0.2"));
+}
+
+const UNSATURATED: &str = r#"
+name = "unsaturated kill and resume"
+[sample]
+n = 200
+seed = 5
+initial_porosity = 0.8
+[capillary]
+update = "adaptive"
+update_interval = 1500
+[pm]
+voxel = "2 um"
+[output]
+series_every = 250
+checkpoint_every = 1000
+vtk = false
+[[stages]]
+type = "prepare"
+pressure = "10 kPa"
+ufr_tolerance = 1e-2
+[[stages]]
+type = "desaturation"
+net_stress = "10 kPa"
+suctions = ["0 kPa", "30 kPa"]
+snapshots = false
+ufr_tolerance = 1e-2
+[[stages]]
+type = "triaxial"
+sigma3 = "10 kPa"
+suction = "30 kPa"
+suction_path = "jump"
+strain_per_step = 4e-6
+target_axial_strain = 0.02
+snapshots = [0.0, 0.02]
+ufr_tolerance = 1e-2
+"#;
+
+fn stage_ends(dir: &Path) -> Vec<u64> {
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
+    s["stages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|st| st["end_step"].as_u64().unwrap())
+        .collect()
+}
+
+#[test]
+fn killed_mid_suction_step_and_mid_shear_resumes_bitwise() {
+    let root = tmp("unsaturated");
+    let scenario = root.join("u.toml");
+    std::fs::write(&scenario, UNSATURATED).unwrap();
+    let run = |out: &str, extra: &[&str]| {
+        bin()
+            .arg("run")
+            .arg(&scenario)
+            .arg("--out")
+            .arg(root.join(out))
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    ok(run("whole", &[]));
+    let ends = stage_ends(&root.join("whole"));
+    assert_eq!(ends.len(), 3);
+    let read = |d: &str, f: &str| std::fs::read(root.join(d).join(f)).unwrap();
+    // Killed during the desaturation (between capillary updates) and during shearing.
+    for (name, at) in [
+        ("desat", (ends[0] + ends[1]) / 2 + 333),
+        ("shear", ends[2] - 777),
+    ] {
+        let killed = run(name, &["--abort-at-step", &at.to_string()]);
+        assert!(!killed.status.success(), "{name}: not killed at step {at}");
+        ok(bin().arg("resume").arg(root.join(name)).output().unwrap());
+        for f in ["series.csv", "packing.csv", "desaturation.csv"] {
+            assert!(
+                read("whole", f) == read(name, f),
+                "{name}: {f} differs after resume"
+            );
+        }
+    }
 }

@@ -96,7 +96,8 @@ fn stable_at_the_refusal_bound_on_a_dense_packing_at_400_kpa() {
     let mut run = consolidated(400.0);
     let w = &mut run.world;
     // SPEC 2.4: c = 0.5 is the largest accepted factor.
-    let scale = unsatdem::dem::timestep_scale(&w.law, 2710.0e6, w.particles.r_min(), w.particles.r_max());
+    let scale =
+        unsatdem::dem::timestep_scale(&w.law, 2710.0e6, w.particles.r_min(), w.particles.r_max());
     w.dt = unsatdem::dem::MAX_TIMESTEP_FACTOR * scale;
     w.run(100_000).expect("no blow-up at c = 0.5");
     w.monitor = true;
@@ -131,8 +132,18 @@ fn stress_controlled_pairs_hold_under_a_net_body_force() {
     assert!((s / 5e4 - 1.0).abs() <= 0.01, "x pair mean {s} Pa");
     // The walls carry the imbalance: (σ₊ − σ₋)·A equals the net body force.
     let net = (w.walls.stress(1) - w.walls.stress(0)) * w.walls.area(0);
-    assert!((net / (f * w.len() as f64) - 1.0).abs() < 0.05, "walls balance {net} N of {} N", f * w.len() as f64);
+    assert!(
+        (net / (f * w.len() as f64) - 1.0).abs() < 0.05,
+        "walls balance {net} N of {} N",
+        f * w.len() as f64
+    );
     // The sample settles against the +x wall, then stops: no drift once the walls carry the force.
-    let (early, late) = ((c1 - c0).abs() / w.particles.r_min(), (c2 - c1).abs() / w.particles.r_min());
-    assert!(late < 1e-3 && late <= early, "sample drifts by {early} then {late} R_min per 20,000 steps");
+    let (early, late) = (
+        (c1 - c0).abs() / w.particles.r_min(),
+        (c2 - c1).abs() / w.particles.r_min(),
+    );
+    assert!(
+        late < 1e-3 && late <= early,
+        "sample drifts by {early} then {late} R_min per 20,000 steps"
+    );
 }

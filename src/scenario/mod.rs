@@ -32,12 +32,20 @@ impl Scenario {
             message: e.to_string(),
         })?;
         let scenario: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner();
+            let mut path = e.path().to_string();
+            let mut inner = e.into_inner().to_string();
+            // An error inside a stage carries its own path (see `Stage`'s deserializer): join the two.
+            if let Some(at) = inner.find(schema::INNER_PATH) {
+                let rest = &inner[at + schema::INNER_PATH.len()..];
+                if let Some((sub, msg)) = rest.split_once('\u{1}') {
+                    path = format!("{path}.{sub}");
+                    inner = msg.to_string();
+                }
+            }
             ScenarioError::Parse {
                 origin: origin.to_string(),
                 message: if path == "." {
-                    inner.to_string()
+                    inner
                 } else {
                     format!("field `{path}`: {inner}")
                 },

@@ -283,14 +283,53 @@ impl Default for Output {
     }
 }
 
-/// One stage of the protocol (SPEC 5.5).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// One stage of the protocol (SPEC 5.5). Read by hand (see `Deserialize` below) so that an error inside a
+/// stage names its field.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum Stage {
     Prepare(Prepare),
     Consolidate(Consolidate),
     Desaturation(Desaturation),
     Triaxial(Triaxial),
+}
+
+/// Marks the path of an error inside a stage, so that `Scenario::from_toml` can join it to the stage's.
+pub(crate) const INNER_PATH: &str = "\u{1}path=";
+
+impl<'de> Deserialize<'de> for Stage {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let mut table = toml::Table::deserialize(d)?;
+        let kinds = "prepare, consolidate, desaturation, triaxial";
+        let kind = table
+            .remove("type")
+            .ok_or_else(|| D::Error::custom(format!("missing field `type` (one of {kinds})")))?;
+        let kind = kind
+            .as_str()
+            .ok_or_else(|| {
+                D::Error::custom(format!(
+                    "{INNER_PATH}type\u{1}`type` must be a string (one of {kinds})"
+                ))
+            })?
+            .to_string();
+        fn inner<T: serde::de::DeserializeOwned>(table: toml::Table) -> Result<T, String> {
+            serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+                let path = e.path().to_string();
+                format!("{INNER_PATH}{path}\u{1}{}", e.into_inner())
+            })
+        }
+        match kind.as_str() {
+            "prepare" => inner(table).map(Stage::Prepare),
+            "consolidate" => inner(table).map(Stage::Consolidate),
+            "desaturation" => inner(table).map(Stage::Desaturation),
+            "triaxial" => inner(table).map(Stage::Triaxial),
+            other => Err(format!(
+                "{INNER_PATH}type\u{1}unknown stage type `{other}` (one of {kinds})"
+            )),
+        }
+        .map_err(D::Error::custom)
+    }
 }
 
 impl Stage {
