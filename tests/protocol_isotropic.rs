@@ -147,3 +147,29 @@ fn stress_controlled_pairs_hold_under_a_net_body_force() {
         "sample drifts by {early} then {late} R_min per 20,000 steps"
     );
 }
+
+#[test]
+fn target_void_ratio_is_reached_by_bisection_on_the_preparation_friction() {
+    let text = "[sample]\nn = 150\nseed = 9\ninitial_porosity = 0.8\n[[stages]]\ntype = \"prepare\"\npressure = \"10 kPa\"\ntarget_void_ratio = 0.835\nufr_tolerance = 2e-2\n";
+    let s = Scenario::from_toml(text, "test").unwrap();
+    let world = initial_world(&s, std::path::Path::new(".")).unwrap();
+    let mut run = Run::new(s, world);
+    run.run_to_end(&mut NoFiles, None).unwrap();
+    let summary = run.summaries.last().unwrap();
+    let trials = &summary.friction_prep_trials;
+    eprintln!("trials {trials:?}");
+    assert!(trials.len() >= 2);
+    // The ends of the bracket: e grows with μ_prep.
+    assert!(trials[0].1 < trials[1].1, "{trials:?}");
+    let e = run.void_ratio();
+    let closest = trials
+        .iter()
+        .map(|t| (t.1 - 0.835).abs())
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(
+        (e - 0.835).abs(),
+        closest,
+        "the kept state is the closest trial"
+    );
+    assert!(closest <= 0.005 || trials.len() == 10, "{trials:?}");
+}

@@ -95,6 +95,8 @@ pub struct Run {
     pub desat_rows: Vec<DesatRow>,
     /// Reference positions of the displacements (start of the current test).
     pub displacement_ref: Vec<DVec3>,
+    /// A running `target_void_ratio` bisection of the preparation.
+    pub bisection: Option<super::stage::Bisection>,
     /// Wall-clock seconds spent stepping, over all sittings (not part of the bitwise-reproducible outputs).
     pub compute_seconds: f64,
 }
@@ -117,6 +119,7 @@ impl Run {
             coupling,
             desat_rows: Vec::new(),
             displacement_ref: Vec::new(),
+            bisection: None,
             compute_seconds: 0.0,
         }
     }
@@ -142,6 +145,7 @@ impl Run {
             coupling,
             desat_rows: Vec::new(),
             displacement_ref: Vec::new(),
+            bisection: None,
             compute_seconds: 0.0,
         }
     }
@@ -211,6 +215,7 @@ impl Run {
     fn end_stage(&mut self) -> Result<(), RunError> {
         let summary = self.stage_summary()?;
         self.summaries.push(summary);
+        self.bisection = None;
         self.stage += 1;
         self.state = StageState::Start;
         if self.stage >= self.scenario.stages.len() {

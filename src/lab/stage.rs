@@ -34,6 +34,24 @@ pub enum StageState {
     TriaxialShear(Shear),
 }
 
+/// Bisection of the preparation friction for a target void ratio (SPEC 5.2 `target_void_ratio`): every
+/// trial prepares the same initial cloud with another μ_prep, in log μ between `MU_RANGE`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Bisection {
+    pub cloud: Box<crate::dem::World>,
+    /// (μ_prep, void ratio) of every finished trial, in order.
+    pub trials: Vec<(f64, f64)>,
+    pub mu: f64,
+    pub best: Option<Box<crate::dem::World>>,
+}
+
+/// μ_prep bounds of the bisection.
+pub const MU_RANGE: (f64, f64) = (1e-4, 1.0);
+/// A trial within this of the target void ratio ends the bisection.
+pub const VOID_RATIO_TOLERANCE: f64 = 0.005;
+/// Most trials of a bisection.
+pub const MAX_TRIALS: usize = 10;
+
 /// The shearing phase of a triaxial test (SPEC 5.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Shear {
@@ -96,8 +114,10 @@ pub struct StageSummary {
     pub sr_residual: Option<f64>,
     /// Mean Z over the residual window.
     pub z_residual: Option<f64>,
-    /// Capillary updates and the seconds they took (timing, not reproducible).
+    /// Capillary updates so far in the run.
     pub capillary_updates: u64,
+    /// (μ_prep, void ratio) of the trials of a `target_void_ratio` bisection.
+    pub friction_prep_trials: Vec<(f64, f64)>,
 }
 
 /// The triaxial suction path to `target` from `current` (SPEC 5.4): the desaturation steps in between,
@@ -157,7 +177,17 @@ impl Run {
         let held = self.scenario.capillary.suction.0;
         match self.current().clone() {
             Stage::Prepare(p) => {
-                self.world.law.set_friction(p.friction_prep);
+                let mut mu_prep = p.friction_prep;
+                if p.target_void_ratio.is_some() {
+                    let b = self.bisection.get_or_insert_with(|| Bisection {
+                        cloud: Box::new(self.world.clone()),
+                        trials: Vec::new(),
+                        mu: MU_RANGE.0,
+                        best: None,
+                    });
+                    mu_prep = b.mu;
+                }
+                self.world.law.set_friction(mu_prep);
                 self.world.damping = self.damping_or_material(p.damping);
                 self.world.walls.control = [WallControl::Stress {
                     target: p.pressure.0,
@@ -318,7 +348,13 @@ impl Run {
                     }
                     return Ok(false);
                 }
-                Ok(self.equilibrated(&stop, updated))
+                if !self.equilibrated(&stop, updated) {
+                    return Ok(false);
+                }
+                match self.current() {
+                    Stage::Prepare(p) if p.target_void_ratio.is_some() => self.next_trial(),
+                    _ => Ok(true),
+                }
             }
             StageState::Desaturation {
                 index,
@@ -386,6 +422,71 @@ impl Run {
             }
             StageState::TriaxialShear(sh) => self.shear_step(sh, io),
         }
+    }
+
+    /// A bisection trial has reached equilibrium: record it, then start the next or keep the best.
+    fn next_trial(&mut self) -> Result<bool, RunError> {
+        let Stage::Prepare(p) = self.current().clone() else {
+            unreachable!()
+        };
+        let target = p.target_void_ratio.expect("bisection only with a target");
+        let e = self.void_ratio();
+        let world = self.world.clone();
+        let b = self.bisection.as_mut().expect("bisection started");
+        b.trials.push((b.mu, e));
+        let closest = b
+            .trials
+            .iter()
+            .map(|t| (t.1 - target).abs())
+            .fold(f64::INFINITY, f64::min);
+        if (e - target).abs() <= closest {
+            b.best = Some(Box::new(world));
+        }
+        let n = b.trials.len();
+        let done = closest <= VOID_RATIO_TOLERANCE || n >= MAX_TRIALS;
+        if n == 2 {
+            // e grows with μ_prep: the two ends must bracket the target.
+            let (lo, hi) = (b.trials[0].1, b.trials[1].1);
+            if target < lo.min(hi) || target > lo.max(hi) {
+                return Err(RunError::Other(format!(
+                    "stages[{}].target_void_ratio = {target}: not reachable with friction_prep in [{}, {}] (e = {lo:.4} and {hi:.4})",
+                    self.stage, MU_RANGE.0, MU_RANGE.1
+                )));
+            }
+        }
+        if done && n >= 2 {
+            let best = b.best.take().expect("a best trial");
+            let (step, time) = (self.world.step, self.world.time);
+            self.world = *best;
+            self.world.step = step;
+            self.world.time = time;
+            return Ok(true);
+        }
+        b.mu = if n == 1 {
+            MU_RANGE.1
+        } else {
+            // Bisection in log μ between the closest trials below and above the target.
+            let below = b
+                .trials
+                .iter()
+                .filter(|t| t.1 <= target)
+                .map(|t| t.0)
+                .fold(MU_RANGE.0, f64::max);
+            let above = b
+                .trials
+                .iter()
+                .filter(|t| t.1 > target)
+                .map(|t| t.0)
+                .fold(MU_RANGE.1, f64::min);
+            (below * above).sqrt()
+        };
+        // Start the next trial from the same cloud; the step counter keeps running.
+        let (step, time) = (self.world.step, self.world.time);
+        self.world = (*b.cloud).clone();
+        self.world.step = step;
+        self.world.time = time;
+        self.state = StageState::Start;
+        Ok(false)
     }
 
     fn push_row(&mut self, row: SeriesRow, io: &mut dyn RunIo) -> Result<(), RunError> {
@@ -621,6 +722,11 @@ impl Run {
             box_lo: w.walls.lo.to_array(),
             box_hi: w.walls.hi.to_array(),
             capillary_updates: self.coupling.updates,
+            friction_prep_trials: self
+                .bisection
+                .as_ref()
+                .map(|b| b.trials.clone())
+                .unwrap_or_default(),
             ..Default::default()
         };
         if let StageState::TriaxialShear(sh) = &self.state {
