@@ -97,6 +97,8 @@ pub struct Run {
     pub displacement_ref: Vec<DVec3>,
     /// A running `target_void_ratio` bisection of the preparation.
     pub bisection: Option<super::stage::Bisection>,
+    /// `compute_seconds` when the current stage began.
+    pub stage_seconds0: f64,
     /// Wall-clock seconds spent stepping, over all sittings (not part of the bitwise-reproducible outputs).
     pub compute_seconds: f64,
 }
@@ -120,6 +122,7 @@ impl Run {
             desat_rows: Vec::new(),
             displacement_ref: Vec::new(),
             bisection: None,
+            stage_seconds0: 0.0,
             compute_seconds: 0.0,
         }
     }
@@ -146,6 +149,7 @@ impl Run {
             desat_rows: Vec::new(),
             displacement_ref: Vec::new(),
             bisection: None,
+            stage_seconds0: 0.0,
             compute_seconds: 0.0,
         }
     }

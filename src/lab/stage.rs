@@ -71,6 +71,8 @@ pub struct Shear {
     pub path: Vec<f64>,
     /// Sr by pore morphology at the start of shear (1 at s = 0; None without PM).
     pub sr0: Option<f64>,
+    /// Compute seconds of the run when shearing started.
+    pub seconds0: f64,
 }
 
 /// What a finished stage reports (SPEC 5.2–5.4). Every field is always serialised: the struct is part of
@@ -118,6 +120,10 @@ pub struct StageSummary {
     pub capillary_updates: u64,
     /// (μ_prep, void ratio) of the trials of a `target_void_ratio` bisection.
     pub friction_prep_trials: Vec<(f64, f64)>,
+    /// Wall-clock seconds of the stage, and of its shearing phase (timings, not reproducible).
+    pub seconds: f64,
+    pub shear_seconds: Option<f64>,
+    pub shear_steps: Option<u64>,
 }
 
 /// The triaxial suction path to `target` from `current` (SPEC 5.4): the desaturation steps in between,
@@ -174,6 +180,7 @@ impl Run {
     pub(crate) fn begin_stage(&mut self) -> Result<(), RunError> {
         let step = self.world.step;
         self.volume_ref = self.world.walls.volume();
+        self.stage_seconds0 = self.compute_seconds;
         let held = self.scenario.capillary.suction.0;
         match self.current().clone() {
             Stage::Prepare(p) => {
@@ -571,6 +578,7 @@ impl Run {
             warned_inertia: false,
             path,
             sr0,
+            seconds0: self.compute_seconds,
         };
         self.state = StageState::TriaxialShear(sh.clone());
         self.record_shear(sh, io)?;
@@ -727,6 +735,7 @@ impl Run {
                 .as_ref()
                 .map(|b| b.trials.clone())
                 .unwrap_or_default(),
+            seconds: self.compute_seconds - self.stage_seconds0,
             ..Default::default()
         };
         if let StageState::TriaxialShear(sh) = &self.state {
@@ -743,6 +752,8 @@ impl Run {
                 })
                 .collect();
             s.void_ratio_start_of_shear = Some(sh.void_ratio0);
+            s.shear_seconds = Some(self.compute_seconds - sh.seconds0);
+            s.shear_steps = Some(self.world.step - sh.shear_start);
             s.suction_path = sh.path.clone();
             if let Some(sp) = crate::analysis::peak_and_residual(&points) {
                 s.peak_q = Some(sp.peak_q);

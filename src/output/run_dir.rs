@@ -135,6 +135,11 @@ pub fn summary_json(run: &Run) -> Value {
         "name": run.scenario.name,
         "scenario": serde_json::to_value(&run.scenario).expect("scenario serialises"),
         "particles": w.len(),
+        "sample_source": match (&run.scenario.sample.from, &run.scenario.sample.packing) {
+            (Some(dir), _) => format!("from {dir}: complete state of that run's final checkpoint"),
+            (None, Some(file)) => format!("packing {file}: geometry only, re-equilibrated by the stages"),
+            _ => format!("generated: {} spheres, seed {}", run.scenario.sample.n, run.scenario.sample.seed),
+        },
         "timestep_s": w.dt,
         "density_scaling": run.scenario.material.density_scaling,
         "scaled_density_kg_m3": run.scenario.material.solid_density.0 * run.scenario.material.density_scaling,
@@ -162,6 +167,8 @@ pub fn summary_json(run: &Run) -> Value {
             "compute_seconds": run.compute_seconds,
             "particle_steps_per_second": if run.compute_seconds > 0.0 { particle_steps / run.compute_seconds } else { 0.0 },
             "neighbour_rebuilds": w.rebuilds,
+            "capillary_updates": run.coupling.updates,
+            "capillary_update_seconds": run.coupling.seconds,
         },
     })
 }
