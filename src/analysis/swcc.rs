@@ -21,6 +21,6 @@ pub struct SwccSummary {
 impl SwccSummary {
     /// Sr at suction `s` (Pa) on the fitted curve.
     pub fn sr(&self, s: f64) -> f64 {
-        (1.0 + (self.alpha * s.max(0.0)).powf(self.n)).powf(-self.m)
+        crate::pore::vg_saturation(s.max(0.0), self.alpha, self.n)
     }
 }

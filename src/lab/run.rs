@@ -106,38 +106,24 @@ pub struct Run {
 impl Run {
     pub fn new(scenario: Scenario, world: World) -> Self {
         let coupling = Coupling::new(&scenario.capillary);
-        let solid_volume = world.particles.solid_volume();
-        let volume_ref = world.walls.volume();
-        Self {
-            scenario,
-            world,
-            stage: 0,
-            state: StageState::Start,
-            series: Vec::new(),
-            summaries: Vec::new(),
-            volume_ref,
-            solid_volume,
-            finished: false,
-            coupling,
-            desat_rows: Vec::new(),
-            displacement_ref: Vec::new(),
-            bisection: None,
-            stage_seconds0: 0.0,
-            compute_seconds: 0.0,
-        }
+        Self::start(scenario, world, coupling)
     }
 
     /// A new run of `scenario` that starts from the final state of `previous` (SPEC 5.5 `sample.from`):
     /// the complete mechanical state, contact histories and held capillary forces included, so that the
     /// branched test is the same as the chained run.
     pub fn branch(scenario: Scenario, previous: Run) -> Self {
-        let solid_volume = previous.solid_volume;
-        let volume_ref = previous.world.walls.volume();
         let mut coupling = previous.coupling;
         coupling.reconfigure(&scenario.capillary);
+        Self::start(scenario, previous.world, coupling)
+    }
+
+    fn start(scenario: Scenario, world: World, coupling: Coupling) -> Self {
+        let solid_volume = world.particles.solid_volume();
+        let volume_ref = world.walls.volume();
         Self {
             scenario,
-            world: previous.world,
+            world,
             stage: 0,
             state: StageState::Start,
             series: Vec::new(),

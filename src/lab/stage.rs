@@ -368,16 +368,7 @@ impl Run {
                 start_step,
                 level_start,
             } => {
-                if step.is_multiple_of(self.series_every()) {
-                    let mut row = self.series_row();
-                    row.suction = Some(self.coupling.suction);
-                    self.push_row(row, io)?;
-                }
-                if !(check || updated) {
-                    return Ok(false);
-                }
-                self.not_converged(level_start, &stop, "desaturation step")?;
-                if !self.equilibrated(&stop, updated) {
+                if !self.level_equilibrated(level_start, updated, "desaturation step", io)? {
                     return Ok(false);
                 }
                 self.record_desaturation(index, io)?;
@@ -402,16 +393,12 @@ impl Run {
                 start_step,
                 level_start,
             } => {
-                if step.is_multiple_of(self.series_every()) {
-                    let mut row = self.series_row();
-                    row.suction = Some(self.coupling.suction);
-                    self.push_row(row, io)?;
-                }
-                if !(check || updated) {
-                    return Ok(false);
-                }
-                self.not_converged(level_start, &stop, "suction path before shearing")?;
-                if !self.equilibrated(&stop, updated) {
+                if !self.level_equilibrated(
+                    level_start,
+                    updated,
+                    "suction path before shearing",
+                    io,
+                )? {
                     return Ok(false);
                 }
                 if index + 1 < path.len() {
@@ -494,6 +481,29 @@ impl Run {
         self.world.time = time;
         self.state = StageState::Start;
         Ok(false)
+    }
+
+    /// One step of a suction level (desaturation or triaxial path): a series row when due, then whether the
+    /// level is equilibrated (SPEC 3.7), judged at checks and capillary updates.
+    fn level_equilibrated(
+        &mut self,
+        level_start: u64,
+        updated: bool,
+        what: &str,
+        io: &mut dyn RunIo,
+    ) -> Result<bool, RunError> {
+        let step = self.world.step;
+        if step.is_multiple_of(self.series_every()) {
+            let mut row = self.series_row();
+            row.suction = Some(self.coupling.suction);
+            self.push_row(row, io)?;
+        }
+        if !(step.is_multiple_of(self.scenario.dem.check_every) || updated) {
+            return Ok(false);
+        }
+        let stop = self.stage_stop();
+        self.not_converged(level_start, &stop, what)?;
+        Ok(self.equilibrated(&stop, updated))
     }
 
     fn push_row(&mut self, row: SeriesRow, io: &mut dyn RunIo) -> Result<(), RunError> {

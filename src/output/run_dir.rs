@@ -122,6 +122,28 @@ impl RunIo for RunDir {
     }
 }
 
+/// Van Genuchten fit of the desaturation's resolved Sr points with s > 0 (SPEC 4), if there are enough.
+fn swcc_fit(run: &Run) -> Value {
+    let points: Vec<(f64, f64)> = run
+        .desat_rows
+        .iter()
+        .filter(|r| r.suction > 0.0 && !r.sr_extrapolated)
+        .filter_map(|r| r.sr.map(|sr| (r.suction, sr)))
+        .collect();
+    match crate::pore::fit_van_genuchten(&points) {
+        Ok(f) => json!({
+            "alpha": f.alpha,
+            "n": f.n,
+            "m": f.m,
+            "r2": f.r2,
+            "air_entry": f.air_entry,
+            "residual_suction": f.residual_suction,
+            "points": f.points,
+        }),
+        Err(_) => Value::Null,
+    }
+}
+
 /// The run summary (SPEC 7): program, resolved scenario, box, stages, final state and timings.
 pub fn summary_json(run: &Run) -> Value {
     let w = &run.world;
@@ -146,6 +168,7 @@ pub fn summary_json(run: &Run) -> Value {
         "radius_range_m": [w.particles.r_min(), w.particles.r_max()],
         "box": {"lo": w.walls.lo.to_array(), "hi": w.walls.hi.to_array()},
         "finished": run.finished,
+        "swcc_fit": swcc_fit(run),
         "stages": run.summaries,
         "final": last.map(|s| json!({
             "step": s.end_step,
