@@ -15,7 +15,9 @@ pub enum CheckpointError {
     },
     #[error("{path}: not a checkpoint of this program (bad header)")]
     BadHeader { path: String },
-    #[error("{path}: written by version {found}, this is {expected}")]
+    #[error(
+        "{path}: written by unsatdem {found}, this is {expected}: resume with the build that wrote it"
+    )]
     Version {
         path: String,
         found: String,
@@ -25,6 +27,12 @@ pub enum CheckpointError {
     Damaged { path: String },
     #[error("{path}: cannot decode: {message}")]
     Decode { path: String, message: String },
+}
+
+/// The build a checkpoint belongs to: the program version and commit. The binary layout follows the code,
+/// so a checkpoint is read only by the build that wrote it.
+pub fn build_id() -> String {
+    format!("{} ({})", crate::VERSION, crate::COMMIT)
 }
 
 fn fnv1a(bytes: &[u8]) -> u64 {
@@ -39,7 +47,8 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 /// Encode `state` with the header.
 pub fn encode<T: Serialize>(state: &T) -> Vec<u8> {
     let payload = postcard::to_stdvec(state).expect("state serialises");
-    let version = crate::VERSION.as_bytes();
+    let build = build_id();
+    let version = build.as_bytes();
     let mut out = Vec::with_capacity(payload.len() + 64);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&(version.len() as u32).to_le_bytes());
@@ -70,7 +79,7 @@ pub fn read_checkpoint<T: DeserializeOwned>(path: &Path) -> Result<T, Checkpoint
         DecodeFail::Version(found) => CheckpointError::Version {
             path: p,
             found,
-            expected: crate::VERSION.into(),
+            expected: build_id(),
         },
         DecodeFail::Damaged => CheckpointError::Damaged { path: p },
         DecodeFail::Decode(message) => CheckpointError::Decode { path: p, message },
@@ -95,7 +104,7 @@ fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, DecodeFail> {
     }
     let vlen = u32::from_le_bytes(take(bytes, 8, 4)?.try_into().unwrap()) as usize;
     let version = String::from_utf8_lossy(&take(bytes, 12, vlen)?).into_owned();
-    if version != crate::VERSION {
+    if version != build_id() {
         return Err(DecodeFail::Version(version));
     }
     let at = 12 + vlen;
