@@ -5,6 +5,7 @@
 //! Pure: it takes sphere centres, radii, a suction and options, and never imports the DEM.
 
 mod cap;
+pub mod exact;
 mod options;
 mod result;
 

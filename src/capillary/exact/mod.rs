@@ -1,0 +1,252 @@
+//! Exact integration of the wetted interface (SPEC 3.6b): the capillary integrals of a union of caps
+//! on one sphere from closed forms over the boundary of the union, without a lattice.
+//!
+//! The boundary of the union is made of the arcs of each rim that lie outside every other cap. Each
+//! rim is cut by the caps it crosses into covered intervals; the free arcs are their complement
+//! (an O(K log K) sweep per rim, O(K² log K) per particle for K caps). Every integral is a sum of
+//! closed-form terms over the free arcs (`integrals`), so no loop tracing or Euler characteristic is
+//! needed: degenerate vertices (tangent rims, many rims through one point) can only add or drop arcs
+//! of round-off length, which changes the sums by round-off. The method and every formula are in
+//! `docs/capillary_exact.md`.
+
+mod arcs;
+mod integrals;
+mod pairs;
+
+use std::cell::RefCell;
+use std::f64::consts::PI;
+
+use glam::DVec3;
+
+use super::{Cap, ParticleInterface};
+use arcs::{Interval, free_arcs};
+use integrals::{RimSums, choose_antipole, pole_candidates};
+use pairs::{CapGeom, PairSines, THETA_MIN};
+
+/// The continuum integrals over the wetted region (the union of caps) of one sphere, SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct UnionIntegrals {
+    /// ∫_union n dA = ½∮ r × dr (m²); the pressure force is s times this (SPEC 3.6).
+    pub vector_area: DVec3,
+    /// ∮ τ dl along the contact line, τ tangent to the sphere, normal to the line, pointing into the
+    /// wetted region (m); the tension force is γ times this.
+    pub tension: DVec3,
+    /// Contact-line length ∮ dl (m).
+    pub line_length: f64,
+    /// Wetted area (m²).
+    pub area: f64,
+    /// The caps cover the whole sphere (no contact line).
+    pub covered: bool,
+}
+
+impl UnionIntegrals {
+    fn covered(radius: f64) -> Self {
+        Self {
+            area: 4.0 * PI * radius * radius,
+            covered: true,
+            ..Self::default()
+        }
+    }
+}
+
+/// A total contact-line length below this fraction of R means the holes left hold less than ~1e-19
+/// of R²: the sphere is covered (round-off slivers at coincident vertices are that small).
+const COVERED_LINE: f64 = 1e-9;
+
+/// Reusable scratch space: one per thread; `integrate` allocates nothing once it has grown.
+#[derive(Debug, Default)]
+pub struct Workspace {
+    caps: Vec<CapGeom>,
+    active: Vec<bool>,
+    order: Vec<u32>,
+    /// Row-major K×K: `inside[a·K + b]` when cap a lies inside cap b.
+    inside: Vec<bool>,
+    crossing: Vec<(u32, u32, PairSines)>,
+    intervals: Vec<Interval>,
+    candidates: Vec<DVec3>,
+}
+
+impl Workspace {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The integrals over the union of `caps` on a sphere of radius `radius` (see [`integrate`]).
+    pub fn integrate(&mut self, caps: &[Cap], radius: f64) -> UnionIntegrals {
+        if self.candidates.is_empty() {
+            self.candidates = pole_candidates();
+        }
+        self.caps.clear();
+        for cap in caps {
+            if cap.theta >= PI - THETA_MIN {
+                return UnionIntegrals::covered(radius);
+            }
+            if cap.theta > THETA_MIN {
+                self.caps.push(CapGeom::new(cap));
+            }
+        }
+        let k = self.caps.len();
+        if k == 0 {
+            return UnionIntegrals::default();
+        }
+        if !self.relate_pairs() {
+            return UnionIntegrals::covered(radius);
+        }
+        self.select_active();
+        self.collect_intervals();
+
+        let q = choose_antipole(&self.candidates, &self.caps, &self.active);
+        let pole = -q;
+        let (mut moment, mut length, mut area) = (DVec3::ZERO, 0.0, 0.0);
+        let mut next = 0;
+        for c in 0..k {
+            if !self.active[c] {
+                continue;
+            }
+            let cap = &self.caps[c];
+            let mut sums = RimSums::new(cap, pole);
+            let begin = next;
+            while next < self.intervals.len() && self.intervals[next].circle as usize == c {
+                next += 1;
+            }
+            if begin == next {
+                sums.add_full_circle();
+            } else {
+                free_arcs(&self.intervals[begin..next], |arc| sums.add_arc(&arc));
+            }
+            sums.finish(cap, &mut moment, &mut length, &mut area);
+        }
+        if length <= COVERED_LINE {
+            return UnionIntegrals::covered(radius);
+        }
+        let q_wetted = self
+            .caps
+            .iter()
+            .zip(&self.active)
+            .any(|(cap, &a)| a && q.dot(cap.n) > cap.c);
+        if q_wetted {
+            area += 4.0 * PI;
+        }
+        let r2 = radius * radius;
+        UnionIntegrals {
+            vector_area: 0.5 * r2 * moment,
+            tension: radius * moment,
+            line_length: radius * length,
+            area: (r2 * area).clamp(0.0, 4.0 * PI * r2),
+            covered: false,
+        }
+    }
+
+    /// Classifies every pair; returns false when two caps together cover the sphere.
+    fn relate_pairs(&mut self) -> bool {
+        let k = self.caps.len();
+        self.inside.clear();
+        self.inside.resize(k * k, false);
+        self.crossing.clear();
+        for a in 0..k {
+            for b in a + 1..k {
+                let Some(p) = PairSines::of(&self.caps[a], &self.caps[b]) else {
+                    continue;
+                };
+                if p.covers_sphere() {
+                    return false;
+                }
+                let (ab, ba) = (p.a_inside_b(), p.b_inside_a());
+                self.inside[a * k + b] = ab;
+                self.inside[b * k + a] = ba;
+                if !ab && !ba && !p.disjoint() {
+                    self.crossing.push((a as u32, b as u32, p));
+                }
+            }
+        }
+        true
+    }
+
+    /// Drops every cap contained in another: caps in order of decreasing θ, each kept unless it is
+    /// inside a kept one (or, within TOL, contains one). Deterministic, and no two kept caps are in
+    /// a containment relation, so kept pairs are disjoint or crossing.
+    fn select_active(&mut self) {
+        let k = self.caps.len();
+        self.order.clear();
+        self.order.extend(0..k as u32);
+        let caps = &self.caps;
+        self.order.sort_unstable_by(|&a, &b| {
+            caps[b as usize]
+                .theta
+                .total_cmp(&caps[a as usize].theta)
+                .then(a.cmp(&b))
+        });
+        self.active.clear();
+        self.active.resize(k, false);
+        for i in 0..k {
+            let x = self.order[i] as usize;
+            let dropped = self.order[..i].iter().any(|&j| {
+                let j = j as usize;
+                self.active[j] && (self.inside[x * k + j] || self.inside[j * k + x])
+            });
+            self.active[x] = !dropped;
+        }
+    }
+
+    /// The covered intervals of every active rim, sorted by rim and start.
+    fn collect_intervals(&mut self) {
+        self.intervals.clear();
+        for &(a, b, p) in &self.crossing {
+            let (a, b) = (a as usize, b as usize);
+            if !(self.active[a] && self.active[b]) {
+                continue;
+            }
+            let (ca, cb) = (&self.caps[a], &self.caps[b]);
+            let (wa, wb) = p.half_widths();
+            self.intervals
+                .push(rim_interval(a, ca.planar_dir(cb.n), wa));
+            self.intervals
+                .push(rim_interval(b, cb.planar_dir(ca.n), wb));
+        }
+        self.intervals
+            .sort_unstable_by(|x, y| x.circle.cmp(&y.circle).then(x.ps.total_cmp(&y.ps)));
+    }
+}
+
+/// The arc of a rim inside another cap: centred on the direction `d` of the other axis in the rim's
+/// frame, half-width ψ given as [cos ψ, sin ψ]; entered at angle −ψ and left at +ψ.
+fn rim_interval(circle: usize, d: [f64; 2], half: [f64; 2]) -> Interval {
+    let [c, s] = half;
+    let start = [d[0] * c + d[1] * s, d[1] * c - d[0] * s];
+    let end = [d[0] * c - d[1] * s, d[1] * c + d[0] * s];
+    Interval::new(circle, start, end)
+}
+
+thread_local! {
+    static WORKSPACE: RefCell<Workspace> = RefCell::new(Workspace::new());
+}
+
+/// The integrals over the union of `caps` on a sphere of radius `radius`: vector area, tension
+/// integral, contact-line length, area, and whether the sphere is covered (SPEC 3.6b). No caps gives
+/// all zeros. Uses a per-thread [`Workspace`].
+pub fn integrate(caps: &[Cap], radius: f64) -> UnionIntegrals {
+    WORKSPACE.with(|w| w.borrow_mut().integrate(caps, radius))
+}
+
+/// The capillary interface of one particle in exact mode: F = s·∫n dA + γ·∮τ dl (SPEC 3.6: suction
+/// pulls towards the liquid), torque exactly zero, no lattice counts.
+pub fn interface(caps: &[Cap], radius: f64, suction: f64, gamma: f64) -> ParticleInterface {
+    if caps.is_empty() {
+        return ParticleInterface::default();
+    }
+    let u = integrate(caps, radius);
+    let pressure = suction * u.vector_area;
+    let tension = gamma * u.tension;
+    ParticleInterface {
+        force: pressure + tension,
+        pressure,
+        tension,
+        torque: DVec3::ZERO,
+        area: u.area,
+        line_length: u.line_length,
+        n_caps: caps.len() as u32,
+        n_inside: 0,
+        n_line: 0,
+        fully_wetted: u.covered,
+    }
+}
