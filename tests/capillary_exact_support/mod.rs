@@ -14,8 +14,8 @@ pub struct RimReference {
     pub vector_area: DVec3,
     pub tension: DVec3,
     pub line_length: f64,
-    /// Bounds on |error| of each result: every run of kept points misplaces each of its two ends by
-    /// at most half a step, and the integrands are bounded by ½R²·sin θ (vector area), R·sin θ
+    /// Bounds on |error| of each result: every covered interval of a rim has its two ends misplaced
+    /// by at most half a step, and the integrands are bounded by ½R²·sin θ (vector area), R·sin θ
     /// (tension, length) per radian.
     pub err_vector_area: f64,
     pub err_tension: f64,
@@ -50,9 +50,6 @@ pub fn rim_reference(caps: &[Cap], radius: f64, n: usize) -> RimReference {
         let axis = cap.axis.normalize();
         let (e1, e2) = frame(axis);
         let (s, c) = cap.theta.sin_cos();
-        let mut kept_prev = None;
-        let mut first_kept = false;
-        let mut starts = 0usize;
         for j in 0..n {
             let phi = (j as f64 + 0.5) * dphi;
             let (sp, cp) = phi.sin_cos();
@@ -61,27 +58,29 @@ pub fn rim_reference(caps: &[Cap], radius: f64, n: usize) -> RimReference {
                 .iter()
                 .enumerate()
                 .all(|(m, other)| m == k || !inside(u, other));
-            if j == 0 {
-                first_kept = kept;
-            }
             if kept {
-                if kept_prev == Some(false) {
-                    starts += 1;
-                }
                 let du = s * (cp * e2 - sp * e1); // du/dφ
                 va += 0.5 * radius * radius * u.cross(du) * dphi;
                 let tau = (axis - u.dot(axis) * u).normalize();
                 tn += tau * radius * s * dphi;
                 len += radius * s * dphi;
             }
-            kept_prev = Some(kept);
         }
-        // The run crossing φ = 0 starts at j = 0 when the last point was not kept.
-        if first_kept && kept_prev == Some(false) {
-            starts += 1;
-        }
-        // A rim kept whole has no ends; a partly kept rim has `starts` runs with two ends each.
-        err_unit += s * dphi * starts as f64;
+        // Each cap whose rim crosses this one covers one interval of it; the midpoint rule misplaces
+        // each of its two ends by at most half a step (an interval shorter than a step may be missed
+        // whole, within the same bound).
+        let crossing = caps
+            .iter()
+            .enumerate()
+            .filter(|&(m, other)| {
+                let a = axis.cross(other.axis).length().atan2(axis.dot(other.axis));
+                m != k
+                    && a > (cap.theta - other.theta).abs()
+                    && a < cap.theta + other.theta
+                    && a < 2.0 * PI - cap.theta - other.theta
+            })
+            .count();
+        err_unit += s * dphi * crossing as f64;
     }
     RimReference {
         vector_area: va,

@@ -1,9 +1,10 @@
 //! The free arcs of one rim: the complement, on the rim circle, of the union of the arcs that lie
 //! inside the other (crossing) caps. Positions on a rim are 2-D unit vectors in the rim's own frame;
-//! they are ordered by a pseudo-angle (monotone in the true angle, no trigonometry), and only the
-//! length of each free arc takes one atan2.
+//! they are ordered by a pseudo-angle (monotone in the true angle, no trigonometry).
 
 use std::f64::consts::{PI, TAU};
+
+use super::fastmath::atan2;
 
 /// The part of rim `circle` inside another cap, entered at `start` and left at `end` going
 /// counter-clockwise about the rim's axis.
@@ -39,38 +40,38 @@ impl Interval {
     }
 }
 
-/// A free arc of a rim from `a` to `b` (counter-clockwise), of angle `delta` ∈ [0, 2π].
+/// A free arc of a rim from `a` to `b` (counter-clockwise), spanning `span` pseudo-angle units
+/// (4 per turn).
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Arc {
     pub a: [f64; 2],
     pub b: [f64; 2],
-    pub delta: f64,
+    pub span: f64,
 }
 
-/// "Diamond" angle of a unit 2-D vector: a monotone map of atan2 onto [0, 4).
+impl Arc {
+    /// The arc's angle in [0, 2π].
+    pub fn angle(&self) -> f64 {
+        arc_angle(self.a, self.b, self.span)
+    }
+}
+
+/// "Diamond" angle of a unit 2-D vector: a monotone map of the angle onto [0, 4), one unit per
+/// quarter turn, measured from the direction (0, −1); one division and no unpredictable branch.
 pub(super) fn pseudo_angle(v: [f64; 2]) -> f64 {
     let [x, y] = v;
-    if y >= 0.0 {
-        if x >= 0.0 {
-            y / (x + y)
-        } else {
-            1.0 - x / (y - x)
-        }
-    } else if x < 0.0 {
-        2.0 - y / (-x - y)
-    } else {
-        3.0 + x / (x - y)
-    }
+    let r = y / (x.abs() + y.abs());
+    1.0 + if x >= 0.0 { r } else { 2.0 - r }
 }
 
 /// Angle of the counter-clockwise arc from `a` to `b`; `span` (in pseudo-angle units, 4 per turn)
 /// picks the branch, so a tiny arc never becomes a full turn through round-off and vice versa.
 fn arc_angle(a: [f64; 2], b: [f64; 2], span: f64) -> f64 {
-    let d = (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1]);
-    // The diamond angle is within 0.07 rad of angle·2/π: ample to choose among d, d + 2π.
+    let d = atan2(a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1]);
+    // Spans of the diamond angle are within 0.14 rad of angle·2/π: ample to choose d or d + 2π.
     let estimate = span * (PI / 2.0);
-    let turns = ((estimate - d) / TAU).round();
-    (d + TAU * turns).clamp(0.0, TAU)
+    let delta = if estimate - d > PI { d + TAU } else { d };
+    delta.clamp(0.0, TAU)
 }
 
 /// Calls `emit` for every free arc of a rim whose covered parts are `ivs` (non-empty, sorted by
@@ -92,7 +93,7 @@ pub(super) fn free_arcs(ivs: &[Interval], mut emit: impl FnMut(Arc)) {
             emit(Arc {
                 a: reach_pt,
                 b: iv.start,
-                delta: arc_angle(reach_pt, iv.start, iv.ps - reach),
+                span: iv.ps - reach,
             });
         }
         let pe = iv.pe_unwrapped();
@@ -106,7 +107,7 @@ pub(super) fn free_arcs(ivs: &[Interval], mut emit: impl FnMut(Arc)) {
         emit(Arc {
             a: reach_pt,
             b: first.start,
-            delta: arc_angle(reach_pt, first.start, lap - reach),
+            span: lap - reach,
         });
     }
 }

@@ -10,23 +10,54 @@
 //!   ∫ω = (σ − c)·Δ + 2σ·[E(ψ)] with σ = sign(c + p·n), κ = |cos((θ+β)/2) / cos((θ−β)/2)|,
 //!   β = angle(p, n), ψ the angle from p's azimuth, E(ψ) = arg((1+κ) + (1−κ)cos ψ + i(κ−1)sin ψ).
 
+use std::f64::consts::{PI, TAU};
+
 use glam::DVec3;
 
 use super::arcs::Arc;
+use super::fastmath::atan2;
 use super::pairs::CapGeom;
 
-/// Running sums of one rim's free arcs, with the pole data that rim needs.
+/// Above this many free arcs on one rim the pseudo-angle estimate of ΣΔ (off by ≤ 0.135 rad per
+/// arc) can no longer tell ΣΔ ≈ 0 from ΣΔ ≈ 2π, and the rim's arc angles are summed one by one.
+pub(super) const MAX_ARCS_FOR_PRODUCT: u32 = 15;
+
+/// Powers of two that rescale a running complex product exactly.
+const HUGE: f64 = f64::from_bits((1023 + 500) << 52);
+const TINY: f64 = f64::from_bits((1023 - 500) << 52);
+
+fn mul(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]]
+}
+
+/// b·conj(a).
+fn mul_conj(b: [f64; 2], a: [f64; 2]) -> [f64; 2] {
+    [b[0] * a[0] + b[1] * a[1], b[1] * a[0] - b[0] * a[1]]
+}
+
+/// Running sums of one rim's free arcs, with the pole data that rim needs. Arc angles and pole-form
+/// terms are arguments of complex ratios; their sums are kept as running products, so a rim costs
+/// two arctangents whatever its number of arcs.
 pub(super) struct RimSums {
-    /// Σ Δ over the free arcs.
-    pub delta: f64,
     /// Σ ∫ w dφ in the rim frame (coefficients of e1, e2).
-    pub w: [f64; 2],
-    /// Σ [E(ψ_b) − E(ψ_a)].
-    pub e: f64,
+    w: [f64; 2],
+    /// Π b·conj(a): its argument is ΣΔ modulo 2π.
+    turn: [f64; 2],
+    /// Π Z_b·conj(Z_a): its argument is Σ [E(ψ_b) − E(ψ_a)] exactly, because that sum lies in
+    /// (−π, π): E rises and falls once around the rim by less than π/2 each way.
+    ez: [f64; 2],
+    /// Σ of the arcs' pseudo-angle spans and their number: they pick the branch of ΣΔ.
+    span: f64,
+    arcs: u32,
+    /// ΣΔ summed arc by arc (only when there are too many arcs for the product).
+    delta_by_arc: Option<f64>,
     sigma: f64,
-    kappa: f64,
-    /// p in the rim frame, (p·e1, p·e2); its length is sin β.
+    /// κ = num/den, kept as a ratio: Z is only needed up to a positive factor.
+    kappa_num: f64,
+    kappa_den: f64,
+    /// p in the rim frame, (p·e1, p·e2), and its length sin β.
     p2: [f64; 2],
+    sin_beta: f64,
 }
 
 impl RimSums {
@@ -34,57 +65,109 @@ impl RimSums {
         // Half-angles of β = angle(p, n) from chords, then the ratio of cosines (SPEC 3.6b area).
         let sb = 0.5 * (pole - cap.n).length();
         let cb = 0.5 * (pole + cap.n).length();
-        let t = (cap.ch * cb - cap.sh * sb) / (cap.ch * cb + cap.sh * sb);
+        // cos((θ+β)/2) over cos((θ−β)/2); the denominator is positive (|θ − β| < π).
+        let num = cap.ch * cb - cap.sh * sb;
         Self {
-            delta: 0.0,
             w: [0.0, 0.0],
-            e: 0.0,
-            sigma: if t > 0.0 { 1.0 } else { -1.0 },
-            kappa: t.abs(),
+            turn: [1.0, 0.0],
+            ez: [1.0, 0.0],
+            span: 0.0,
+            arcs: 0,
+            delta_by_arc: None,
+            sigma: if num > 0.0 { 1.0 } else { -1.0 },
+            kappa_num: num.abs(),
+            kappa_den: cap.ch * cb + cap.sh * sb,
             p2: [pole.dot(cap.e1), pole.dot(cap.e2)],
+            sin_beta: 2.0 * sb * cb,
         }
     }
 
-    /// Z(ψ)·sin β for the rim point `a`: its argument is E(ψ) ∈ (−π/2, π/2).
+    /// Z(ψ)·sin β·den for the rim point `a`: its argument is E(ψ) ∈ (−π/2, π/2).
     fn z(&self, a: [f64; 2]) -> [f64; 2] {
         let [px, py] = self.p2;
-        let q = px.hypot(py);
+        let q = self.sin_beta;
         let cos_q = a[0] * px + a[1] * py;
         let sin_q = px * a[1] - py * a[0];
-        [
-            (1.0 + self.kappa) * q + (1.0 - self.kappa) * cos_q,
-            (self.kappa - 1.0) * sin_q,
-        ]
+        let (n, d) = (self.kappa_num, self.kappa_den);
+        [(d + n) * q + (d - n) * cos_q, (n - d) * sin_q]
     }
 
     pub fn add_arc(&mut self, arc: &Arc) {
-        self.delta += arc.delta;
         // ∫ w dφ from φa to φb = n × (w_a − w_b): (sin φb − sin φa)·e1 + (cos φa − cos φb)·e2.
         self.w[0] += arc.b[1] - arc.a[1];
         self.w[1] += arc.a[0] - arc.b[0];
-        let (za, zb) = (self.z(arc.a), self.z(arc.b));
-        // E_b − E_a as one argument: both lie in (−π/2, π/2), so the difference needs no unwrapping.
-        self.e += (zb[1] * za[0] - zb[0] * za[1]).atan2(zb[0] * za[0] + zb[1] * za[1]);
+        self.turn = mul(self.turn, mul_conj(arc.b, arc.a));
+        self.ez = mul(self.ez, mul_conj(self.z(arc.b), self.z(arc.a)));
+        let m = self.ez[0].abs() + self.ez[1].abs();
+        if m < TINY {
+            self.ez = [self.ez[0] * HUGE, self.ez[1] * HUGE];
+        } else if m > HUGE {
+            self.ez = [self.ez[0] * TINY, self.ez[1] * TINY];
+        }
+        self.span += arc.span;
+        self.arcs += 1;
     }
 
-    pub fn add_full_circle(&mut self) {
-        self.delta += std::f64::consts::TAU;
+    /// Whether ΣΔ must be summed arc by arc with [`Self::add_arc_angle`] (a second sweep).
+    pub fn needs_arc_angles(&self) -> bool {
+        self.arcs > MAX_ARCS_FOR_PRODUCT
+    }
+
+    pub fn add_arc_angle(&mut self, arc: &Arc) {
+        *self.delta_by_arc.get_or_insert(0.0) += arc.angle();
+    }
+
+    /// ΣΔ ∈ [0, 2π] from the argument of the running product; only near 0 and 2π does the branch
+    /// need the pseudo-angle estimate.
+    fn delta(&self) -> f64 {
+        if let Some(d) = self.delta_by_arc {
+            return d.clamp(0.0, TAU);
+        }
+        let d = atan2(self.turn[1], self.turn[0]);
+        let t = if d.abs() >= 1.0 {
+            if d < 0.0 { d + TAU } else { d }
+        } else if self.span * (PI / 2.0) > PI {
+            d + TAU
+        } else {
+            d
+        };
+        t.clamp(0.0, TAU)
     }
 
     /// Adds this rim's share to the moment M = Σ ∫ (s²·n − c·s·w) dφ, the rim-length sum Σ s·Δ and
     /// the pole-form area sum Σ ∫ω (unit sphere).
     pub fn finish(&self, cap: &CapGeom, moment: &mut DVec3, length: &mut f64, area: &mut f64) {
+        let delta = self.delta();
+        let e = atan2(self.ez[1], self.ez[0]);
         let w = self.w[0] * cap.e1 + self.w[1] * cap.e2;
-        *moment += (cap.s * cap.s * self.delta) * cap.n - (cap.c * cap.s) * w;
-        *length += cap.s * self.delta;
+        *moment += (cap.s * cap.s * delta) * cap.n - (cap.c * cap.s) * w;
+        *length += cap.s * delta;
         // σ − c as 2 sin²(θ/2) or −2 cos²(θ/2): no cancellation for small or nearly full caps.
         let sigma_minus_c = if self.sigma > 0.0 {
             2.0 * cap.sh * cap.sh
         } else {
             -2.0 * cap.ch * cap.ch
         };
-        *area += sigma_minus_c * self.delta + 2.0 * self.sigma * self.e;
+        *area += sigma_minus_c * delta + 2.0 * self.sigma * e;
     }
+}
+
+/// A rim that no other cap crosses, whole: Δ = 2π, ∫w dφ = 0, and E returns to its start, so
+/// ∫ω = 2π(σ − c) with σ = +1 unless −p (= q) lies in the cap.
+pub(super) fn full_rim(
+    cap: &CapGeom,
+    q: DVec3,
+    moment: &mut DVec3,
+    length: &mut f64,
+    area: &mut f64,
+) {
+    *moment += (TAU * cap.s * cap.s) * cap.n;
+    *length += TAU * cap.s;
+    *area += if q.dot(cap.n) < cap.c {
+        2.0 * TAU * cap.sh * cap.sh
+    } else {
+        -2.0 * TAU * cap.ch * cap.ch
+    };
 }
 
 /// Fixed candidate directions for −p (the pole form's singular point), spread over the sphere.
@@ -104,26 +187,27 @@ pub(super) fn pole_candidates() -> Vec<DVec3> {
         .collect()
 }
 
-/// A margin of the candidate −p to the rims good enough to stop searching: the closed forms stay
-/// exact for any margin; a large one only keeps κ away from 0 (round-off ~1e-16/κ).
-const GOOD_MARGIN: f64 = 0.05;
+/// A margin of the candidate −p to the rims good enough to stop searching: the closed forms are
+/// exact for any margin; a larger one only keeps κ away from 0 (round-off ≈ 1e-16/κ, so 1e-14 here).
+const GOOD_MARGIN: f64 = 0.01;
 
 /// Picks −p among the candidates as far from every rim as possible (|q·n − c| as the distance),
 /// stopping at the first one with a comfortable margin. Returns q = −p.
 pub(super) fn choose_antipole(candidates: &[DVec3], caps: &[CapGeom], active: &[bool]) -> DVec3 {
     let mut best = (f64::NEG_INFINITY, candidates[0]);
     for &q in candidates {
-        let margin = caps
-            .iter()
-            .zip(active)
-            .filter(|(_, a)| **a)
-            .map(|(cap, _)| (q.dot(cap.n) - cap.c).abs())
-            .fold(f64::INFINITY, f64::min);
+        let mut margin = f64::INFINITY;
+        for (cap, _) in caps.iter().zip(active).filter(|(_, a)| **a) {
+            margin = margin.min((q.dot(cap.n) - cap.c).abs());
+            if margin <= best.0 {
+                break;
+            }
+        }
         if margin > best.0 {
             best = (margin, q);
-        }
-        if margin >= GOOD_MARGIN {
-            break;
+            if margin >= GOOD_MARGIN {
+                break;
+            }
         }
     }
     best.1

@@ -10,6 +10,7 @@
 //! `docs/capillary_exact.md`.
 
 mod arcs;
+mod fastmath;
 mod integrals;
 mod pairs;
 
@@ -20,7 +21,7 @@ use glam::DVec3;
 
 use super::{Cap, ParticleInterface};
 use arcs::{Interval, free_arcs};
-use integrals::{RimSums, choose_antipole, pole_candidates};
+use integrals::{RimSums, choose_antipole, full_rim, pole_candidates};
 use pairs::{CapGeom, PairSines, THETA_MIN};
 
 /// The continuum integrals over the wetted region (the union of caps) of one sphere, SI units.
@@ -62,7 +63,13 @@ pub struct Workspace {
     /// Row-major K×K: `inside[a·K + b]` when cap a lies inside cap b.
     inside: Vec<bool>,
     crossing: Vec<(u32, u32, PairSines)>,
+    /// Some pair is in a containment relation (else every cap is active).
+    any_inside: bool,
+    /// Intervals as produced (pair order), then grouped by rim: rim c owns
+    /// `intervals[starts[c]..starts[c + 1]]`, sorted by start.
+    raw: Vec<Interval>,
     intervals: Vec<Interval>,
+    starts: Vec<u32>,
     candidates: Vec<DVec3>,
 }
 
@@ -98,21 +105,20 @@ impl Workspace {
         let q = choose_antipole(&self.candidates, &self.caps, &self.active);
         let pole = -q;
         let (mut moment, mut length, mut area) = (DVec3::ZERO, 0.0, 0.0);
-        let mut next = 0;
         for c in 0..k {
             if !self.active[c] {
                 continue;
             }
             let cap = &self.caps[c];
-            let mut sums = RimSums::new(cap, pole);
-            let begin = next;
-            while next < self.intervals.len() && self.intervals[next].circle as usize == c {
-                next += 1;
+            let ivs = &self.intervals[self.starts[c] as usize..self.starts[c + 1] as usize];
+            if ivs.is_empty() {
+                full_rim(cap, q, &mut moment, &mut length, &mut area);
+                continue;
             }
-            if begin == next {
-                sums.add_full_circle();
-            } else {
-                free_arcs(&self.intervals[begin..next], |arc| sums.add_arc(&arc));
+            let mut sums = RimSums::new(cap, pole);
+            free_arcs(ivs, |arc| sums.add_arc(&arc));
+            if sums.needs_arc_angles() {
+                free_arcs(ivs, |arc| sums.add_arc_angle(&arc));
             }
             sums.finish(cap, &mut moment, &mut length, &mut area);
         }
@@ -143,6 +149,7 @@ impl Workspace {
         self.inside.clear();
         self.inside.resize(k * k, false);
         self.crossing.clear();
+        self.any_inside = false;
         for a in 0..k {
             for b in a + 1..k {
                 let Some(p) = PairSines::of(&self.caps[a], &self.caps[b]) else {
@@ -154,6 +161,7 @@ impl Workspace {
                 let (ab, ba) = (p.a_inside_b(), p.b_inside_a());
                 self.inside[a * k + b] = ab;
                 self.inside[b * k + a] = ba;
+                self.any_inside |= ab || ba;
                 if !ab && !ba && !p.disjoint() {
                     self.crossing.push((a as u32, b as u32, p));
                 }
@@ -167,6 +175,11 @@ impl Workspace {
     /// a containment relation, so kept pairs are disjoint or crossing.
     fn select_active(&mut self) {
         let k = self.caps.len();
+        self.active.clear();
+        if !self.any_inside {
+            self.active.resize(k, true);
+            return;
+        }
         self.order.clear();
         self.order.extend(0..k as u32);
         let caps = &self.caps;
@@ -176,7 +189,6 @@ impl Workspace {
                 .total_cmp(&caps[a as usize].theta)
                 .then(a.cmp(&b))
         });
-        self.active.clear();
         self.active.resize(k, false);
         for i in 0..k {
             let x = self.order[i] as usize;
@@ -188,9 +200,13 @@ impl Workspace {
         }
     }
 
-    /// The covered intervals of every active rim, sorted by rim and start.
+    /// The covered intervals of every active rim, grouped by rim (counting sort) and sorted by start
+    /// within each rim (insertion sort: a rim holds a few intervals).
     fn collect_intervals(&mut self) {
-        self.intervals.clear();
+        let k = self.caps.len();
+        self.raw.clear();
+        self.starts.clear();
+        self.starts.resize(k + 1, 0);
         for &(a, b, p) in &self.crossing {
             let (a, b) = (a as usize, b as usize);
             if !(self.active[a] && self.active[b]) {
@@ -198,13 +214,39 @@ impl Workspace {
             }
             let (ca, cb) = (&self.caps[a], &self.caps[b]);
             let (wa, wb) = p.half_widths();
-            self.intervals
-                .push(rim_interval(a, ca.planar_dir(cb.n), wa));
-            self.intervals
-                .push(rim_interval(b, cb.planar_dir(ca.n), wb));
+            let inv_sin = 1.0 / p.sin_alpha;
+            self.raw
+                .push(rim_interval(a, ca.planar_dir(cb.n, inv_sin), wa));
+            self.raw
+                .push(rim_interval(b, cb.planar_dir(ca.n, inv_sin), wb));
+            self.starts[a + 1] += 1;
+            self.starts[b + 1] += 1;
         }
-        self.intervals
-            .sort_unstable_by(|x, y| x.circle.cmp(&y.circle).then(x.ps.total_cmp(&y.ps)));
+        for c in 0..k {
+            self.starts[c + 1] += self.starts[c];
+        }
+        self.intervals.clear();
+        self.intervals.extend_from_slice(&self.raw);
+        // `order` is free again: reuse it as the fill cursor of each rim.
+        self.order.clear();
+        self.order.extend_from_slice(&self.starts[..k]);
+        for iv in &self.raw {
+            let slot = &mut self.order[iv.circle as usize];
+            self.intervals[*slot as usize] = *iv;
+            *slot += 1;
+        }
+        for c in 0..k {
+            let rim = &mut self.intervals[self.starts[c] as usize..self.starts[c + 1] as usize];
+            for i in 1..rim.len() {
+                let x = rim[i];
+                let mut j = i;
+                while j > 0 && rim[j - 1].ps > x.ps {
+                    rim[j] = rim[j - 1];
+                    j -= 1;
+                }
+                rim[j] = x;
+            }
+        }
     }
 }
 

@@ -31,8 +31,9 @@ pub(super) struct CapGeom {
 impl CapGeom {
     pub fn new(cap: &Cap) -> Self {
         let n = cap.axis.normalize();
-        let (s, c) = cap.theta.sin_cos();
         let (sh, ch) = (0.5 * cap.theta).sin_cos();
+        // Double-angle forms: accurate to an ulp at every θ.
+        let (s, c) = (2.0 * sh * ch, (ch - sh) * (ch + sh));
         let e1 = n.any_orthonormal_vector();
         let e2 = n.cross(e1);
         Self {
@@ -47,12 +48,18 @@ impl CapGeom {
         }
     }
 
-    /// Coordinates of a direction in the rim's frame, normalised (the direction's component along n
-    /// drops out).
-    pub fn planar_dir(&self, v: DVec3) -> [f64; 2] {
+    /// Unit direction, in the rim's frame, of another cap's axis v at angle α from n (the component
+    /// along n drops out and leaves length sin α); `inv_sin` = 1/sin α.
+    pub fn planar_dir(&self, v: DVec3, inv_sin: f64) -> [f64; 2] {
         let (x, y) = (v.dot(self.e1), v.dot(self.e2));
-        let h = x.hypot(y);
-        [x / h, y / h]
+        // For nearly parallel axes the projection carries relative round-off ~1e-16/α: normalise it
+        // by its own length there, so that rim points stay unit vectors.
+        let h = if inv_sin < 1e4 {
+            inv_sin
+        } else {
+            1.0 / (x * x + y * y).sqrt()
+        };
+        [x * h, y * h]
     }
 }
 
@@ -66,6 +73,8 @@ pub(super) struct PairSines {
     pub s1: f64,
     pub s2: f64,
     pub s3: f64,
+    /// sin α = 2·sin(α/2)·cos(α/2).
+    pub sin_alpha: f64,
 }
 
 impl PairSines {
@@ -88,6 +97,7 @@ impl PairSines {
             s1: dif_c * sg - dif_s * cg,
             s2: dif_s * cg + dif_c * sg,
             s3: sum_s * cg - sum_c * sg,
+            sin_alpha: 2.0 * sg * cg,
         })
     }
 
