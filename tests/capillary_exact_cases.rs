@@ -391,3 +391,62 @@ fn many_rims_through_one_point() {
         );
     }
 }
+
+/// A rim cut into more free arcs than the product shortcut handles (the angles are then summed arc
+/// by arc), and rims left with a single tiny free arc or a single tiny covered interval.
+#[test]
+fn rims_with_many_arcs_and_tiny_arcs() {
+    let big = cap(DVec3::new(0.3, 0.1, 0.9), 1.0);
+    let n = big.axis;
+    let t = n.any_orthonormal_vector();
+    for count in [10, 16, 30] {
+        let mut caps = vec![big];
+        for i in 0..count {
+            // Small caps centred on the big rim, spaced so that neighbours stay apart.
+            let dir = DQuat::from_axis_angle(n, 2.0 * PI * i as f64 / count as f64) * t;
+            let axis = DQuat::from_axis_angle(n.cross(dir).normalize(), 1.0) * n;
+            caps.push(cap(axis, 0.4 * PI / count as f64));
+        }
+        let u = integrate(&caps, R);
+        let rim = rim_reference(&caps, R, 100_000);
+        let label = format!("{count} caps on one rim");
+        assert!(
+            (u.line_length - rim.line_length).abs() <= rim.err_length + 1e-10 * R,
+            "{label}"
+        );
+        assert!(
+            (u.tension - rim.tension).length() <= rim.err_tension + 1e-10 * R,
+            "{label}"
+        );
+        let ring = ring_area(&caps, R, 100_000);
+        assert!(
+            (u.area - ring).abs() <= 1e-6 * 4.0 * PI * R * R,
+            "{label}: {} vs {ring}",
+            u.area
+        );
+    }
+    // A cap sticking out of a larger one by ε: its rim keeps one free arc of angle ~ sqrt(ε).
+    let rot = |angle: f64| DQuat::from_rotation_x(angle) * DVec3::Z;
+    for eps in [1e-4, 1e-7, 1e-10] {
+        let outer = cap(DVec3::Z, 1.0);
+        let inner = cap(rot(0.5 + eps), 0.5);
+        let u = integrate(&[outer, inner], R);
+        let alone = integrate(&[outer], R);
+        assert_finite(&u);
+        // The sliver outside holds area ≲ ε^1.5·R² and changes the line by ≲ 4·sqrt(ε)·R.
+        assert!(u.area >= alone.area - 1e-15 * R * R);
+        assert!(
+            u.area - alone.area <= 4.0 * eps.powf(1.5) * R * R + 1e-15 * R * R,
+            "ε = {eps}"
+        );
+        assert!(
+            (u.line_length - alone.line_length).abs() <= 4.0 * eps.sqrt() * R,
+            "ε = {eps}"
+        );
+        let rim = rim_reference(&[outer, inner], R, 200_000);
+        assert!(
+            (u.line_length - rim.line_length).abs() <= rim.err_length + 1e-10 * R,
+            "ε = {eps}"
+        );
+    }
+}

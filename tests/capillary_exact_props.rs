@@ -149,6 +149,14 @@ proptest! {
         prop_assert!((u.line_length - w.line_length).abs() <= tol * fl);
         prop_assert!((u.area - w.area).abs() <= tol * aa);
         prop_assert_eq!(u.covered, v.covered);
+        // Point reflection u → −u (the partner particle of equal spheres sees its caps this way):
+        // vector results change sign, scalars stay (SPEC 8: opposite to 1e-12 in exact mode).
+        let mirrored: Vec<Cap> = caps.iter().map(|c| Cap { axis: -c.axis, theta: c.theta }).collect();
+        let m = integrate(&mirrored, r);
+        prop_assert!((u.vector_area + m.vector_area).length() <= 1e-12 * fa);
+        prop_assert!((u.tension + m.tension).length() <= 1e-12 * fl);
+        prop_assert!((u.area - m.area).abs() <= 1e-12 * aa);
+        prop_assert!((u.line_length - m.line_length).abs() <= 1e-12 * fl);
     }
 
     #[test]

@@ -3,7 +3,7 @@
 //! free arc needs two (its angle and its pole-form term), so this is the hottest function of the
 //! exact mode.
 
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 /// atan(j/8), j = 0..=8, correctly rounded (computed with 50-digit arithmetic).
 const ATAN_EIGHTHS: [f64; 9] = [
@@ -15,7 +15,7 @@ const ATAN_EIGHTHS: [f64; 9] = [
     0.558_599_315_343_562_4,
     0.643_501_108_793_284_4,
     0.718_829_999_621_624_5,
-    0.785_398_163_397_448_3,
+    FRAC_PI_4,
 ];
 
 /// atan(u) for |u| ≤ 1/16: the Taylor series to u¹³ (first omitted term below 6e-20), evaluated by
@@ -77,7 +77,7 @@ mod tests {
         let n = 200_000;
         for i in 0..n {
             let a = -PI + 2.0 * PI * (i as f64 + 0.37) / n as f64;
-            let m = 10f64.powi((i % 7) as i32 - 3);
+            let m = 10f64.powi(i % 7 - 3);
             let (y, x) = (m * a.sin(), m * a.cos());
             worst = worst.max((atan2(y, x) - y.atan2(x)).abs());
         }

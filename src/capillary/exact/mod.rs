@@ -85,6 +85,10 @@ impl Workspace {
         }
         self.caps.clear();
         for cap in caps {
+            debug_assert!(
+                cap.axis.is_finite() && cap.axis.length_squared() > 0.0 && cap.theta.is_finite(),
+                "invalid cap {cap:?}"
+            );
             if cap.theta >= PI - THETA_MIN {
                 return UnionIntegrals::covered(radius);
             }
