@@ -1,17 +1,16 @@
 //! The free arcs of one rim: the complement, on the rim circle, of the union of the arcs that lie
-//! inside the other (crossing) caps. Positions on a rim are 2-D unit vectors in the rim's own frame;
-//! they are ordered by a pseudo-angle (monotone in the true angle, no trigonometry).
+//! inside the other (crossing) caps. Positions on a rim are 2-D unit vectors in the rim's own frame,
+//! ordered by a pseudo-angle: monotone in the true angle, with no trigonometry.
 
-use std::f64::consts::{PI, TAU};
-
-use super::fastmath::atan2;
+/// Pseudo-angle units per turn.
+pub(super) const TURN: f64 = 4.0;
 
 /// The part of rim `circle` inside another cap, entered at `start` and left at `end` going
 /// counter-clockwise about the rim's axis.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Interval {
     pub circle: u32,
-    /// Pseudo-angles of start and end, in [0, 4).
+    /// Pseudo-angles of start and end.
     pub ps: f64,
     pub pe: f64,
     pub start: [f64; 2],
@@ -35,13 +34,12 @@ impl Interval {
         if self.pe > self.ps {
             self.pe
         } else {
-            self.pe + 4.0
+            self.pe + TURN
         }
     }
 }
 
-/// A free arc of a rim from `a` to `b` (counter-clockwise), spanning `span` pseudo-angle units
-/// (4 per turn).
+/// A free arc of a rim from `a` to `b` (counter-clockwise), spanning `span` pseudo-angle units.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Arc {
     pub a: [f64; 2],
@@ -49,29 +47,14 @@ pub(super) struct Arc {
     pub span: f64,
 }
 
-impl Arc {
-    /// The arc's angle in [0, 2π].
-    pub fn angle(&self) -> f64 {
-        arc_angle(self.a, self.b, self.span)
-    }
-}
-
-/// "Diamond" angle of a unit 2-D vector: a monotone map of the angle onto [0, 4), one unit per
-/// quarter turn, measured from the direction (0, −1); one division and no unpredictable branch.
+/// "Diamond" angle of a unit 2-D vector: 1 + y/(|x| + |y|) for x ≥ 0, 3 − y/(|x| + |y|) otherwise.
+/// Continuous and increasing in the angle on [−π/2, 3π/2), with values in [0, 4) and slope between
+/// 1/2 and 1 per radian, so spans measure angles within a factor 2. One division, no branch that
+/// depends on the (random) direction except a select.
 pub(super) fn pseudo_angle(v: [f64; 2]) -> f64 {
     let [x, y] = v;
     let r = y / (x.abs() + y.abs());
     1.0 + if x >= 0.0 { r } else { 2.0 - r }
-}
-
-/// Angle of the counter-clockwise arc from `a` to `b`; `span` (in pseudo-angle units, 4 per turn)
-/// picks the branch, so a tiny arc never becomes a full turn through round-off and vice versa.
-fn arc_angle(a: [f64; 2], b: [f64; 2], span: f64) -> f64 {
-    let d = atan2(a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1]);
-    // Spans of the diamond angle are within 0.14 rad of angle·2/π: ample to choose d or d + 2π.
-    let estimate = span * (PI / 2.0);
-    let delta = if estimate - d > PI { d + TAU } else { d };
-    delta.clamp(0.0, TAU)
 }
 
 /// Calls `emit` for every free arc of a rim whose covered parts are `ivs` (non-empty, sorted by
@@ -82,7 +65,7 @@ pub(super) fn free_arcs(ivs: &[Interval], mut emit: impl FnMut(Arc)) {
     let mut reach = first.pe_unwrapped();
     let mut reach_pt = first.end;
     for iv in ivs {
-        let tail = iv.pe_unwrapped() - 4.0;
+        let tail = iv.pe_unwrapped() - TURN;
         if tail > reach {
             reach = tail;
             reach_pt = iv.end;
@@ -102,12 +85,37 @@ pub(super) fn free_arcs(ivs: &[Interval], mut emit: impl FnMut(Arc)) {
             reach_pt = iv.end;
         }
     }
-    let lap = first.ps + 4.0;
+    let lap = first.ps + TURN;
     if reach < lap {
         emit(Arc {
             a: reach_pt,
             b: first.start,
             span: lap - reach,
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pseudo_angle_is_continuous_and_increasing() {
+        let n = 100_000;
+        let mut prev = pseudo_angle([0.0, -1.0]);
+        assert_eq!(prev, 0.0);
+        for i in 1..n {
+            let phi =
+                -0.5 * std::f64::consts::PI + 2.0 * std::f64::consts::PI * i as f64 / n as f64;
+            let p = pseudo_angle([phi.cos(), phi.sin()]);
+            let step = 2.0 * std::f64::consts::PI / n as f64;
+            assert!(p > prev, "not increasing at φ = {phi}");
+            assert!(
+                p - prev <= 1.0001 * step && p - prev >= 0.4999 * step,
+                "slope at φ = {phi}"
+            );
+            prev = p;
+        }
+        assert!(prev < TURN && TURN - prev < 1e-3);
     }
 }

@@ -10,17 +10,13 @@
 //!   ∫ω = (σ − c)·Δ + 2σ·[E(ψ)] with σ = sign(c + p·n), κ = |cos((θ+β)/2) / cos((θ−β)/2)|,
 //!   β = angle(p, n), ψ the angle from p's azimuth, E(ψ) = arg((1+κ) + (1−κ)cos ψ + i(κ−1)sin ψ).
 
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 
 use glam::DVec3;
 
-use super::arcs::Arc;
+use super::arcs::{Arc, TURN};
 use super::fastmath::atan2;
 use super::pairs::CapGeom;
-
-/// Above this many free arcs on one rim the pseudo-angle estimate of ΣΔ (off by ≤ 0.135 rad per
-/// arc) can no longer tell ΣΔ ≈ 0 from ΣΔ ≈ 2π, and the rim's arc angles are summed one by one.
-pub(super) const MAX_ARCS_FOR_PRODUCT: u32 = 15;
 
 /// Powers of two that rescale a running complex product exactly.
 const HUGE: f64 = f64::from_bits((1023 + 500) << 52);
@@ -46,11 +42,8 @@ pub(super) struct RimSums {
     /// Π Z_b·conj(Z_a): its argument is Σ [E(ψ_b) − E(ψ_a)] exactly, because that sum lies in
     /// (−π, π): E rises and falls once around the rim by less than π/2 each way.
     ez: [f64; 2],
-    /// Σ of the arcs' pseudo-angle spans and their number: they pick the branch of ΣΔ.
+    /// Σ of the arcs' pseudo-angle spans: picks the branch of ΣΔ.
     span: f64,
-    arcs: u32,
-    /// ΣΔ summed arc by arc (only when there are too many arcs for the product).
-    delta_by_arc: Option<f64>,
     sigma: f64,
     /// κ = num/den, kept as a ratio: Z is only needed up to a positive factor.
     kappa_num: f64,
@@ -72,8 +65,6 @@ impl RimSums {
             turn: [1.0, 0.0],
             ez: [1.0, 0.0],
             span: 0.0,
-            arcs: 0,
-            delta_by_arc: None,
             sigma: if num > 0.0 { 1.0 } else { -1.0 },
             kappa_num: num.abs(),
             kappa_den: cap.ch * cb + cap.sh * sb,
@@ -105,28 +96,17 @@ impl RimSums {
             self.ez = [self.ez[0] * TINY, self.ez[1] * TINY];
         }
         self.span += arc.span;
-        self.arcs += 1;
     }
 
-    /// Whether ΣΔ must be summed arc by arc with [`Self::add_arc_angle`] (a second sweep).
-    pub fn needs_arc_angles(&self) -> bool {
-        self.arcs > MAX_ARCS_FOR_PRODUCT
-    }
-
-    pub fn add_arc_angle(&mut self, arc: &Arc) {
-        *self.delta_by_arc.get_or_insert(0.0) += arc.angle();
-    }
-
-    /// ΣΔ ∈ [0, 2π] from the argument of the running product; only near 0 and 2π does the branch
-    /// need the pseudo-angle estimate.
+    /// ΣΔ ∈ [0, 2π] from the argument d of the running product. Only for |d| < 1 is the branch in
+    /// doubt (ΣΔ < 1 or ΣΔ > 2π − 1); the pseudo-angle spans then decide, since their sum measures
+    /// the free set with slope between 1/2 and 1: below 1 in the first case, above TURN − 1 in the
+    /// second.
     fn delta(&self) -> f64 {
-        if let Some(d) = self.delta_by_arc {
-            return d.clamp(0.0, TAU);
-        }
         let d = atan2(self.turn[1], self.turn[0]);
         let t = if d.abs() >= 1.0 {
             if d < 0.0 { d + TAU } else { d }
-        } else if self.span * (PI / 2.0) > PI {
+        } else if self.span > 0.5 * TURN {
             d + TAU
         } else {
             d

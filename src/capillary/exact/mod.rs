@@ -121,9 +121,6 @@ impl Workspace {
             }
             let mut sums = RimSums::new(cap, pole);
             free_arcs(ivs, |arc| sums.add_arc(&arc));
-            if sums.needs_arc_angles() {
-                free_arcs(ivs, |arc| sums.add_arc_angle(&arc));
-            }
             sums.finish(cap, &mut moment, &mut length, &mut area);
         }
         if length <= COVERED_LINE {
@@ -217,8 +214,7 @@ impl Workspace {
                 continue;
             }
             let (ca, cb) = (&self.caps[a], &self.caps[b]);
-            let (wa, wb) = p.half_widths();
-            let inv_sin = 1.0 / p.sin_alpha;
+            let (wa, wb, inv_sin) = p.half_widths();
             self.raw
                 .push(rim_interval(a, ca.planar_dir(cb.n, inv_sin), wa));
             self.raw

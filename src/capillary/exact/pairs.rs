@@ -120,14 +120,19 @@ impl PairSines {
 
     /// cos and sin of the half-widths ψ_a, ψ_b of the arc of rim a inside cap b and of rim b inside
     /// cap a (the angles at n_a and n_b of the triangle), by the half-angle formula
-    /// tan(ψ_a/2) = sqrt(s1·s3 / (s0·s2)). Only for crossing pairs (all four sines > TOL).
-    pub fn half_widths(&self) -> ([f64; 2], [f64; 2]) {
+    /// tan(ψ_a/2) = sqrt(s1·s3 / (s0·s2)); and 1/sin α. Only for crossing pairs (all four sines
+    /// > TOL). The three reciprocals share one division.
+    pub fn half_widths(&self) -> ([f64; 2], [f64; 2], f64) {
         let q = (self.s0 * self.s1 * self.s2 * self.s3).sqrt();
         let (da, na) = (self.s0 * self.s2, self.s1 * self.s3);
         let (db, nb) = (self.s0 * self.s1, self.s2 * self.s3);
+        let (ta, tb) = (da + na, db + nb);
+        let inv = 1.0 / (ta * tb * self.sin_alpha);
+        let (ia, ib) = (inv * tb * self.sin_alpha, inv * ta * self.sin_alpha);
         (
-            [(da - na) / (da + na), 2.0 * q / (da + na)],
-            [(db - nb) / (db + nb), 2.0 * q / (db + nb)],
+            [(da - na) * ia, 2.0 * q * ia],
+            [(db - nb) * ib, 2.0 * q * ib],
+            inv * ta * tb,
         )
     }
 }
