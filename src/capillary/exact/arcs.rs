@@ -10,7 +10,8 @@ pub(super) const TURN: f64 = 4.0;
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Interval {
     pub circle: u32,
-    /// Pseudo-angles of start and end.
+    /// Pseudo-angle of the start, and of the end unwrapped to lie after the start (an interval is
+    /// always shorter than the full circle: its half-width is below π by at least ~sqrt(TOL)).
     pub ps: f64,
     pub pe: f64,
     pub start: [f64; 2],
@@ -19,22 +20,13 @@ pub(super) struct Interval {
 
 impl Interval {
     pub fn new(circle: usize, start: [f64; 2], end: [f64; 2]) -> Self {
+        let (ps, pe) = (pseudo_angle(start), pseudo_angle(end));
         Self {
             circle: circle as u32,
-            ps: pseudo_angle(start),
-            pe: pseudo_angle(end),
+            ps,
+            pe: if pe > ps { pe } else { pe + TURN },
             start,
             end,
-        }
-    }
-
-    /// End pseudo-angle unwrapped to lie after the start (an interval is always shorter than the
-    /// full circle: its half-width is below π by at least ~sqrt(TOL)).
-    fn pe_unwrapped(&self) -> f64 {
-        if self.pe > self.ps {
-            self.pe
-        } else {
-            self.pe + TURN
         }
     }
 }
@@ -62,10 +54,10 @@ pub(super) fn pseudo_angle(v: [f64; 2]) -> f64 {
 /// folded into the initial reach.
 pub(super) fn free_arcs(ivs: &[Interval], mut emit: impl FnMut(Arc)) {
     let first = &ivs[0];
-    let mut reach = first.pe_unwrapped();
+    let mut reach = first.pe;
     let mut reach_pt = first.end;
     for iv in ivs {
-        let tail = iv.pe_unwrapped() - TURN;
+        let tail = iv.pe - TURN;
         if tail > reach {
             reach = tail;
             reach_pt = iv.end;
@@ -79,9 +71,8 @@ pub(super) fn free_arcs(ivs: &[Interval], mut emit: impl FnMut(Arc)) {
                 span: iv.ps - reach,
             });
         }
-        let pe = iv.pe_unwrapped();
-        if pe > reach {
-            reach = pe;
+        if iv.pe > reach {
+            reach = iv.pe;
             reach_pt = iv.end;
         }
     }
