@@ -131,10 +131,12 @@ impl Workspace {
             .iter()
             .zip(&self.active)
             .any(|(cap, &a)| a && q.dot(cap.n) > cap.c);
+        // SPEC 3.6b area: the pole form winds by 4π around −p = q when q lies in the union.
         if q_wetted {
             area += 4.0 * PI;
         }
         let r2 = radius * radius;
+        // SPEC 3.6b: ∫n dA = ½∮ r × dr = ½R²·M and ∮ τ dl = ∮ u × dr = R·M.
         UnionIntegrals {
             vector_area: 0.5 * r2 * moment,
             tension: radius * moment,
@@ -277,6 +279,7 @@ pub fn interface(caps: &[Cap], radius: f64, suction: f64, gamma: f64) -> Particl
         return ParticleInterface::default();
     }
     let u = integrate(caps, radius);
+    // SPEC 3.6: F_s = s·∫n dA (towards the liquid), F_γ = γ·∮ τ dl.
     let pressure = suction * u.vector_area;
     let tension = gamma * u.tension;
     ParticleInterface {
