@@ -8,7 +8,7 @@ mod capillary_exact_support;
 use std::f64::consts::PI;
 
 use capillary_exact_support::{
-    LATTICE_P4001, cluster22, fibonacci, point_count_area, rim_reference, ring_area,
+    LATTICE, cluster22, fibonacci, point_count_area, rim_reference, ring_area,
 };
 use glam::DVec3;
 use unsatdem::capillary::Cap;
@@ -140,37 +140,59 @@ fn cluster22_caps() {
     }
 }
 
-/// The reference's own lattice values (P = 4001) agree only to lattice accuracy: area within the
-/// band of half-width l/2 about the line, line length within 16 % (the README's largest single-cap
-/// perimeter error at P = 4001 is 15.8 %).
+/// The reference's own lattice values agree only to lattice accuracy: area within the band of
+/// half-width l/2 about the line, line length within 16 % (the README's largest single-cap perimeter
+/// error at P = 4001 is 15.8 %, and 28 % at P = 1001); and the rms force difference falls from
+/// P = 1001 to P = 4001.
 #[test]
 fn cluster22_against_reference_lattice() {
-    let p = 4001.0;
+    const GAMMA: f64 = 0.0728;
     for suction in [20e3, 50e3, 100e3] {
         let particles = cluster22(suction);
-        for line in LATTICE_P4001.lines().skip(1) {
-            let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
-            if f[0] != suction {
-                continue;
+        let mut rms = Vec::new();
+        for p in [1001.0, 4001.0] {
+            let (mut sum, mut n) = (0.0, 0);
+            for line in LATTICE.lines().skip(1) {
+                let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+                if f[0] != suction || f[1] != p {
+                    continue;
+                }
+                let part = &particles[f[2] as usize];
+                assert_eq!(part.caps.len(), f[8] as usize);
+                if part.caps.is_empty() {
+                    continue;
+                }
+                let exact = integrate(&part.caps, part.radius);
+                let l = (4.0 * PI / p).sqrt() * part.radius;
+                let label = format!("s={suction} P={p} particle {}", part.index);
+                // On a covered sphere the lattice still finds "line" points wherever no cap reaches
+                // l/2 deep (a few, near the junctions of thinly overlapping caps): no band to bound.
+                let band_check = !exact.covered;
+                assert!(
+                    !band_check || (exact.area - f[6]).abs() <= 0.5 * exact.line_length * l,
+                    "{label}: area {} vs lattice {}",
+                    exact.area,
+                    f[6]
+                );
+                let line_tol = if p > 2000.0 { 0.16 } else { 0.28 };
+                assert!(
+                    !band_check || (exact.line_length - f[7]).abs() <= line_tol * exact.line_length,
+                    "{label}: line {} vs lattice {}",
+                    exact.line_length,
+                    f[7]
+                );
+                let force = suction * exact.vector_area + GAMMA * exact.tension;
+                let scale = suction * PI * part.radius.powi(2) + 2.0 * PI * GAMMA * part.radius;
+                sum += ((DVec3::new(f[3], f[4], f[5]) - force).length() / scale).powi(2);
+                n += 1;
             }
-            let part = &particles[f[1] as usize];
-            assert_eq!(part.caps.len(), f[4] as usize);
-            let exact = integrate(&part.caps, part.radius);
-            let l = (4.0 * PI / p).sqrt() * part.radius;
-            assert!(
-                (exact.area - f[2]).abs() <= 0.5 * exact.line_length * l + 1e-20,
-                "s={suction} particle {}: area {} vs lattice {}",
-                part.index,
-                exact.area,
-                f[2]
-            );
-            assert!(
-                (exact.line_length - f[3]).abs() <= 0.16 * exact.line_length + 1e-20,
-                "s={suction} particle {}: line {} vs lattice {}",
-                part.index,
-                exact.line_length,
-                f[3]
-            );
+            rms.push((sum / n as f64).sqrt());
         }
+        println!(
+            "cluster22 at {suction} Pa: rms lattice − exact force / scale: P=1001 {:.2e}, P=4001 {:.2e}",
+            rms[0], rms[1]
+        );
+        // SPEC 8: the lattice approaches the exact mode as P grows.
+        assert!(rms[1] < rms[0], "s={suction}: rms {rms:?}");
     }
 }

@@ -195,7 +195,9 @@ pub struct ClusterParticle {
 
 const CONFIGS: &str = include_str!("../data/exact/cluster22_configs.csv");
 const BRIDGES: &str = include_str!("../data/exact/cluster22_bridges.csv");
-pub const LATTICE_P4001: &str = include_str!("../data/exact/cluster22_lattice_p4001.csv");
+/// The reference's own lattice results for cluster22 (P = 1001 and 4001, policy drop, line cap max):
+/// suction, P, particle, Fx, Fy, Fz, area, line_length, n_caps.
+pub const LATTICE: &str = include_str!("../data/exact/cluster22_lattice.csv");
 
 /// Caps of every cluster22 particle at `suction` (policy `drop`): the cap on i of bridge (i, j)
 /// points towards j with half-angle θ_i, the cap on j the other way with θ_j; ruptured bridges wet
