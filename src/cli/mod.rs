@@ -1,8 +1,14 @@
 //! Command-line interface. Each subcommand lives in its own file; errors from bad input exit with code 2
 //! (nothing written), other failures with code 1.
 
+pub mod alloc;
+mod bench_capillary;
+mod bench_cmd;
 mod capillary_cmd;
 mod pm_cmd;
+mod progress;
+mod report_cmd;
+mod run_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -33,10 +39,22 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run the embedded default scenario (a small sample, a few minutes on two cores).
+    Demo(run_cmd::DemoArgs),
+    /// Run a scenario file.
+    Run(run_cmd::RunArgs),
+    /// Continue an interrupted run from its last checkpoint.
+    Resume(run_cmd::ResumeArgs),
+    /// Validate a scenario file and print it fully resolved.
+    Check(run_cmd::CheckArgs),
+    /// Time the reference DEM workload (SPEC 9) on 1 and 2 threads.
+    Bench(bench_cmd::Args),
     /// Capillary forces of a packing at one suction (SPEC 3).
     Capillary(capillary_cmd::Args),
     /// Pore-morphology drainage curve (water retention) of a packing (SPEC 4).
     Pm(pm_cmd::Args),
+    /// Write DIR/report.html (figures, tables, scenario) from a run or campaign folder (SPEC 7).
+    Report(report_cmd::Args),
 }
 
 pub fn main() -> ExitCode {
@@ -65,8 +83,14 @@ pub fn main() -> ExitCode {
             .expect("thread pool is built once");
     }
     let result = match cli.command {
+        Command::Demo(a) => run_cmd::demo(a),
+        Command::Run(a) => run_cmd::run(a),
+        Command::Resume(a) => run_cmd::resume(a),
+        Command::Check(a) => run_cmd::check(a),
+        Command::Bench(a) => bench_cmd::run(a, cli.threads),
         Command::Capillary(a) => capillary_cmd::run(a),
         Command::Pm(a) => pm_cmd::run(a),
+        Command::Report(a) => report_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
