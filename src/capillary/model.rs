@@ -127,8 +127,11 @@ impl CapillaryModel {
                     )
                     .collect())
             }
-            // Wiring SPEC 3.6b: map `super::exact::interface(ifs.caps(p), radii[p], suction, gamma)` here.
-            Integration::Exact => Err(CapillaryError::ExactUnavailable),
+            Integration::Exact => Ok((0..radii.len())
+                .into_par_iter()
+                .with_min_len(64)
+                .map(|p| super::exact::interface(ifs.caps(p), radii[p], suction, gamma))
+                .collect()),
         }
     }
 }
