@@ -131,6 +131,21 @@ fn packing_path() -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("../shared/reference/peers/packing10k.csv"))
 }
 
+/// CPU time of the calling thread (s), from the scheduler's statistics: unlike wall time it does not
+/// grow when other jobs share the cores. None where /proc is not available.
+fn thread_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    Some(stat.split_whitespace().next()?.parse::<f64>().ok()? * 1e-9)
+}
+
+/// Wall and CPU time of `f`, in ms.
+fn timed(f: impl FnOnce()) -> (f64, f64) {
+    let (t, c) = (Instant::now(), thread_cpu_seconds());
+    f();
+    let cpu = c.zip(thread_cpu_seconds()).map_or(f64::NAN, |(a, b)| b - a);
+    (t.elapsed().as_secs_f64() * 1e3, cpu * 1e3)
+}
+
 fn once(p: &Packing, only: Option<f64>) {
     let lattice = Lattice::new(4001);
     let mut scratch = LatticeScratch::new(&lattice);
@@ -143,18 +158,25 @@ fn once(p: &Packing, only: Option<f64>) {
         // Warm-up: first touch of the caps and of the workspace.
         let mut ws = Workspace::new();
         black_box(exact_update(&mut ws, &hemi, &p.radii));
-        let t = Instant::now();
-        black_box(exact_update(&mut ws, &model, &p.radii));
-        let te = t.elapsed();
-        let t = Instant::now();
-        black_box(lattice_update(&mut scratch, &lattice, &model, &p.radii, s));
-        let tl = t.elapsed();
-        let t = Instant::now();
-        black_box(exact_update(&mut ws, &hemi, &p.radii));
-        let th = t.elapsed();
+        let te = timed(|| {
+            black_box(exact_update(&mut ws, &model, &p.radii));
+        });
+        let tl = timed(|| {
+            black_box(lattice_update(&mut scratch, &lattice, &model, &p.radii, s));
+        });
+        let th = timed(|| {
+            black_box(exact_update(&mut ws, &hemi, &p.radii));
+        });
         eprintln!(
-            "{} kPa: model caps exact {te:?}, lattice 4001 {tl:?}; hemisphere caps exact {th:?}",
-            s / 1e3
+            "{} kPa (wall / CPU ms): model caps exact {:.2} / {:.2}, lattice 4001 {:.2} / {:.2}; \
+             hemisphere caps exact {:.2} / {:.2}",
+            s / 1e3,
+            te.0,
+            te.1,
+            tl.0,
+            tl.1,
+            th.0,
+            th.1
         );
     }
 }
