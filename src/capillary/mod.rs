@@ -9,6 +9,7 @@
 
 mod cap;
 mod error;
+pub mod exact;
 mod hemisphere;
 mod integrate;
 mod interfaces;
