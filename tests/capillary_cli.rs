@@ -171,6 +171,7 @@ fn bad_input_is_refused_with_exit_code_2_and_writes_nothing() {
         assert!(err.contains(needle), "{needle}: {err}");
     }
     let refusals: [&[&str]; 9] = [
+        &["--suction", "50kPa", "--integration", "arcs"],
         &["--suction", "-5kPa"],
         &["--suction", "5 bar"],
         &["--suction", "NaN"],
@@ -179,7 +180,6 @@ fn bad_input_is_refused_with_exit_code_2_and_writes_nothing() {
         &["--suction", "50kPa", "--line-cap", "max"],
         &["--suction", "50kPa", "--no-toroidal-root", "keep"],
         &["--suction", "50kPa", "--torque", "full"],
-        &["--suction", "50kPa", "--integration", "exact"],
     ];
     for args in refusals {
         let mut a = vec!["--packing", g, "--out", o_];
@@ -192,17 +192,6 @@ fn bad_input_is_refused_with_exit_code_2_and_writes_nothing() {
             String::from_utf8_lossy(&o.stderr)
         );
     }
-    let o = run(&[
-        "--packing",
-        g,
-        "--out",
-        o_,
-        "--suction",
-        "50kPa",
-        "--integration",
-        "exact",
-    ]);
-    assert!(String::from_utf8_lossy(&o.stderr).contains("exact"));
     assert!(!out.exists(), "nothing is written on refusal");
     assert_eq!(
         std::fs::read_dir(&dir)
@@ -216,5 +205,44 @@ fn bad_input_is_refused_with_exit_code_2_and_writes_nothing() {
             .count(),
         0
     );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn exact_integration_writes_the_library_result_without_lattice_counts() {
+    let dir = scratch_dir("exact");
+    let out = dir.join("forces.csv");
+    let packing = data("packing400.csv");
+    let o = run(&[
+        "--packing",
+        packing.to_str().unwrap(),
+        "--suction",
+        "50 kPa",
+        "--integration",
+        "exact",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (_, table) = rows(&out);
+    let p = read_packing(&packing).unwrap();
+    let lib = CapillaryModel::new(CapillaryOptions {
+        integration: unsatdem::capillary::Integration::Exact,
+        ..Default::default()
+    })
+    .unwrap()
+    .compute(&p.centres, &p.radii, 5e4)
+    .unwrap();
+    assert_eq!(table.len(), p.len());
+    for (row, iface) in table.iter().zip(&lib.particles) {
+        // Columns 1..=3 are the force; 13 and 14 the area and line length; 16 and 17 the point counts.
+        let f: Vec<f64> = (1..=3).map(|k| row[k].parse().unwrap()).collect();
+        assert_eq!(f, iface.force.to_array().to_vec());
+        assert_eq!((row[16].as_str(), row[17].as_str()), ("0", "0"));
+        assert_eq!(
+            (row[10].as_str(), row[11].as_str(), row[12].as_str()),
+            ("0e0", "0e0", "0e0")
+        );
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }

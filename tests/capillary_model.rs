@@ -4,9 +4,9 @@
 use glam::DVec3;
 use std::path::Path;
 use unsatdem::capillary::{
-    BridgeModel, CapillaryError, CapillaryModel, CapillaryOptions, Integration, LineCap,
-    NoToroidalRoot, ParticleInterface, TorqueMode, capillary_candidates, hemisphere_caps,
-    interfaces, lattice_interface, meniscus_radius,
+    BridgeModel, CapillaryError, CapillaryModel, CapillaryOptions, LineCap, NoToroidalRoot,
+    ParticleInterface, TorqueMode, capillary_candidates, hemisphere_caps, interfaces,
+    lattice_interface, meniscus_radius,
 };
 use unsatdem::geometry::read_packing;
 
@@ -109,24 +109,6 @@ fn saturated_state_has_no_caps_and_no_force() {
             .iter()
             .all(|p| *p == ParticleInterface::default() && !p.fully_wetted)
     );
-}
-
-#[test]
-fn exact_integration_is_refused_clearly_until_available() {
-    let m = CapillaryModel::new(CapillaryOptions {
-        integration: Integration::Exact,
-        ..Default::default()
-    })
-    .unwrap();
-    let e = m
-        .compute(
-            &[DVec3::ZERO, DVec3::new(2e-5, 0.0, 0.0)],
-            &[1e-5, 1e-5],
-            5e4,
-        )
-        .unwrap_err();
-    assert_eq!(e, CapillaryError::ExactUnavailable);
-    assert!(e.to_string().contains("integration") && e.to_string().contains("exact"));
 }
 
 /// At 10 kPa the bridge cut-off 2r ≈ 29 µm exceeds the particle size; every pair with gap < 2r is found.

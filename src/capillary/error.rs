@@ -31,8 +31,4 @@ pub enum CapillaryError {
         caps: usize,
         max: usize,
     },
-    #[error(
-        "capillary option `integration` = \"exact\": exact integration is not available in this build yet; use \"lattice\""
-    )]
-    ExactUnavailable,
 }
