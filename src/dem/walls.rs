@@ -89,6 +89,11 @@ impl Walls {
         s.x * s.y * s.z
     }
 
+    /// Centre of the box along x (the pairs move symmetrically, so it stays where it started).
+    pub fn centre_x(&self) -> f64 {
+        0.5 * (self.lo.x + self.hi.x)
+    }
+
     /// Current area of the walls normal to `axis`.
     pub fn area(&self, axis: usize) -> f64 {
         let s = self.size();

@@ -2,10 +2,14 @@
 //! `checkpoint.bin`, each written atomically as the run goes.
 
 use super::checkpoint::{CheckpointError, read_checkpoint, write_checkpoint};
+use super::snapshot_files::write_snapshot;
 use super::write_atomic;
+use crate::analysis::Analysis;
 use crate::geometry::{Aabb, Packing, write_packing};
+use crate::lab::record::desaturation_csv;
 use crate::lab::run::{Run, RunError, RunIo};
 use crate::lab::series::series_csv;
+use crate::snapshot::Snapshot;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 
@@ -84,6 +88,60 @@ impl RunIo for RunDir {
         self.write_summary(run)?;
         Ok(())
     }
+
+    fn desaturation(&mut self, run: &Run) -> Result<(), RunError> {
+        write_atomic(
+            &self.path.join("desaturation.csv"),
+            desaturation_csv(&run.desat_rows).as_bytes(),
+        )?;
+        Ok(())
+    }
+
+    fn snapshot(
+        &mut self,
+        run: &Run,
+        label: &str,
+        snap: &Snapshot,
+        analysis: &Analysis,
+    ) -> Result<(), RunError> {
+        if run.scenario.output.vtk {
+            write_snapshot(
+                &self.path,
+                label,
+                snap,
+                analysis,
+                run.scenario.output.vtk_caps,
+            )?;
+        } else {
+            let dir = self.path.join("snapshots").join(label);
+            std::fs::create_dir_all(&dir)?;
+            let text = serde_json::to_string_pretty(analysis).expect("analysis serialises");
+            write_atomic(&dir.join("analysis.json"), text.as_bytes())?;
+        }
+        Ok(())
+    }
+}
+
+/// Van Genuchten fit of the desaturation's resolved Sr points with s > 0 (SPEC 4), if there are enough.
+fn swcc_fit(run: &Run) -> Value {
+    let points: Vec<(f64, f64)> = run
+        .desat_rows
+        .iter()
+        .filter(|r| r.suction > 0.0 && !r.sr_extrapolated)
+        .filter_map(|r| r.sr.map(|sr| (r.suction, sr)))
+        .collect();
+    match crate::pore::fit_van_genuchten(&points) {
+        Ok(f) => json!({
+            "alpha": f.alpha,
+            "n": f.n,
+            "m": f.m,
+            "r2": f.r2,
+            "air_entry": f.air_entry,
+            "residual_suction": f.residual_suction,
+            "points": f.points,
+        }),
+        Err(_) => Value::Null,
+    }
 }
 
 /// The run summary (SPEC 7): program, resolved scenario, box, stages, final state and timings.
@@ -99,12 +157,18 @@ pub fn summary_json(run: &Run) -> Value {
         "name": run.scenario.name,
         "scenario": serde_json::to_value(&run.scenario).expect("scenario serialises"),
         "particles": w.len(),
+        "sample_source": match (&run.scenario.sample.from, &run.scenario.sample.packing) {
+            (Some(dir), _) => format!("from {dir}: complete state of that run's final checkpoint"),
+            (None, Some(file)) => format!("packing {file}: geometry only, re-equilibrated by the stages"),
+            _ => format!("generated: {} spheres, seed {}", run.scenario.sample.n, run.scenario.sample.seed),
+        },
         "timestep_s": w.dt,
         "density_scaling": run.scenario.material.density_scaling,
         "scaled_density_kg_m3": run.scenario.material.solid_density.0 * run.scenario.material.density_scaling,
         "radius_range_m": [w.particles.r_min(), w.particles.r_max()],
         "box": {"lo": w.walls.lo.to_array(), "hi": w.walls.hi.to_array()},
         "finished": run.finished,
+        "swcc_fit": swcc_fit(run),
         "stages": run.summaries,
         "final": last.map(|s| json!({
             "step": s.end_step,
@@ -126,6 +190,8 @@ pub fn summary_json(run: &Run) -> Value {
             "compute_seconds": run.compute_seconds,
             "particle_steps_per_second": if run.compute_seconds > 0.0 { particle_steps / run.compute_seconds } else { 0.0 },
             "neighbour_rebuilds": w.rebuilds,
+            "capillary_updates": run.coupling.updates,
+            "capillary_update_seconds": run.coupling.seconds,
         },
     })
 }
