@@ -79,3 +79,97 @@ fn isotropic_compression_reaches_target_and_matches_contact_stress() {
         "μ_prep 0.001 → e = {e_dense}, μ_prep 1.0 → e = {e_loose}"
     );
 }
+
+fn consolidated(pressure_kpa: f64) -> Run {
+    let text = format!(
+        "[sample]\nn = 300\nseed = 8\ninitial_porosity = 0.8\n[[stages]]\ntype = \"prepare\"\npressure = \"10 kPa\"\nufr_tolerance = 5e-3\n[[stages]]\ntype = \"consolidate\"\npressure = \"{pressure_kpa} kPa\"\nufr_tolerance = 5e-3\n"
+    );
+    let s = Scenario::from_toml(&text, "test").unwrap();
+    let world = initial_world(&s, std::path::Path::new(".")).unwrap();
+    let mut run = Run::new(s, world);
+    run.run_to_end(&mut NoFiles, None).unwrap();
+    run
+}
+
+#[test]
+fn stable_at_the_refusal_bound_on_a_dense_packing_at_400_kpa() {
+    let mut run = consolidated(400.0);
+    let w = &mut run.world;
+    // SPEC 2.4: c = 0.5 is the largest accepted factor.
+    let scale =
+        unsatdem::dem::timestep_scale(&w.law, 2710.0e6, w.particles.r_min(), w.particles.r_max());
+    w.dt = unsatdem::dem::MAX_TIMESTEP_FACTOR * scale;
+    w.run(100_000).expect("no blow-up at c = 0.5");
+    w.monitor = true;
+    w.step().unwrap();
+    for a in 0..3 {
+        let s = w.walls.pair_stress(a);
+        assert!((s / 4e5 - 1.0).abs() < 0.05, "pair {a} drifted to {s} Pa");
+    }
+    assert!(w.stats.kinetic_energy.is_finite());
+}
+
+#[test]
+fn stress_controlled_pairs_hold_under_a_net_body_force() {
+    let mut run = consolidated(50.0);
+    let w = &mut run.world;
+    // A net body force of 2 % of the x-wall load, spread over the particles, pushing towards +x.
+    let load = 5e4 * w.walls.area(0);
+    let f = 0.02 * load / w.len() as f64;
+    w.particles.ext_force.iter_mut().for_each(|e| e.x = f);
+    let centroid = |w: &unsatdem::dem::World| {
+        w.particles.pos.iter().map(|p| p.x).sum::<f64>() / w.len() as f64 - w.walls.centre_x()
+    };
+    w.run(20_000).unwrap();
+    let c0 = centroid(w);
+    w.run(20_000).unwrap();
+    let c1 = centroid(w);
+    w.run(20_000).unwrap();
+    let c2 = centroid(w);
+    w.monitor = true;
+    w.step().unwrap();
+    let s = w.walls.pair_stress(0);
+    assert!((s / 5e4 - 1.0).abs() <= 0.01, "x pair mean {s} Pa");
+    // The walls carry the imbalance: (σ₊ − σ₋)·A equals the net body force.
+    let net = (w.walls.stress(1) - w.walls.stress(0)) * w.walls.area(0);
+    assert!(
+        (net / (f * w.len() as f64) - 1.0).abs() < 0.05,
+        "walls balance {net} N of {} N",
+        f * w.len() as f64
+    );
+    // The sample settles against the +x wall, then stops: no drift once the walls carry the force.
+    let (early, late) = (
+        (c1 - c0).abs() / w.particles.r_min(),
+        (c2 - c1).abs() / w.particles.r_min(),
+    );
+    assert!(
+        late < 1e-3 && late <= early,
+        "sample drifts by {early} then {late} R_min per 20,000 steps"
+    );
+}
+
+#[test]
+fn target_void_ratio_is_reached_by_bisection_on_the_preparation_friction() {
+    let text = "[sample]\nn = 150\nseed = 9\ninitial_porosity = 0.8\n[[stages]]\ntype = \"prepare\"\npressure = \"10 kPa\"\ntarget_void_ratio = 0.835\nufr_tolerance = 2e-2\n";
+    let s = Scenario::from_toml(text, "test").unwrap();
+    let world = initial_world(&s, std::path::Path::new(".")).unwrap();
+    let mut run = Run::new(s, world);
+    run.run_to_end(&mut NoFiles, None).unwrap();
+    let summary = run.summaries.last().unwrap();
+    let trials = &summary.friction_prep_trials;
+    eprintln!("trials {trials:?}");
+    assert!(trials.len() >= 2);
+    // The ends of the bracket: e grows with μ_prep.
+    assert!(trials[0].1 < trials[1].1, "{trials:?}");
+    let e = run.void_ratio();
+    let closest = trials
+        .iter()
+        .map(|t| (t.1 - 0.835).abs())
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(
+        (e - 0.835).abs(),
+        closest,
+        "the kept state is the closest trial"
+    );
+    assert!(closest <= 0.005 || trials.len() == 10, "{trials:?}");
+}

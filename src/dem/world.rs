@@ -3,9 +3,9 @@
 //! held external forces, applies local damping and integrates (leapfrog). Global sums use fixed-size chunks
 //! combined in index order, so the result never depends on the number of threads.
 
-use super::contacts::{Contacts, PairOut, PairState, RowSum};
+use super::contacts::{Contacts, PairOut, RowSum};
 use super::law::{ContactLaw, PairLaw};
-use super::pair_force::{PairInputs, pair_force};
+use super::pair_pass::{PassInputs, pair_pass};
 use super::particles::Particles;
 use super::walls::{WallLoad, Walls};
 use glam::DVec3;
@@ -190,8 +190,8 @@ impl World {
         Ok(())
     }
 
-    /// One time step.
-    pub fn step(&mut self) -> Result<(), DemError> {
+    /// Build the neighbour list if due, or its derived arrays after a restart.
+    fn ensure_list(&mut self) {
         let n = self.particles.len();
         if self.needs_rebuild || self.contacts.row_start.len() != n + 1 {
             self.contacts
@@ -202,10 +202,22 @@ impl World {
             // Restarted from a checkpoint: same pairs, derived arrays only.
             self.contacts.index(n);
         }
+    }
+
+    /// The pair pass of a step alone: contact forces and tangential histories at the current positions
+    /// (the neighbour list is built first if due); nothing moves. For benchmarks and diagnostics: `step`
+    /// runs it itself.
+    pub fn contact_pass(&mut self) {
+        self.ensure_list();
         match self.law {
             ContactLaw::RadiusScaled(l) => self.pair_pass(&l),
             ContactLaw::Global(l) => self.pair_pass(&l),
         }
+    }
+
+    /// One time step.
+    pub fn step(&mut self) -> Result<(), DemError> {
+        self.contact_pass();
         self.gather_and_integrate();
         let mut total = ChunkSums::default();
         for s in &self.sums {
@@ -250,26 +262,16 @@ impl World {
 
     fn pair_pass<L: PairLaw>(&mut self, law: &L) {
         let p = &self.particles;
-        let inp = PairInputs {
-            pos: &p.pos,
-            vel: &p.vel,
-            omega: &p.omega,
-            radius: &p.radius,
-            mass: &p.mass,
+        let n = p.len();
+        let inp = PassInputs {
+            pos: &p.pos[..n],
+            vel: &p.vel[..n],
+            omega: &p.omega[..n],
+            radius: &p.radius[..n],
+            mass: &p.mass[..n],
             dt: self.dt,
         };
-        let c = &mut self.contacts;
-        let n = p.len();
-        rows_pass(
-            law,
-            &inp,
-            0..n,
-            &c.row_start,
-            &mut c.pairs,
-            &mut c.out,
-            &mut c.rows,
-            self.monitor,
-        );
+        pair_pass(law, &inp, self.contacts.pass_arrays(), self.monitor);
     }
 
     fn gather_and_integrate(&mut self) {
@@ -282,9 +284,22 @@ impl World {
         let (lo, hi) = (self.walls.lo, self.walls.hi);
         let vmax2 = (0.1 * self.r_min / dt).powi(2);
         let contacts = &self.contacts;
+        let (out, owner, incoming_start) = (
+            &contacts.out[..],
+            &contacts.owner[..contacts.out.len()],
+            &contacts.incoming_start[..n + 1],
+        );
         let p = &mut self.particles;
-        let (radius, inv_m, inv_i, mass) = (&p.radius, &p.inv_mass, &p.inv_inertia, &p.mass);
-        let (ext_f, ext_t) = (&p.ext_force, &p.ext_torque);
+        let fixed = Fixed {
+            radius: &p.radius[..n],
+            inv_mass: &p.inv_mass[..n],
+            inv_inertia: &p.inv_inertia[..n],
+            mass: &p.mass[..n],
+            ext_force: &p.ext_force[..n],
+            ext_torque: &p.ext_torque[..n],
+            ref_pos: &contacts.ref_pos[..n],
+            rows: &contacts.rows[..n],
+        };
         p.pos
             .par_chunks_mut(CHUNK)
             .zip(p.vel.par_chunks_mut(CHUNK))
@@ -294,23 +309,26 @@ impl World {
             .for_each(|(c, (((xs, vs), ws), sums))| {
                 *sums = ChunkSums::default();
                 let base = c * CHUNK;
-                for k in 0..xs.len() {
+                let m = xs.len();
+                let (vs, ws) = (&mut vs[..m], &mut ws[..m]);
+                let f = fixed.chunk(base..base + m);
+                // Each particle sums its partners below it by ascending index (an open pair adds zero),
+                // then the row sum of its partners above it: a fixed order for every particle, whatever the
+                // thread count. The first sums run as one flat loop over the chunk's outputs (they are
+                // stored by owner), which has no per-particle trip count to mispredict.
+                let mut acc = [PairOut::default(); CHUNK];
+                let slots = incoming_start[base] as usize..incoming_start[base + m] as usize;
+                for (o, &j) in out[slots.clone()].iter().zip(&owner[slots]) {
+                    let a = &mut acc[j as usize - base];
+                    a.force += o.force;
+                    a.torque_j += o.torque_j;
+                }
+                for k in 0..m {
                     let g = base + k;
-                    let r = radius[g];
-                    let mut f = DVec3::ZERO;
-                    let mut t = DVec3::ZERO;
-                    // Partners below g by ascending index, then the row sum of the partners above g: a fixed
-                    // order for every particle, whatever the thread count.
-                    for &pi in contacts.incoming(g) {
-                        let o = &contacts.out[pi as usize];
-                        if o.half_overlap > 0.0 {
-                            f += o.force;
-                            t += o.torque_j;
-                        }
-                    }
-                    let row = &contacts.rows[g];
-                    f += row.force;
-                    t += row.torque;
+                    let r = f.radius[k];
+                    let row = &f.rows[k];
+                    let mut force = acc[k].force + row.force;
+                    let mut torque = acc[k].torque_j + row.torque;
                     let x = xs[k];
                     let kw = wall_law.stiffness(r);
                     for a in 0..3 {
@@ -318,7 +336,7 @@ impl World {
                         let d_lo = r - (x[a] - lo[a]);
                         if d_lo > 0.0 {
                             let fw = kw * d_lo;
-                            f[a] += fw;
+                            force[a] += fw;
                             sums.wall.force[2 * a] += fw;
                             sums.wall.contacts[2 * a] += 1;
                             sums.wall.stiffness[2 * a] += kw;
@@ -326,30 +344,30 @@ impl World {
                         let d_hi = r - (hi[a] - x[a]);
                         if d_hi > 0.0 {
                             let fw = kw * d_hi;
-                            f[a] -= fw;
+                            force[a] -= fw;
                             sums.wall.force[2 * a + 1] += fw;
                             sums.wall.contacts[2 * a + 1] += 1;
                             sums.wall.stiffness[2 * a + 1] += kw;
                         }
                     }
-                    f += ext_f[g];
-                    t += ext_t[g];
+                    force += f.ext_force[k];
+                    torque += f.ext_torque[k];
                     let (v, w) = (vs[k], ws[k]);
                     // SPEC 2.4: local damping −α·|F_i|·sign(v_i) per component, v the half-step velocity.
-                    let fd = f - alpha * f.abs() * sign(v);
-                    let td = t - alpha * t.abs() * sign(w);
-                    let v = v + dt * inv_m[g] * fd;
-                    let w = w + dt * inv_i[g] * td;
+                    let fd = force - damping(alpha, force, v);
+                    let td = torque - damping(alpha, torque, w);
+                    let v = v + dt * f.inv_mass[k] * fd;
+                    let w = w + dt * f.inv_inertia[k] * td;
                     let x = x + dt * v;
                     vs[k] = v;
                     ws[k] = w;
                     xs[k] = x;
                     if monitor {
-                        sums.net += f.length();
+                        sums.net += force.length();
                         sums.contact += row.contact_force;
                         sums.contacts += row.contacts as u64;
-                        sums.ke += 0.5 * mass[g] * v.length_squared()
-                            + 0.5 * w.length_squared() / inv_i[g];
+                        sums.ke += 0.5 * f.mass[k] * v.length_squared()
+                            + 0.5 * w.length_squared() / f.inv_inertia[k];
                     }
                     if sums.runaway.is_none() {
                         // A NaN or infinity anywhere in x or ω makes the sum non-finite.
@@ -359,63 +377,128 @@ impl World {
                             sums.runaway = Some((g, "moves more than 0.1·R_min in one step"));
                         }
                     }
-                    sums.max_disp2 = sums
-                        .max_disp2
-                        .max((x - contacts.ref_pos[g]).length_squared());
+                    sums.max_disp2 = sums.max_disp2.max((x - f.ref_pos[k]).length_squared());
                 }
             });
     }
 }
 
-/// Rows handled by one task of the pair pass.
-const ROWS_PER_TASK: usize = 256;
-
-/// The pair pass over rows `rows`: splits the pair arrays at row boundaries (recursively, in parallel), and
-/// within a task handles each row in order, summing particle i's own contact forces as it goes.
-#[allow(clippy::too_many_arguments)]
-fn rows_pass<L: PairLaw>(
-    law: &L,
-    inp: &PairInputs,
-    rows: std::ops::Range<usize>,
-    row_start: &[u32],
-    pairs: &mut [PairState],
-    out: &mut [PairOut],
-    sums: &mut [RowSum],
-    monitor: bool,
-) {
-    if rows.len() <= ROWS_PER_TASK {
-        let base = row_start[rows.start] as usize;
-        for (k, i) in rows.enumerate() {
-            let mut s = RowSum::default();
-            let range = row_start[i] as usize - base..row_start[i + 1] as usize - base;
-            for (st, o) in pairs[range.clone()].iter_mut().zip(&mut out[range]) {
-                if let Some(t_i) = pair_force(law, inp, st, o) {
-                    s.force -= o.force;
-                    s.torque += t_i;
-                    if monitor {
-                        s.contact_force += o.force.length();
-                        s.contacts += 1;
-                    }
-                }
-            }
-            sums[k] = s;
-        }
-        return;
-    }
-    let mid = rows.start + rows.len() / 2;
-    let split = (row_start[mid] - row_start[rows.start]) as usize;
-    let (pa, pb) = pairs.split_at_mut(split);
-    let (oa, ob) = out.split_at_mut(split);
-    let (sa, sb) = sums.split_at_mut(mid - rows.start);
-    rayon::join(
-        || rows_pass(law, inp, rows.start..mid, row_start, pa, oa, sa, monitor),
-        || rows_pass(law, inp, mid..rows.end, row_start, pb, ob, sb, monitor),
-    );
+/// The particle fields the gather reads, all of one length.
+struct Fixed<'a> {
+    radius: &'a [f64],
+    inv_mass: &'a [f64],
+    inv_inertia: &'a [f64],
+    mass: &'a [f64],
+    ext_force: &'a [DVec3],
+    ext_torque: &'a [DVec3],
+    ref_pos: &'a [DVec3],
+    rows: &'a [RowSum],
 }
 
-/// Componentwise sign with sign(0) = 0.
+impl<'a> Fixed<'a> {
+    /// The same fields for particles `r`, all of length `r.len()`.
+    #[inline(always)]
+    fn chunk(&self, r: std::ops::Range<usize>) -> Fixed<'a> {
+        let m = r.len();
+        Fixed {
+            radius: &self.radius[r.clone()][..m],
+            inv_mass: &self.inv_mass[r.clone()][..m],
+            inv_inertia: &self.inv_inertia[r.clone()][..m],
+            mass: &self.mass[r.clone()][..m],
+            ext_force: &self.ext_force[r.clone()][..m],
+            ext_torque: &self.ext_torque[r.clone()][..m],
+            ref_pos: &self.ref_pos[r.clone()][..m],
+            rows: &self.rows[r][..m],
+        }
+    }
+}
+
+/// α·|F_i|·sign(v_i) per component, sign(0) = 0: |F_i|·α with the sign of v_i, or +0 where v_i = 0.
 #[inline(always)]
-fn sign(v: DVec3) -> DVec3 {
-    let s = |x: f64| ((x > 0.0) as i32 - (x < 0.0) as i32) as f64;
-    DVec3::new(s(v.x), s(v.y), s(v.z))
+fn damping(alpha: f64, f: DVec3, v: DVec3) -> DVec3 {
+    let m = (alpha * f.abs()).copysign(v);
+    DVec3::select(v.cmpeq(DVec3::ZERO), DVec3::ZERO, m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::lanes::{NARROW_ONLY, wide_lanes};
+    use crate::dem::law::RadiusScaled;
+    use crate::dem::walls::WallControl;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use std::sync::atomic::Ordering;
+
+    /// 512 spheres on a jittered lattice, pressed by a moving wall, with friction, normal damping and
+    /// random spins: contacts open, close, stick and slide.
+    fn world() -> World {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let (side, s) = (8, 2e-5);
+        let mut pos = Vec::new();
+        let mut radius = Vec::new();
+        for k in 0..side * side * side {
+            let c = DVec3::new(
+                (k % side) as f64,
+                ((k / side) % side) as f64,
+                (k / side / side) as f64,
+            );
+            let jitter = DVec3::new(rng.random(), rng.random(), rng.random()) * 0.06 - 0.03;
+            pos.push((c + 0.5 + jitter) * s);
+            radius.push(rng.random_range(0.47..0.55) * s);
+        }
+        let mut p = Particles::new(pos, radius, 2.71e9);
+        for w in &mut p.omega {
+            // Some twist angles beyond the series of the small-angle rotation.
+            *w = DVec3::new(rng.random(), rng.random(), rng.random()) * 300.0 - 150.0;
+        }
+        let mut walls = Walls::new(DVec3::ZERO, DVec3::splat(side as f64 * s), 3e3, 1e-8);
+        walls.control[2] = WallControl::Velocity { lo: 0.0, hi: 1e-3 };
+        let law = ContactLaw::RadiusScaled(RadiusScaled {
+            kn_over_r: 1.5e8,
+            ks_over_kn: 2.0 / 3.0,
+            friction: 0.5,
+            normal_damping_ratio: 0.05,
+        });
+        let wall_law = WallLaw {
+            kn_over_r: 1.5e8,
+            kn: 0.0,
+        };
+        let dt = 0.2 * timestep_scale(&law, 2.71e9, 0.47 * s, 0.55 * s);
+        World::new(p, walls, law, wall_law, dt, 0.3, 1e-6)
+    }
+
+    fn bits(w: &World) -> Vec<u64> {
+        let p = &w.particles;
+        let c = &w.contacts.pairs;
+        p.pos
+            .iter()
+            .chain(&p.vel)
+            .chain(&p.omega)
+            .chain(c.iter().map(|s| &s.shear))
+            .flat_map(|v| v.to_array().map(f64::to_bits))
+            .collect()
+    }
+
+    #[test]
+    fn four_and_two_lane_kernels_give_the_same_bits() {
+        if !wide_lanes() {
+            return;
+        }
+        let run = |narrow: bool| {
+            NARROW_ONLY.store(narrow, Ordering::Relaxed);
+            let mut w = world();
+            w.run(400).unwrap();
+            NARROW_ONLY.store(false, Ordering::Relaxed);
+            w
+        };
+        let (wide, narrow) = (run(false), run(true));
+        assert!(
+            wide.stats.contacts > 300,
+            "a dense sample: {:?}",
+            wide.stats
+        );
+        assert!(wide.rebuilds > 1, "rebuilds: {}", wide.rebuilds);
+        assert_eq!(bits(&wide), bits(&narrow));
+    }
 }

@@ -95,6 +95,10 @@ pub struct Run {
     pub desat_rows: Vec<DesatRow>,
     /// Reference positions of the displacements (start of the current test).
     pub displacement_ref: Vec<DVec3>,
+    /// A running `target_void_ratio` bisection of the preparation.
+    pub bisection: Option<super::stage::Bisection>,
+    /// `compute_seconds` when the current stage began.
+    pub stage_seconds0: f64,
     /// Wall-clock seconds spent stepping, over all sittings (not part of the bitwise-reproducible outputs).
     pub compute_seconds: f64,
 }
@@ -102,6 +106,19 @@ pub struct Run {
 impl Run {
     pub fn new(scenario: Scenario, world: World) -> Self {
         let coupling = Coupling::new(&scenario.capillary);
+        Self::start(scenario, world, coupling)
+    }
+
+    /// A new run of `scenario` that starts from the final state of `previous` (SPEC 5.5 `sample.from`):
+    /// the complete mechanical state, contact histories and held capillary forces included, so that the
+    /// branched test is the same as the chained run.
+    pub fn branch(scenario: Scenario, previous: Run) -> Self {
+        let mut coupling = previous.coupling;
+        coupling.reconfigure(&scenario.capillary);
+        Self::start(scenario, previous.world, coupling)
+    }
+
+    fn start(scenario: Scenario, world: World, coupling: Coupling) -> Self {
         let solid_volume = world.particles.solid_volume();
         let volume_ref = world.walls.volume();
         Self {
@@ -117,31 +134,8 @@ impl Run {
             coupling,
             desat_rows: Vec::new(),
             displacement_ref: Vec::new(),
-            compute_seconds: 0.0,
-        }
-    }
-
-    /// A new run of `scenario` that starts from the final state of `previous` (SPEC 5.5 `sample.from`):
-    /// the complete mechanical state, contact histories and held capillary forces included, so that the
-    /// branched test is the same as the chained run.
-    pub fn branch(scenario: Scenario, previous: Run) -> Self {
-        let solid_volume = previous.solid_volume;
-        let volume_ref = previous.world.walls.volume();
-        let mut coupling = previous.coupling;
-        coupling.reconfigure(&scenario.capillary);
-        Self {
-            scenario,
-            world: previous.world,
-            stage: 0,
-            state: StageState::Start,
-            series: Vec::new(),
-            summaries: Vec::new(),
-            volume_ref,
-            solid_volume,
-            finished: false,
-            coupling,
-            desat_rows: Vec::new(),
-            displacement_ref: Vec::new(),
+            bisection: None,
+            stage_seconds0: 0.0,
             compute_seconds: 0.0,
         }
     }
@@ -211,6 +205,7 @@ impl Run {
     fn end_stage(&mut self) -> Result<(), RunError> {
         let summary = self.stage_summary()?;
         self.summaries.push(summary);
+        self.bisection = None;
         self.stage += 1;
         self.state = StageState::Start;
         if self.stage >= self.scenario.stages.len() {

@@ -122,6 +122,28 @@ impl RunIo for RunDir {
     }
 }
 
+/// Van Genuchten fit of the desaturation's resolved Sr points with s > 0 (SPEC 4), if there are enough.
+fn swcc_fit(run: &Run) -> Value {
+    let points: Vec<(f64, f64)> = run
+        .desat_rows
+        .iter()
+        .filter(|r| r.suction > 0.0 && !r.sr_extrapolated)
+        .filter_map(|r| r.sr.map(|sr| (r.suction, sr)))
+        .collect();
+    match crate::pore::fit_van_genuchten(&points) {
+        Ok(f) => json!({
+            "alpha": f.alpha,
+            "n": f.n,
+            "m": f.m,
+            "r2": f.r2,
+            "air_entry": f.air_entry,
+            "residual_suction": f.residual_suction,
+            "points": f.points,
+        }),
+        Err(_) => Value::Null,
+    }
+}
+
 /// The run summary (SPEC 7): program, resolved scenario, box, stages, final state and timings.
 pub fn summary_json(run: &Run) -> Value {
     let w = &run.world;
@@ -135,12 +157,18 @@ pub fn summary_json(run: &Run) -> Value {
         "name": run.scenario.name,
         "scenario": serde_json::to_value(&run.scenario).expect("scenario serialises"),
         "particles": w.len(),
+        "sample_source": match (&run.scenario.sample.from, &run.scenario.sample.packing) {
+            (Some(dir), _) => format!("from {dir}: complete state of that run's final checkpoint"),
+            (None, Some(file)) => format!("packing {file}: geometry only, re-equilibrated by the stages"),
+            _ => format!("generated: {} spheres, seed {}", run.scenario.sample.n, run.scenario.sample.seed),
+        },
         "timestep_s": w.dt,
         "density_scaling": run.scenario.material.density_scaling,
         "scaled_density_kg_m3": run.scenario.material.solid_density.0 * run.scenario.material.density_scaling,
         "radius_range_m": [w.particles.r_min(), w.particles.r_max()],
         "box": {"lo": w.walls.lo.to_array(), "hi": w.walls.hi.to_array()},
         "finished": run.finished,
+        "swcc_fit": swcc_fit(run),
         "stages": run.summaries,
         "final": last.map(|s| json!({
             "step": s.end_step,
@@ -162,6 +190,8 @@ pub fn summary_json(run: &Run) -> Value {
             "compute_seconds": run.compute_seconds,
             "particle_steps_per_second": if run.compute_seconds > 0.0 { particle_steps / run.compute_seconds } else { 0.0 },
             "neighbour_rebuilds": w.rebuilds,
+            "capillary_updates": run.coupling.updates,
+            "capillary_update_seconds": run.coupling.seconds,
         },
     })
 }

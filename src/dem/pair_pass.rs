@@ -1,0 +1,384 @@
+//! The pair pass of a step (SPEC 2.2, 2.6): every Verlet pair once, rows split into fixed tasks run in
+//! parallel. Within a task a cheap test sorts the pairs into open ones (history dropped) and contacts; the
+//! contacts go through the kernel four at a time (AVX) or two at a time (SSE2), one per SIMD lane, and each
+//! row sums its own contact forces in pair order. A contact's result does not depend on its lane, width or
+//! batch, so none of this depends on the number of threads or on the processor.
+
+use super::contacts::{PairOut, PairState, PassArrays, RowSum, TOUCHED};
+use super::lanes::{F2, F4, Lanes, wide_lanes};
+use super::law::PairLaw;
+use super::pair_force::{ContactIn, ContactOut, contact};
+use glam::DVec3;
+use std::marker::PhantomData;
+use std::ops::Range;
+
+/// Particle fields the pass reads, all of one length.
+pub struct PassInputs<'a> {
+    pub pos: &'a [DVec3],
+    pub vel: &'a [DVec3],
+    pub omega: &'a [DVec3],
+    pub radius: &'a [f64],
+    pub mass: &'a [f64],
+    pub dt: f64,
+}
+
+impl PassInputs<'_> {
+    /// The same fields, visibly of one length, so that one index check covers them all.
+    #[inline(always)]
+    fn same_length(&self) -> Self {
+        let n = self.pos.len();
+        PassInputs {
+            pos: self.pos,
+            vel: &self.vel[..n],
+            omega: &self.omega[..n],
+            radius: &self.radius[..n],
+            mass: &self.mass[..n],
+            dt: self.dt,
+        }
+    }
+}
+
+/// Rows handled by one task: fixed, so that the work split never depends on the thread count.
+const ROWS_PER_TASK: usize = 256;
+
+/// Pairs tested before their contacts go through the kernel.
+const BLOCK: usize = 128;
+
+/// A contact waiting for the kernel: its pair (index in the task's slice), its row (in the task) and its
+/// particles i and j.
+#[derive(Clone, Copy, Default)]
+struct Pending {
+    k: u32,
+    r: u32,
+    i: u32,
+    j: u32,
+}
+
+/// `out` shared by the tasks of the pass. Each pair writes only `out[slot]` of its own slot, and the slots
+/// are a permutation of the pairs, so no two pairs — hence no two tasks — write the same element.
+struct SharedOut<'a> {
+    ptr: *mut PairOut,
+    len: usize,
+    _out: PhantomData<&'a mut [PairOut]>,
+}
+
+// SAFETY: the tasks write disjoint elements (see `SharedOut`), and nothing reads `out` during the pass.
+unsafe impl Send for SharedOut<'_> {}
+// SAFETY: as above.
+unsafe impl Sync for SharedOut<'_> {}
+
+impl<'a> SharedOut<'a> {
+    fn new(out: &'a mut [PairOut]) -> Self {
+        Self {
+            ptr: out.as_mut_ptr(),
+            len: out.len(),
+            _out: PhantomData,
+        }
+    }
+
+    /// Set `out[s]`.
+    ///
+    /// # Safety
+    /// No other thread may access `out[s]` during the pass: `s` must be the slot of a pair of the caller's
+    /// task.
+    #[inline(always)]
+    unsafe fn set(&self, s: usize, v: PairOut) {
+        assert!(s < self.len);
+        // SAFETY: in bounds (checked), and exclusive by the caller's contract.
+        unsafe { self.ptr.add(s).write(v) }
+    }
+}
+
+/// What one task works on: its pairs (their histories, ends and slots), the shared outputs and its
+/// rows' sums.
+struct TaskOut<'a, 'o> {
+    pairs: &'a mut [PairState],
+    ends: &'a mut [[u32; 2]],
+    slot: &'a [u32],
+    out: &'a SharedOut<'o>,
+    sums: &'a mut [RowSum],
+    monitor: bool,
+}
+
+/// The pair pass over all rows.
+pub fn pair_pass<L: PairLaw>(law: &L, inp: &PassInputs, a: PassArrays, monitor: bool) {
+    let n = a.rows.len();
+    let out = SharedOut::new(a.out);
+    let m = a.pairs.len();
+    let t = TaskOut {
+        pairs: a.pairs,
+        ends: &mut a.ends[..m],
+        slot: &a.slot[..m],
+        out: &out,
+        sums: a.rows,
+        monitor,
+    };
+    rows_pass(law, inp, 0..n, a.row_start, t);
+}
+
+/// The pair pass over rows `rows` (recursively split at row boundaries, in parallel).
+fn rows_pass<L: PairLaw>(
+    law: &L,
+    inp: &PassInputs,
+    rows: Range<usize>,
+    row_start: &[u32],
+    t: TaskOut,
+) {
+    if rows.len() <= ROWS_PER_TASK {
+        if wide_lanes() {
+            // SAFETY: the processor has AVX (just checked).
+            unsafe { task_wide(law, inp, rows, t) };
+        } else {
+            task::<L, false>(law, inp, rows, t);
+        }
+        return;
+    }
+    let mid = rows.start + rows.len() / 2;
+    let split = (row_start[mid] - row_start[rows.start]) as usize;
+    let (pa, pb) = t.pairs.split_at_mut(split);
+    let (ja, jb) = t.ends.split_at_mut(split);
+    let (la, lb) = t.slot.split_at(split);
+    let (sa, sb) = t.sums.split_at_mut(mid - rows.start);
+    let (out, monitor) = (t.out, t.monitor);
+    let ta = TaskOut {
+        pairs: pa,
+        ends: ja,
+        slot: la,
+        out,
+        sums: sa,
+        monitor,
+    };
+    let tb = TaskOut {
+        pairs: pb,
+        ends: jb,
+        slot: lb,
+        out,
+        sums: sb,
+        monitor,
+    };
+    rayon::join(
+        || rows_pass(law, inp, rows.start..mid, row_start, ta),
+        || rows_pass(law, inp, mid..rows.end, row_start, tb),
+    );
+}
+
+/// A task compiled for AVX, with the four-lane kernel.
+#[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx"))]
+unsafe fn task_wide<L: PairLaw>(law: &L, inp: &PassInputs, rows: Range<usize>, t: TaskOut) {
+    task::<L, true>(law, inp, rows, t)
+}
+
+#[inline(always)]
+fn task<L: PairLaw, const WIDE: bool>(
+    law: &L,
+    inp: &PassInputs,
+    rows: Range<usize>,
+    mut t: TaskOut,
+) {
+    let inp = &inp.same_length();
+    let (pos, radius) = (inp.pos, inp.radius);
+    // Pairs are tested a block at a time, then the block's contacts go through the kernel. Every pair is
+    // written at `pending[np]` and only a contact advances `np`, so the test has no branch to mispredict;
+    // nor has the loop, which runs over the task's pairs, not its rows.
+    let mut pending = [Pending::default(); BLOCK];
+    for s in t.sums.iter_mut() {
+        *s = RowSum::default();
+    }
+    let first = rows.start;
+    let m = t.pairs.len();
+    for start in (0..m).step_by(BLOCK) {
+        let block = start..(start + BLOCK).min(m);
+        let mut np = 0;
+        for (k, e) in block.clone().zip(&mut t.ends[block]) {
+            let [i, pj] = *e;
+            let (i, j) = (i as usize, (pj & !TOUCHED) as usize);
+            let d = pos[j] - pos[i];
+            let reach = radius[i] + radius[j];
+            let touching = d.length_squared() < reach * reach;
+            pending[np] = Pending {
+                k: k as u32,
+                r: i.wrapping_sub(first) as u32,
+                i: i as u32,
+                j: j as u32,
+            };
+            np += touching as usize;
+            if touching != (pj & TOUCHED != 0) {
+                if touching {
+                    e[1] = pj | TOUCHED;
+                } else {
+                    // A liquid bridge is not a contact; the history of an open contact is dropped (SPEC
+                    // 2.2). Only what changed is written: most open pairs stay open for many steps.
+                    e[1] = pj & !TOUCHED;
+                    let st = &mut t.pairs[k];
+                    st.shear = DVec3::ZERO;
+                    st.normal = DVec3::ZERO;
+                    // SAFETY: `slot[k]` belongs to pair k of this task (see `SharedOut`).
+                    unsafe { t.out.set(t.slot[k] as usize, PairOut::default()) };
+                }
+            }
+        }
+        flush::<L, WIDE>(law, inp, &pending[..np], &mut t);
+    }
+}
+
+/// Run the kernel on the pending contacts, four (if `WIDE`) or two at a time, the rest one by one, and
+/// add their forces to their rows in order.
+#[inline(always)]
+fn flush<L: PairLaw, const WIDE: bool>(
+    law: &L,
+    inp: &PassInputs,
+    pending: &[Pending],
+    t: &mut TaskOut,
+) {
+    let mut rest = pending;
+    if WIDE {
+        let whole = rest.len() / 4 * 4;
+        eval::<4, F4, L>(law, inp, &rest[..whole], t);
+        rest = &rest[whole..];
+    }
+    let whole = rest.len() / 2 * 2;
+    eval::<2, F2, L>(law, inp, &rest[..whole], t);
+    eval::<1, f64, L>(law, inp, &rest[whole..], t);
+}
+
+/// The kernel on `ps` (a multiple of `N` contacts), `N` contacts at a time, one per lane.
+#[inline(always)]
+fn eval<const N: usize, T: Lanes<N>, L: PairLaw>(
+    law: &L,
+    inp: &PassInputs,
+    ps: &[Pending],
+    t: &mut TaskOut,
+) {
+    let g = |a: &[f64], at: [usize; N]| T::gather(at.map(|x| a[x]));
+    let g3 = |a: &[DVec3], at: [usize; N]| T::gather3(at.map(|x| &a[x]));
+    for b in ps.chunks_exact(N) {
+        let b: [Pending; N] = std::array::from_fn(|l| b[l]);
+        let (i, j) = (b.map(|p| p.i as usize), b.map(|p| p.j as usize));
+        let st = b.map(|p| &t.pairs[p.k as usize]);
+        let c = ContactIn {
+            d: g3(inp.pos, j) - g3(inp.pos, i),
+            ra: g(inp.radius, i),
+            rb: g(inp.radius, j),
+            dv: g3(inp.vel, j) - g3(inp.vel, i),
+            wa: g3(inp.omega, i),
+            wb: g3(inp.omega, j),
+            ma: g(inp.mass, i),
+            mb: g(inp.mass, j),
+            shear: T::gather3(st.map(|s| &s.shear)),
+            normal: T::gather3(st.map(|s| &s.normal)),
+        };
+        let res: ContactOut<T> = contact(law, inp.dt, &c);
+        let (shear, normal, force) = (
+            T::scatter3(res.shear),
+            T::scatter3(res.normal),
+            T::scatter3(res.force),
+        );
+        let (ti, tj) = (T::scatter3(res.torque_i), T::scatter3(res.torque_j));
+        for l in 0..N {
+            store(t, b[l], shear[l], normal[l], force[l], ti[l], tj[l]);
+        }
+    }
+}
+
+#[inline(always)]
+fn store(
+    t: &mut TaskOut,
+    p: Pending,
+    shear: DVec3,
+    normal: DVec3,
+    force: DVec3,
+    torque_i: DVec3,
+    torque_j: DVec3,
+) {
+    let st = &mut t.pairs[p.k as usize];
+    st.shear = shear;
+    st.normal = normal;
+    // SAFETY: the slot of pair k of this task (see `SharedOut`).
+    unsafe {
+        t.out
+            .set(t.slot[p.k as usize] as usize, PairOut { force, torque_j })
+    };
+    let s = &mut t.sums[p.r as usize];
+    s.force -= force;
+    s.torque += torque_i;
+    if t.monitor {
+        s.contact_force += force.length();
+        s.contacts += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::lanes::V3;
+    use crate::dem::law::Global;
+
+    fn sample(s: f64) -> ContactIn<f64> {
+        ContactIn {
+            d: DVec3::new(1.9e-5, 2e-7 * s, -3e-7).into(),
+            ra: 1e-5,
+            rb: 1e-5 * (1.0 + 0.1 * s.abs()),
+            dv: DVec3::new(1e-4, -2e-4 * s, 3e-5).into(),
+            wa: DVec3::new(3.0, 1.0, -2.0 * s).into(),
+            wb: DVec3::new(-1.0, 2.0 * s, 0.5).into(),
+            ma: 1e-5,
+            mb: 2e-5,
+            // Negative s: a sliding contact.
+            shear: DVec3::new(0.0, 1e-6 * s, if s < 0.0 { 1.0 } else { 2e-6 }).into(),
+            normal: DVec3::new(1.0, 0.0, 0.0).into(),
+        }
+    }
+
+    /// `N` contacts in the lanes give the bits of each contact alone.
+    fn lanes_match<const N: usize, T: Lanes<N>>() {
+        let law = Global {
+            kn: 1725.0,
+            kt: 1150.0,
+            friction: 0.5,
+            gamma_n: 2800.0,
+            gamma_t: 2800.0,
+        };
+        let one: [ContactIn<f64>; N] = std::array::from_fn(|l| sample([1.0, -3.0, 0.5, -0.2][l]));
+        let g3 = |f: &dyn Fn(&ContactIn<f64>) -> V3<f64>| {
+            let v: [DVec3; N] = std::array::from_fn(|l| f(&one[l]).into());
+            T::gather3(v.each_ref())
+        };
+        let g = |f: &dyn Fn(&ContactIn<f64>) -> f64| T::gather(std::array::from_fn(|l| f(&one[l])));
+        let c = ContactIn {
+            d: g3(&|c| c.d),
+            ra: g(&|c| c.ra),
+            rb: g(&|c| c.rb),
+            dv: g3(&|c| c.dv),
+            wa: g3(&|c| c.wa),
+            wb: g3(&|c| c.wb),
+            ma: g(&|c| c.ma),
+            mb: g(&|c| c.mb),
+            shear: g3(&|c| c.shear),
+            normal: g3(&|c| c.normal),
+        };
+        let many = contact(&law, 5.9e-6, &c);
+        for (l, c) in one.iter().enumerate() {
+            let single = contact(&law, 5.9e-6, c);
+            let same = |x: V3<T>, y: V3<f64>| {
+                let (x, y): (DVec3, DVec3) = (T::scatter3(x)[l], y.into());
+                assert_eq!(
+                    x.to_array().map(f64::to_bits),
+                    y.to_array().map(f64::to_bits)
+                );
+            };
+            same(many.shear, single.shear);
+            same(many.normal, single.normal);
+            same(many.force, single.force);
+            same(many.torque_i, single.torque_i);
+            same(many.torque_j, single.torque_j);
+        }
+    }
+
+    #[test]
+    fn lanes_match_the_scalar_kernel() {
+        lanes_match::<2, F2>();
+        if wide_lanes() {
+            lanes_match::<4, F4>();
+        }
+    }
+}
