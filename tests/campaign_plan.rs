@@ -37,7 +37,10 @@ fn paper_preset_is_table_4() {
     for j in &p.jobs {
         assert_eq!(j.scenario.stages.len(), 1, "{}: one stage per job", j.name);
         // Every job scenario is resolved: parsing it back gives the same text.
-        assert_eq!(Scenario::from_toml(&j.toml, &j.name).unwrap().to_toml(), j.toml);
+        assert_eq!(
+            Scenario::from_toml(&j.toml, &j.name).unwrap().to_toml(),
+            j.toml
+        );
         let parent = j.parent.map(|k| &p.jobs[k]);
         match (&j.scenario.stages[0], j.kind) {
             (Stage::Prepare(st), JobKind::Prepare) => {
@@ -60,7 +63,10 @@ fn paper_preset_is_table_4() {
             (Stage::Triaxial(st), JobKind::Triaxial) => {
                 let pj = parent.unwrap();
                 assert_eq!(pj.kind, JobKind::Consolidate);
-                assert_eq!((pj.density.as_str(), pj.pressure), (j.density.as_str(), Some(st.sigma3.0)));
+                assert_eq!(
+                    (pj.density.as_str(), pj.pressure),
+                    (j.density.as_str(), Some(st.sigma3.0))
+                );
                 assert_eq!(st.target_axial_strain, 0.2);
                 assert_eq!(st.strain_per_step, 0.002 / 10_000.0);
                 assert_eq!(j.scenario.capillary.update_interval, 10_000);
@@ -130,22 +136,40 @@ fn extra_axes_split_the_tree_where_they_act() {
     let base = plan(SMALL);
     assert_eq!(base.jobs.len(), 1 + 2 + 4);
     // A capillary field acts in the tests only: preparations and consolidations stay shared.
-    let p = plan(&format!("{SMALL}capillary.update_interval = [10000, 2000]\n"));
-    assert_eq!((count(&p, JobKind::Prepare), count(&p, JobKind::Consolidate)), (1, 2));
+    let p = plan(&format!(
+        "{SMALL}capillary.update_interval = [10000, 2000]\n"
+    ));
+    assert_eq!(
+        (count(&p, JobKind::Prepare), count(&p, JobKind::Consolidate)),
+        (1, 2)
+    );
     assert_eq!(count(&p, JobKind::Triaxial), 8);
-    let j = &p.jobs[p.index("triaxial-dense-20kPa-s40kPa-update_interval2000").unwrap()];
+    let j = &p.jobs[p
+        .index("triaxial-dense-20kPa-s40kPa-update_interval2000")
+        .unwrap()];
     assert_eq!(j.scenario.capillary.update_interval, 2000);
     assert_eq!(j.variant, "update_interval2000");
     assert_eq!(p.jobs[0].scenario.capillary.update_interval, 10_000);
     // A consolidation field splits the consolidations, a sample field the preparations.
-    let p = plan(&format!("{SMALL}consolidate.ufr_tolerance = [1e-3, 2e-3]\n"));
-    assert_eq!((count(&p, JobKind::Prepare), count(&p, JobKind::Consolidate)), (1, 4));
-    assert!(p.index("consolidate-dense-10kPa-ufr_tolerance0.002").is_some());
+    let p = plan(&format!(
+        "{SMALL}consolidate.ufr_tolerance = [1e-3, 2e-3]\n"
+    ));
+    assert_eq!(
+        (count(&p, JobKind::Prepare), count(&p, JobKind::Consolidate)),
+        (1, 4)
+    );
+    assert!(
+        p.index("consolidate-dense-10kPa-ufr_tolerance0.002")
+            .is_some()
+    );
     let p = plan(&format!("{SMALL}sample.seed = [1, 2]\n"));
     assert_eq!(count(&p, JobKind::Prepare), 2);
     assert_eq!(count(&p, JobKind::Triaxial), 8);
     let j = &p.jobs[p.index("triaxial-dense-seed2-10kPa-s0kPa").unwrap()];
-    assert_eq!(p.jobs[j.parent.unwrap()].name, "consolidate-dense-seed2-10kPa");
+    assert_eq!(
+        p.jobs[j.parent.unwrap()].name,
+        "consolidate-dense-seed2-10kPa"
+    );
     assert_eq!(j.scenario.sample.seed, 2);
 }
 
@@ -154,7 +178,11 @@ fn identities_follow_the_scenario_and_its_parents() {
     let a = plan(SMALL);
     assert_eq!(
         a.jobs.iter().map(|j| &j.identity).collect::<Vec<_>>(),
-        plan(SMALL).jobs.iter().map(|j| &j.identity).collect::<Vec<_>>()
+        plan(SMALL)
+            .jobs
+            .iter()
+            .map(|j| &j.identity)
+            .collect::<Vec<_>>()
     );
     let changed = |extra: &str| -> Vec<bool> {
         let b = plan(&format!("{SMALL}{extra}"));
@@ -176,13 +204,20 @@ fn identities_follow_the_scenario_and_its_parents() {
 
 /// Refused with exit code 2, naming `what`, before any job starts (the output folder is not created).
 fn refused(text: &str, what: &str) {
-    let root = tmp(&format!("bad-{}", what.replace(|c: char| !c.is_alphanumeric(), "_")));
+    let root = tmp(&format!(
+        "bad-{}",
+        what.replace(|c: char| !c.is_alphanumeric(), "_")
+    ));
     let file = root.join("bad.toml");
     std::fs::write(&file, text).unwrap();
     let out = root.join("out");
     let o = campaign(file.to_str().unwrap(), &out, &[]);
     assert_eq!(o.status.code(), Some(2), "{what}: {}", stderr(&o));
-    assert!(stderr(&o).contains(what), "message does not name {what}: {}", stderr(&o));
+    assert!(
+        stderr(&o).contains(what),
+        "message does not name {what}: {}",
+        stderr(&o)
+    );
     assert!(!out.exists(), "{what}: the output folder was created");
 }
 
@@ -199,35 +234,99 @@ fn bad_campaign_files_are_refused_before_any_job_starts() {
     // Empty axes.
     refused(&m("[]", ok_s3, ok_s, ""), "matrix.density");
     refused(&m(ok_d, "[]", ok_s, ""), "matrix.sigma3");
-    refused(&m(ok_d, ok_s3, ok_s, "capillary.update_interval = []"), "matrix.capillary.update_interval");
-    // Duplicate values, also when written differently.
-    refused(&m("[\"dense\", \"dense\"]", ok_s3, ok_s, ""), "matrix.density");
-    refused(&m(ok_d, "[\"100 kPa\", 100000]", ok_s, ""), "matrix.sigma3");
-    refused(&m(ok_d, ok_s3, "[\"40kPa\", \"40 kPa\"]", ""), "matrix.suction");
     refused(
-        &m(ok_d, ok_s3, ok_s, "capillary.update_interval = [2000, 2000]"),
+        &m(ok_d, ok_s3, ok_s, "capillary.update_interval = []"),
+        "matrix.capillary.update_interval",
+    );
+    // Duplicate values, also when written differently.
+    refused(
+        &m("[\"dense\", \"dense\"]", ok_s3, ok_s, ""),
+        "matrix.density",
+    );
+    refused(&m(ok_d, "[\"100 kPa\", 100000]", ok_s, ""), "matrix.sigma3");
+    refused(
+        &m(ok_d, ok_s3, "[\"40kPa\", \"40 kPa\"]", ""),
+        "matrix.suction",
+    );
+    refused(
+        &m(
+            ok_d,
+            ok_s3,
+            ok_s,
+            "capillary.update_interval = [2000, 2000]",
+        ),
         "matrix.capillary.update_interval",
     );
     refused(
-        &m(ok_d, ok_s3, ok_s, "triaxial.strain_per_step = [1e-6, 0.000001]"),
+        &m(
+            ok_d,
+            ok_s3,
+            ok_s,
+            "triaxial.strain_per_step = [1e-6, 0.000001]",
+        ),
         "matrix.triaxial.strain_per_step",
     );
     // Unknown fields and keys.
-    refused(&m(ok_d, ok_s3, ok_s, "capillary.update_intervl = [1, 2]"), "update_intervl");
-    refused(&m(ok_d, ok_s3, ok_s, "nonsense.x = [1, 2]"), "matrix.nonsense.x");
-    refused(&format!("{}[triaxial]\nstrain_per_stp = 1e-6\n", m(ok_d, ok_s3, ok_s, "")), "triaxial.strain_per_stp");
-    refused(&format!("colour = 1\n{}", m(ok_d, ok_s3, ok_s, "")), "colour");
+    refused(
+        &m(ok_d, ok_s3, ok_s, "capillary.update_intervl = [1, 2]"),
+        "update_intervl",
+    );
+    refused(
+        &m(ok_d, ok_s3, ok_s, "nonsense.x = [1, 2]"),
+        "matrix.nonsense.x",
+    );
+    refused(
+        &format!(
+            "{}[triaxial]\nstrain_per_stp = 1e-6\n",
+            m(ok_d, ok_s3, ok_s, "")
+        ),
+        "triaxial.strain_per_stp",
+    );
+    refused(
+        &format!("colour = 1\n{}", m(ok_d, ok_s3, ok_s, "")),
+        "colour",
+    );
     refused(&m("[\"medium\"]", ok_s3, ok_s, ""), "matrix.density[0]");
-    refused("[base.sample]\nnn = 3\n[matrix]\ndensity = [\"dense\"]\nsigma3 = [1]\nsuction = [0]\n", "sample.nn");
+    refused(
+        "[base.sample]\nnn = 3\n[matrix]\ndensity = [\"dense\"]\nsigma3 = [1]\nsuction = [0]\n",
+        "sample.nn",
+    );
     // Bad values: every generated job must be a valid scenario.
     refused(&m(ok_d, ok_s3, "[\"-5 kPa\"]", ""), "matrix.suction[0]");
-    refused(&m(ok_d, "[\"10 kPa\", \"0 kPa\"]", ok_s, ""), "matrix.sigma3[1]");
-    refused(&m(ok_d, ok_s3, ok_s, "capillary.update_interval = [0]"), "capillary.update_interval");
-    refused(&format!("{}[triaxial]\ntarget_axial_strain = 2.0\n", m(ok_d, ok_s3, ok_s, "")), "triaxial.target_axial_strain");
-    refused(&format!("{}[densities.dense]\nfriction_prep = -1\n", m(ok_d, ok_s3, ok_s, "")), "prepare.friction_prep");
+    refused(
+        &m(ok_d, "[\"10 kPa\", \"0 kPa\"]", ok_s, ""),
+        "matrix.sigma3[1]",
+    );
+    refused(
+        &m(ok_d, ok_s3, ok_s, "capillary.update_interval = [0]"),
+        "capillary.update_interval",
+    );
+    refused(
+        &format!(
+            "{}[triaxial]\ntarget_axial_strain = 2.0\n",
+            m(ok_d, ok_s3, ok_s, "")
+        ),
+        "triaxial.target_axial_strain",
+    );
+    refused(
+        &format!(
+            "{}[densities.dense]\nfriction_prep = -1\n",
+            m(ok_d, ok_s3, ok_s, "")
+        ),
+        "prepare.friction_prep",
+    );
     // Fields the campaign sets itself.
-    refused(&format!("{}[triaxial]\nsuction = \"10 kPa\"\n", m(ok_d, ok_s3, ok_s, "")), "triaxial.suction");
-    refused(&m(ok_d, ok_s3, ok_s, "consolidate.pressure = [1, 2]"), "consolidate.pressure");
+    refused(
+        &format!(
+            "{}[triaxial]\nsuction = \"10 kPa\"\n",
+            m(ok_d, ok_s3, ok_s, "")
+        ),
+        "triaxial.suction",
+    );
+    refused(
+        &m(ok_d, ok_s3, ok_s, "consolidate.pressure = [1, 2]"),
+        "consolidate.pressure",
+    );
     // Nothing to run.
     refused("[base.sample]\nn = 100\n", "nothing to run");
 }

@@ -69,7 +69,10 @@ fn summary_has_one_row_per_test_with_the_job_values() {
     assert_eq!(num(&rows[0][col("chi_start")]), None);
     let chi = num(&rows[1][col("chi_start")]).unwrap();
     let sr = num(&rows[1][col("sr_start")]).unwrap();
-    assert!(chi.is_finite() && (0.0..1.0).contains(&sr), "χ = {chi}, Sr = {sr}");
+    assert!(
+        chi.is_finite() && (0.0..1.0).contains(&sr),
+        "χ = {chi}, Sr = {sr}"
+    );
     let peak = |r: &Vec<String>| num(&r[col("peak_q")]).unwrap();
     assert!(peak(&rows[1]) > peak(&rows[0]));
 
@@ -96,7 +99,12 @@ fn summary_has_one_row_per_test_with_the_job_values() {
         assert_eq!(rec["identity"].as_str().unwrap().len(), 32);
     }
     let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
-    for id in ["fig-envelope-peak", "fig-envelope-residual", "fig-campaign-z", "fig-campaign-chi"] {
+    for id in [
+        "fig-envelope-peak",
+        "fig-envelope-residual",
+        "fig-campaign-z",
+        "fig-campaign-chi",
+    ] {
         assert!(report.contains(id), "report lacks {id}");
     }
 }
@@ -116,12 +124,7 @@ fn a_killed_campaign_completes_on_rerun_with_identical_results() {
     let killed = campaign(
         TINY,
         &out,
-        &[
-            "--abort-job",
-            TINY_JOBS[3],
-            "--abort-at-step",
-            "5000",
-        ],
+        &["--abort-job", TINY_JOBS[3], "--abort-at-step", "5000"],
     );
     assert!(!killed.status.success());
     let job = out.join("jobs").join(TINY_JOBS[3]);
@@ -161,12 +164,19 @@ fn changed_jobs_are_refused_without_force_and_rerun_with_it() {
     assert_eq!(refused.status.code(), Some(2), "{}", stderr(&refused));
     let msg = stderr(&refused);
     assert!(msg.contains(TINY_JOBS[2]) && msg.contains(TINY_JOBS[3]) && msg.contains("--force"));
-    assert!(!msg.contains(TINY_JOBS[0]), "unchanged jobs are not named: {msg}");
+    assert!(
+        !msg.contains(TINY_JOBS[0]),
+        "unchanged jobs are not named: {msg}"
+    );
     assert!(before == tree(&out), "a refused campaign wrote files");
 
     let shared = mtimes(&out.join("jobs").join(TINY_JOBS[0]));
     ok(campaign(file, &out, &["--force"]));
-    assert_eq!(shared, mtimes(&out.join("jobs").join(TINY_JOBS[0])), "the preparation ran again");
+    assert_eq!(
+        shared,
+        mtimes(&out.join("jobs").join(TINY_JOBS[0])),
+        "the preparation ran again"
+    );
     for job in &TINY_JOBS[2..] {
         let s = json(&out.join("jobs").join(job).join("summary.json"));
         let end = s["stages"][0]["peak_axial_strain"].as_f64().unwrap();

@@ -15,7 +15,11 @@ fn levels(script: &str) -> Vec<Vec<String>> {
     for line in script.lines() {
         if let Some(rest) = line.strip_prefix("LEVEL_") {
             let (k, list) = rest.split_once("=(").expect("LEVEL_k=(...)");
-            assert_eq!(k.parse::<usize>().unwrap(), out.len() + 1, "levels in order");
+            assert_eq!(
+                k.parse::<usize>().unwrap(),
+                out.len() + 1,
+                "levels in order"
+            );
             let list = list.strip_suffix(')').expect("one line per level");
             out.push(list.split_whitespace().map(str::to_string).collect());
         }
@@ -60,7 +64,9 @@ fn export_writes_valid_scenarios_and_a_script_in_dependency_order() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
     let jobs = plan["jobs"].as_array().unwrap();
     assert_eq!(
-        jobs.iter().map(|j| j["name"].as_str().unwrap()).collect::<Vec<_>>(),
+        jobs.iter()
+            .map(|j| j["name"].as_str().unwrap())
+            .collect::<Vec<_>>(),
         TINY_JOBS
     );
     // Every job scenario is valid on its own and already resolved (check prints it unchanged).
@@ -87,7 +93,10 @@ fn export_writes_valid_scenarios_and_a_script_in_dependency_order() {
     for j in jobs {
         let name = j["name"].as_str().unwrap();
         if let Some(parent) = j["parent"].as_str() {
-            assert!(level_of[parent] < level_of[name], "{parent} must run before {name}");
+            assert!(
+                level_of[parent] < level_of[name],
+                "{parent} must run before {name}"
+            );
         }
     }
     let subs = submissions(&script);
@@ -114,7 +123,11 @@ fn export_writes_valid_scenarios_and_a_script_in_dependency_order() {
         std::fs::set_permissions(stub.join("sbatch"), std::fs::Permissions::from_mode(0o755))
             .unwrap();
     }
-    let path = format!("{}:{}", stub.display(), std::env::var("PATH").unwrap_or_default());
+    let path = format!(
+        "{}:{}",
+        stub.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
     ok(std::process::Command::new("bash")
         .arg(dir.join("campaign.slurm"))
         .current_dir(&root)
@@ -130,10 +143,19 @@ fn export_writes_valid_scenarios_and_a_script_in_dependency_order() {
         .collect();
     assert_eq!(calls.len(), lv.len());
     for (k, call) in calls.iter().enumerate() {
-        assert!(call.contains(&format!("--array=0-{}", lv[k].len() - 1)), "{call}");
-        assert!(call.contains(&format!("CAMPAIGN_LEVEL={}", k + 1)), "{call}");
+        assert!(
+            call.contains(&format!("--array=0-{}", lv[k].len() - 1)),
+            "{call}"
+        );
+        assert!(
+            call.contains(&format!("CAMPAIGN_LEVEL={}", k + 1)),
+            "{call}"
+        );
         if k > 0 {
-            assert!(call.contains(&format!("--dependency=afterok:{}", 4000 + k)), "{call}");
+            assert!(
+                call.contains(&format!("--dependency=afterok:{}", 4000 + k)),
+                "{call}"
+            );
         } else {
             assert!(!call.contains("--dependency"), "{call}");
         }
@@ -166,7 +188,11 @@ fn exported_jobs_run_as_tasks_and_collect_like_the_in_process_campaign() {
                 .unwrap());
         }
     }
-    let o = ok(bin().args(["campaign", "--collect"]).arg(&dir).output().unwrap());
+    let o = ok(bin()
+        .args(["campaign", "--collect"])
+        .arg(&dir)
+        .output()
+        .unwrap());
     assert!(!stderr(&o).contains("not finished"), "{}", stderr(&o));
     let local = root.join("local");
     ok(campaign(TINY, &local, &[]));
@@ -183,7 +209,11 @@ fn exported_jobs_run_as_tasks_and_collect_like_the_in_process_campaign() {
     let scenario = dir.join("jobs").join(TINY_JOBS[3]).join("scenario.toml");
     let text = std::fs::read_to_string(&scenario).unwrap();
     std::fs::write(&scenario, text.replace("seed = 3", "seed = 4")).unwrap();
-    ok(bin().args(["campaign", "--collect"]).arg(&dir).output().unwrap());
+    ok(bin()
+        .args(["campaign", "--collect"])
+        .arg(&dir)
+        .output()
+        .unwrap());
     let (_, rows) = read_csv(&dir.join("campaign.csv"));
     assert_eq!(rows[1].last().unwrap(), "changed");
 }

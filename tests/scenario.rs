@@ -106,3 +106,19 @@ fn unknown_fields_wrong_types_and_units_are_refused() {
     refused("[dem]\nloading_axis = \"w\"", "dem.loading_axis");
     refused("[capillary]\nline_cap = \"max\"", "capillary.line_cap");
 }
+
+#[test]
+fn default_snapshots_stop_at_the_end_of_a_shorter_test() {
+    let triaxial = |text: &str| match parse(text).map(|s| s.stages[0].clone()) {
+        Ok(Stage::Triaxial(t)) => Ok(t),
+        other => Err(format!("{other:?}")),
+    };
+    let t = triaxial("[[stages]]\ntype = \"triaxial\"\ntarget_axial_strain = 0.1").unwrap();
+    assert_eq!(t.snapshots, [0.0, 0.02]);
+    // Strains the user lists are checked against the test's end.
+    let err =
+        parse("[[stages]]\ntype = \"triaxial\"\ntarget_axial_strain = 0.1\nsnapshots = [0.0, 0.2]")
+            .unwrap_err()
+            .to_string();
+    assert!(err.contains("stages[0].snapshots[1]"), "{err}");
+}

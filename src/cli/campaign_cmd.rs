@@ -73,9 +73,7 @@ pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
         return collect(dir);
     }
     let Some(file) = a.campaign.clone() else {
-        return Err(refuse(
-            "a campaign file is needed (or --collect DIR)",
-        ));
+        return Err(refuse("a campaign file is needed (or --collect DIR)"));
     };
     let (_, plan) = campaign::load_plan(&file).map_err(lift)?;
     let slots = a.jobs.unwrap_or(cores);
@@ -324,7 +322,9 @@ impl Observer for Overview {
         let mut t = self.state.lock().expect("overview lock");
         if !self.multi.is_hidden() {
             let bar = self.multi.add(ProgressBar::new_spinner());
-            bar.set_style(ProgressStyle::with_template("  {spinner} {msg}").expect("valid template"));
+            bar.set_style(
+                ProgressStyle::with_template("  {spinner} {msg}").expect("valid template"),
+            );
             bar.set_message(format!(
                 "{} ({threads} thread(s)){}",
                 job.name,

@@ -323,7 +323,17 @@ impl<'de> Deserialize<'de> for Stage {
             "prepare" => inner(table).map(Stage::Prepare),
             "consolidate" => inner(table).map(Stage::Consolidate),
             "desaturation" => inner(table).map(Stage::Desaturation),
-            "triaxial" => inner(table).map(Stage::Triaxial),
+            "triaxial" => {
+                let explicit = table.contains_key("snapshots");
+                inner::<Triaxial>(table).map(|mut t| {
+                    // The default snapshot strains stop at the test's end: a shorter test is not refused for them.
+                    if !explicit {
+                        let end = t.target_axial_strain;
+                        t.snapshots.retain(|&e| e <= end);
+                    }
+                    Stage::Triaxial(t)
+                })
+            }
             other => Err(format!(
                 "{INNER_PATH}type\u{1}unknown stage type `{other}` (one of {kinds})"
             )),
@@ -512,7 +522,7 @@ pub struct Triaxial {
     /// Steps between rows of `series.csv` during shear (default: `output.series_every`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub record_every: Option<u64>,
-    /// Axial strains at which snapshots are written.
+    /// Axial strains at which snapshots are written (default 0, 2 % and 20 %, those up to `target_axial_strain`).
     pub snapshots: Vec<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub friction: Option<f64>,

@@ -34,7 +34,12 @@ pub fn stderr(o: &Output) -> String {
 }
 
 pub fn ok(o: Output) -> Output {
-    assert!(o.status.success(), "failed ({:?}): {}", o.status, stderr(&o));
+    assert!(
+        o.status.success(),
+        "failed ({:?}): {}",
+        o.status,
+        stderr(&o)
+    );
     o
 }
 
@@ -83,7 +88,10 @@ pub fn mtimes(dir: &Path) -> BTreeMap<PathBuf, std::time::SystemTime> {
 pub fn assert_same_results(a: &Path, b: &Path, jobs: &[&str]) {
     for job in jobs {
         for f in ["series.csv", "packing.csv"] {
-            let (pa, pb) = (a.join("jobs").join(job).join(f), b.join("jobs").join(job).join(f));
+            let (pa, pb) = (
+                a.join("jobs").join(job).join(f),
+                b.join("jobs").join(job).join(f),
+            );
             let (x, y) = (std::fs::read(&pa).unwrap(), std::fs::read(&pb).unwrap());
             assert!(x == y, "{} and {} differ", pa.display(), pb.display());
         }

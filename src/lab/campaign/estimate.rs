@@ -118,9 +118,8 @@ pub fn job_cost(job: &Job) -> JobCost {
     };
     match &s.stages[0] {
         Stage::Prepare(p) => {
-            c.steps = PREPARE_STEPS_PER_CBRT_N
-                * (n as f64).cbrt()
-                * (1.0 + p.friction_prep.min(1.0))
+            c.steps =
+                PREPARE_STEPS_PER_CBRT_N * (n as f64).cbrt() * (1.0 + p.friction_prep.min(1.0))
         }
         Stage::Consolidate(_) => c.steps = CONSOLIDATE_STEPS,
         Stage::Desaturation(d) => {
@@ -248,9 +247,7 @@ pub fn makespan(plan: &Plan, secs: &[f64], slots: usize) -> f64 {
     let mut done = 0;
     while done < n {
         let mut ready: Vec<usize> = (0..n)
-            .filter(|&k| {
-                !started[k] && plan.jobs[k].parent.is_none_or(|p| finish[p] <= now)
-            })
+            .filter(|&k| !started[k] && plan.jobs[k].parent.is_none_or(|p| finish[p] <= now))
             .collect();
         ready.sort_by(|&a, &b| rank[b].total_cmp(&rank[a]).then(a.cmp(&b)));
         for k in ready {

@@ -18,7 +18,9 @@ pub use estimate::{
 };
 pub use identity::{JobRecord, JobStatus, RECORD, fnv1a128, job_identity, read_record};
 pub use plan::{Job, JobKind, Plan, kpa};
-pub use schedule::{Action, Observer, Options, Outcome, Silent, actions, describe, job_dir, run_plan};
+pub use schedule::{
+    Action, Observer, Options, Outcome, Silent, actions, describe, job_dir, run_plan,
+};
 pub use slurm::{JOB_SCENARIO, SCRIPT, export_slurm, script, slurm_time};
 pub use spec::{Axis, CampaignSpec, DesatSpec, Level, Matrix, Templates};
 pub use summary::{COLUMNS, Collected, JobState, PLAN, PlanFile, PlannedJob, TestRow, collect};
@@ -45,7 +47,10 @@ pub enum CampaignError {
 impl CampaignError {
     /// True when the input is at fault (exit code 2), not the machine.
     pub fn is_input_error(&self) -> bool {
-        matches!(self, CampaignError::Invalid { .. } | CampaignError::Conflict(_))
+        matches!(
+            self,
+            CampaignError::Invalid { .. } | CampaignError::Conflict(_)
+        )
     }
 }
 

@@ -223,7 +223,10 @@ impl Builder<'_> {
             .find(|j| j.parent == parent && unnamed(&j.scenario) == content)
         {
             let cause = if j.density != density {
-                format!("densities `{}` and `{density}` are the same preparation", j.density)
+                format!(
+                    "densities `{}` and `{density}` are the same preparation",
+                    j.density
+                )
             } else {
                 let axis = choices
                     .iter()
@@ -282,9 +285,8 @@ impl Plan {
     pub fn new(spec: &CampaignSpec) -> Result<Plan, CampaignError> {
         let no_axes = Vec::new();
         let axes = spec.matrix.as_ref().map_or(&no_axes, |m| &m.axes);
-        let at = |l: Level| -> Vec<usize> {
-            (0..axes.len()).filter(|&a| axes[a].level == l).collect()
-        };
+        let at =
+            |l: Level| -> Vec<usize> { (0..axes.len()).filter(|&a| axes[a].level == l).collect() };
         let mut b = Builder {
             spec,
             axes,

@@ -32,7 +32,10 @@ pub enum Action {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
     AlreadyDone,
-    Finished { seconds: f64, steps: u64 },
+    Finished {
+        seconds: f64,
+        steps: u64,
+    },
     Failed(String),
     /// Not run: a job it branches from failed.
     Skipped(String),
@@ -193,9 +196,12 @@ fn fresh_run(plan: &Plan, out: &Path, job: &Job, dir: &Path) -> Result<Run, Stri
         }
         Some(p) => {
             let pdir = job_dir(out, &plan.jobs[p].name);
-            let previous = RunDir::open(&pdir)
-                .load()
-                .map_err(|e| format!("sample.from = {:?}: {e}", format!("../{}", plan.jobs[p].name)))?;
+            let previous = RunDir::open(&pdir).load().map_err(|e| {
+                format!(
+                    "sample.from = {:?}: {e}",
+                    format!("../{}", plan.jobs[p].name)
+                )
+            })?;
             if !previous.finished {
                 return Err(format!("{}: that run has not finished", pdir.display()));
             }

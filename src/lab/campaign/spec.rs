@@ -112,7 +112,10 @@ const GENERATED: [(&str, &str); 7] = [
     ("triaxial.sigma3", "matrix.sigma3"),
     ("triaxial.suction", "matrix.suction"),
     ("capillary.suction", "matrix.suction"),
-    ("sample.from", "the job tree (each job branches from its parent)"),
+    (
+        "sample.from",
+        "the job tree (each job branches from its parent)",
+    ),
     ("prepare.type", "the job kind"),
     ("consolidate.type", "the job kind"),
 ];
@@ -178,7 +181,10 @@ impl CampaignSpec {
             if !TOP_KEYS.contains(&k.as_str()) {
                 return Err(invalid(
                     origin,
-                    format!("unknown key `{k}` (expected one of {})", TOP_KEYS.join(", ")),
+                    format!(
+                        "unknown key `{k}` (expected one of {})",
+                        TOP_KEYS.join(", ")
+                    ),
                 ));
             }
         }
@@ -202,13 +208,8 @@ impl CampaignSpec {
                 let d = path.parent().map_or(PathBuf::from("."), Path::to_path_buf);
                 (t, path.display().to_string(), d)
             }
-            Some(v) => table(origin, "base", v).map(|t| {
-                (
-                    t.clone(),
-                    format!("{origin}: [base]"),
-                    dir.to_path_buf(),
-                )
-            })?,
+            Some(v) => table(origin, "base", v)
+                .map(|t| (t.clone(), format!("{origin}: [base]"), dir.to_path_buf()))?,
         };
         // The base must be a valid scenario on its own (this names unknown or bad fields).
         Scenario::from_toml(&toml::to_string(&base).unwrap_or_default(), &base_origin)
@@ -227,7 +228,9 @@ impl CampaignSpec {
                 if seen.contains(&kind) {
                     return Err(invalid(
                         origin,
-                        format!("base: two `{kind}` stages; a campaign takes one template per kind"),
+                        format!(
+                            "base: two `{kind}` stages; a campaign takes one template per kind"
+                        ),
                     ));
                 }
                 seen.push(kind.clone());
@@ -315,7 +318,11 @@ impl CampaignSpec {
                 }
                 let t = table(origin, &format!("densities.{name}"), preset)?;
                 for k in t.keys() {
-                    check_generated(origin, &format!("densities.{name}.{k}"), &format!("prepare.{k}"))?;
+                    check_generated(
+                        origin,
+                        &format!("densities.{name}.{k}"),
+                        &format!("prepare.{k}"),
+                    )?;
                 }
                 densities.push((name.clone(), t.clone()));
             }
@@ -330,7 +337,11 @@ impl CampaignSpec {
 
         let matrix = match top.get("matrix") {
             None => None,
-            Some(v) => Some(parse_matrix(origin, table(origin, "matrix", v)?, &densities)?),
+            Some(v) => Some(parse_matrix(
+                origin,
+                table(origin, "matrix", v)?,
+                &densities,
+            )?),
         };
         if let Some(d) = &desaturation
             && !densities.iter().any(|(n, _)| *n == d.density)
@@ -446,24 +457,26 @@ fn parse_matrix(
     densities: &[(String, Table)],
 ) -> Result<Matrix, CampaignError> {
     let need = |k: &str, what: &str| {
-        t.get(k).ok_or_else(|| {
-            invalid(
-                origin,
-                format!("`matrix.{k}`: missing ({what})"),
-            )
-        })
+        t.get(k)
+            .ok_or_else(|| invalid(origin, format!("`matrix.{k}`: missing ({what})")))
     };
     let mut density = Vec::new();
     for (k, v) in array(
         origin,
         "matrix.density",
-        need("density", "a list of density names, e.g. [\"dense\", \"loose\"]")?,
+        need(
+            "density",
+            "a list of density names, e.g. [\"dense\", \"loose\"]",
+        )?,
     )?
     .iter()
     .enumerate()
     {
         let name = v.as_str().ok_or_else(|| {
-            invalid(origin, format!("`matrix.density[{k}]` = {v}: must be a density name"))
+            invalid(
+                origin,
+                format!("`matrix.density[{k}]` = {v}: must be a density name"),
+            )
         })?;
         if !densities.iter().any(|(n, _)| n == name) {
             return Err(invalid(
@@ -510,7 +523,9 @@ fn parse_matrix(
             None if first == "desaturation" => {
                 return Err(invalid(
                     origin,
-                    format!("`{key}`: the desaturation test has no matrix axes; set its fields in [desaturation]"),
+                    format!(
+                        "`{key}`: the desaturation test has no matrix axes; set its fields in [desaturation]"
+                    ),
                 ));
             }
             None => {

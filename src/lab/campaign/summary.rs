@@ -230,9 +230,7 @@ impl TestRow {
     fn get(&self, column: &str) -> Option<f64> {
         STAGE_FIELDS
             .iter()
-            .position(|f| {
-                *f == column || (column == "e0" && *f == "void_ratio_start_of_shear")
-            })
+            .position(|f| *f == column || (column == "e0" && *f == "void_ratio_start_of_shear"))
             .and_then(|k| self.values[k])
     }
 }

@@ -57,7 +57,10 @@ mod tests {
         let mut over = Table::new();
         set_path(&mut over, "capillary.lattice", Value::Integer(4001));
         merge(&mut t, &over);
-        assert_eq!(get_path(&t, "capillary.lattice"), Some(&Value::Integer(4001)));
+        assert_eq!(
+            get_path(&t, "capillary.lattice"),
+            Some(&Value::Integer(4001))
+        );
         assert_eq!(
             get_path(&t, "capillary.update_interval"),
             Some(&Value::Integer(2000))

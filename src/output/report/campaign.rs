@@ -60,7 +60,13 @@ pub fn campaign_figures(dir: &Path, t: &Table) -> Result<(Vec<ReportFigure>, Str
         .text("density")
         .into_iter()
         .zip(t.text("variant"))
-        .map(|(d, v)| if v.is_empty() { d } else { format!("{d} ({v})") })
+        .map(|(d, v)| {
+            if v.is_empty() {
+                d
+            } else {
+                format!("{d} ({v})")
+            }
+        })
         .collect();
     let groups = group_by(&dens);
     let mut fit_rows = Vec::new();
