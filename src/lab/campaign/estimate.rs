@@ -160,7 +160,7 @@ impl RunIo for NoFiles {
 }
 
 /// Particles of the calibration sample.
-pub const CALIBRATION_PARTICLES: usize = 300;
+pub const CALIBRATION_PARTICLES: usize = 1000;
 /// DEM steps timed on it.
 pub const CALIBRATION_STEPS: u64 = 3_000;
 
@@ -192,13 +192,13 @@ pub fn calibrate(base: &Scenario, threads: usize) -> Result<Calibration, Campaig
             .map_err(|e| fail(e.to_string()))?;
         let n = run.world.len();
         run.world.monitor = false;
-        let t0 = Instant::now();
-        run.world
-            .run(CALIBRATION_STEPS)
-            .map_err(|e| fail(e.to_string()))?;
-        let dem = t0.elapsed().as_secs_f64();
         run.coupling
             .set_suction(&mut run.world, 40e3)
+            .map_err(|e| fail(e.to_string()))?;
+        // Most tests of a matrix are wet: capillary forces draw the grains into a denser contact network
+        // (Z ≈ 4.5 against ≈ 3 dry), and the step's cost follows the contacts, so the step is timed wet.
+        run.world
+            .run(CALIBRATION_STEPS)
             .map_err(|e| fail(e.to_string()))?;
         // The second update: the first also builds the model (lattice, tables) once per run.
         let t1 = Instant::now();
@@ -206,6 +206,11 @@ pub fn calibrate(base: &Scenario, threads: usize) -> Result<Calibration, Campaig
             .update_now(&mut run.world)
             .map_err(|e| fail(e.to_string()))?;
         let cap = t1.elapsed().as_secs_f64();
+        let t0 = Instant::now();
+        run.world
+            .run(CALIBRATION_STEPS)
+            .map_err(|e| fail(e.to_string()))?;
+        let dem = t0.elapsed().as_secs_f64();
         let t2 = Instant::now();
         let sat = run.saturation().map_err(|e| fail(e.to_string()))?;
         let pm = t2.elapsed().as_secs_f64();
