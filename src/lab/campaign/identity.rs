@@ -98,7 +98,7 @@ mod tests {
     fn fnv_reference_values_and_identity_depends_on_every_input() {
         // Published FNV-1a 128 test vectors.
         assert_eq!(fnv1a128(b""), 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d);
-        assert_eq!(fnv1a128(b"a"), 0xd228_cb69_6f1a_8caf_78912b704e4a8964);
+        assert_eq!(fnv1a128(b"a"), 0xd228_cb69_6f1a_8caf_7891_2b70_4e4a_8964);
         let a = job_identity("1", "x = 1\n", None);
         assert_ne!(a, job_identity("2", "x = 1\n", None));
         assert_ne!(a, job_identity("1", "x = 2\n", None));

@@ -431,12 +431,8 @@ fn pressures(origin: &str, key: &str, v: &Value, zero_ok: bool) -> Result<Vec<f6
     Ok(out)
 }
 
-fn flatten(
-    origin: &str,
-    prefix: &str,
-    t: &Table,
-    out: &mut Vec<(String, Value)>,
-) -> Result<(), CampaignError> {
+/// Every leaf of a table as (dotted path, value).
+fn flatten(prefix: &str, t: &Table, out: &mut Vec<(String, Value)>) {
     for (k, v) in t {
         let path = if prefix.is_empty() {
             k.clone()
@@ -444,11 +440,10 @@ fn flatten(
             format!("{prefix}.{k}")
         };
         match v {
-            Value::Table(inner) => flatten(origin, &path, inner, out)?,
+            Value::Table(inner) => flatten(&path, inner, out),
             other => out.push((path, other.clone())),
         }
     }
-    Ok(())
 }
 
 fn parse_matrix(
@@ -513,7 +508,7 @@ fn parse_matrix(
         }
     }
     let mut flat = Vec::new();
-    flatten(origin, "", &rest, &mut flat)?;
+    flatten("", &rest, &mut flat);
     let mut axes = Vec::new();
     for (path, v) in flat {
         let key = format!("matrix.{path}");
