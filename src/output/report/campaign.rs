@@ -165,21 +165,8 @@ pub fn campaign_figures(dir: &Path, t: &Table) -> Result<(Vec<ReportFigure>, Str
     figs.extend(curves_of_jobs(dir, t, &groups)?);
     let (desat_figs, desat_html) = desaturation_jobs(dir)?;
     figs.extend(desat_figs);
-    let cols = [
-        "sigma3",
-        "suction",
-        "e0",
-        "peak_q",
-        "peak_axial_strain",
-        "residual_q",
-        "p_peak",
-        "p_residual",
-        "z_residual",
-        "chi_start",
-        "sr_start",
-        "chi_residual",
-        "sr_residual",
-    ];
+    // campaign.csv's columns from sigma3 to sr_residual.
+    let cols: [&str; 13] = crate::lab::campaign::COLUMNS[2..15].try_into().unwrap();
     let scale = [
         1e-3, 1e-3, 1.0, 1e-3, 100.0, 1e-3, 1e-3, 1e-3, 1.0, 1.0, 1.0, 1.0, 1.0,
     ];
