@@ -288,7 +288,9 @@ pub fn strength_envelope(title: &str, groups: &[EnvelopeGroup]) -> Chart {
                 .phi_deg
                 .map_or(String::new(), |p| format!(", φ′ = {p:.1}°"));
             let label = if dashed {
-                format!("{}: q = {:.3}·p + {:.1} kPa{phi}", g.label, l.m, l.c * KPA)
+                let sign = if l.c < 0.0 { '−' } else { '+' };
+                let c = (l.c * KPA).abs();
+                format!("{}: q = {:.3}·p {sign} {c:.1} kPa{phi}", g.label, l.m)
             } else {
                 format!("{}: q = {:.3}·p{phi}", g.label, l.m)
             };
