@@ -3,24 +3,16 @@
 //! bridges dropped), integrated by the model's lattice at P = 1001, 4001, 16001, 64001 and exactly on
 //! the same caps; the rms over particles of the force difference must fall with P.
 
+mod capillary_exact_support;
+
+use capillary_exact_support::cluster22_spheres as cluster22;
+
 use std::f64::consts::PI;
 
 use glam::DVec3;
 use unsatdem::capillary::{CapillaryModel, CapillaryOptions, NoToroidalRoot, exact, interfaces};
 
-const CONFIGS: &str = include_str!("data/exact/cluster22_configs.csv");
 const GAMMA: f64 = 0.0728;
-
-fn cluster22() -> (Vec<DVec3>, Vec<f64>) {
-    CONFIGS
-        .lines()
-        .skip(1)
-        .map(|line| {
-            let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
-            (DVec3::new(f[1], f[2], f[3]), f[4])
-        })
-        .unzip()
-}
 
 #[test]
 fn lattice_converges_to_exact_on_cluster22() {

@@ -2,12 +2,15 @@
 //! particle integrated by `exact::interface`; equal spheres get opposite forces (SPEC 8), and the
 //! result does not depend on the thread count (SPEC 2.6).
 
+mod capillary_exact_support;
+
+use capillary_exact_support::cluster22_spheres as cluster22;
+
 use glam::DVec3;
 use unsatdem::capillary::{
     CapillaryModel, CapillaryOptions, Integration, NoToroidalRoot, exact, interfaces,
 };
 
-const CONFIGS: &str = include_str!("data/exact/cluster22_configs.csv");
 const GAMMA: f64 = 0.0728;
 
 fn exact_model() -> CapillaryModel {
@@ -16,17 +19,6 @@ fn exact_model() -> CapillaryModel {
         ..Default::default()
     })
     .unwrap()
-}
-
-fn cluster22() -> (Vec<DVec3>, Vec<f64>) {
-    CONFIGS
-        .lines()
-        .skip(1)
-        .map(|line| {
-            let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
-            (DVec3::new(f[1], f[2], f[3]), f[4])
-        })
-        .unzip()
 }
 
 #[test]

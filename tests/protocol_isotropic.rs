@@ -3,19 +3,9 @@
 
 use glam::DMat3;
 use unsatdem::lab::setup::initial_world;
-use unsatdem::lab::{Run, RunError, RunIo};
+use unsatdem::lab::{NoFiles, Run};
 use unsatdem::scenario::Scenario;
 use unsatdem::snapshot::Snapshot;
-
-struct NoFiles;
-impl RunIo for NoFiles {
-    fn checkpoint(&mut self, _: &Run) -> Result<(), RunError> {
-        Ok(())
-    }
-    fn stage_end(&mut self, _: &Run, _: usize) -> Result<(), RunError> {
-        Ok(())
-    }
-}
 
 fn prepare(friction_prep: f64) -> Run {
     let text = format!(

@@ -3,18 +3,8 @@
 
 use std::sync::OnceLock;
 use unsatdem::lab::setup::initial_world;
-use unsatdem::lab::{Run, RunError, RunIo};
+use unsatdem::lab::{NoFiles, Run};
 use unsatdem::scenario::Scenario;
-
-struct NoFiles;
-impl RunIo for NoFiles {
-    fn checkpoint(&mut self, _: &Run) -> Result<(), RunError> {
-        Ok(())
-    }
-    fn stage_end(&mut self, _: &Run, _: usize) -> Result<(), RunError> {
-        Ok(())
-    }
-}
 
 const PREPARE: &str = r#"
 [sample]

@@ -1,6 +1,7 @@
 //! `unsatdem bench --capillary`: the time of one full capillary update (neighbours, caps, isolation,
 //! toroidal bridges, lattice classification and forces; SPEC 9) on a packing, per suction and thread count.
 
+use super::bench_cmd::process_cpu_seconds;
 use anyhow::Context;
 use std::path::Path;
 use std::time::Instant;
@@ -17,17 +18,6 @@ struct Case {
     lattice: usize,
     particles: usize,
     seconds_per_update: f64,
-}
-
-/// CPU time of all threads of this process so far (s), from Linux's per-task scheduler statistics; `None`
-/// elsewhere. On a shared machine it shows the work done, which wall-clock time hides.
-fn process_cpu_seconds() -> Option<f64> {
-    let mut ns = 0u64;
-    for task in std::fs::read_dir("/proc/self/task").ok()? {
-        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
-        ns += stat.split_whitespace().next()?.parse::<u64>().ok()?;
-    }
-    Some(ns as f64 * 1e-9)
 }
 
 fn median(v: &mut [f64]) -> f64 {

@@ -10,7 +10,7 @@ use std::time::Instant;
 use unsatdem::dem::{ContactLaw, Global, WallControl, World};
 use unsatdem::geometry::{Aabb, Packing, read_packing, write_packing};
 use unsatdem::lab::setup::{initial_world, world_from};
-use unsatdem::lab::{Run, RunError, RunIo};
+use unsatdem::lab::{NoFiles, Run};
 use unsatdem::scenario::Scenario;
 
 /// The peers' side of SPEC 9: what LIGGGHTS and LAMMPS were timed with (`reference/peers`).
@@ -81,23 +81,13 @@ struct Row {
 
 /// CPU time of all threads of this process so far (s), from Linux's per-task scheduler statistics; `None`
 /// elsewhere. On a shared machine it shows the work done, which wall-clock time hides.
-fn process_cpu_seconds() -> Option<f64> {
+pub(super) fn process_cpu_seconds() -> Option<f64> {
     let mut ns = 0u64;
     for task in std::fs::read_dir("/proc/self/task").ok()? {
         let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
         ns += stat.split_whitespace().next()?.parse::<u64>().ok()?;
     }
     Some(ns as f64 * 1e-9)
-}
-
-struct Quiet;
-impl RunIo for Quiet {
-    fn checkpoint(&mut self, _: &Run) -> Result<(), RunError> {
-        Ok(())
-    }
-    fn stage_end(&mut self, _: &Run, _: usize) -> Result<(), RunError> {
-        Ok(())
-    }
 }
 
 const DEFAULT_N: usize = 10_000;
@@ -135,7 +125,7 @@ fn default_packing(cache: &Path) -> Result<Packing> {
     )?;
     let world = initial_world(&s, Path::new("."))?;
     let mut run = Run::new(s, world);
-    run.run_to_end(&mut Quiet, None)?;
+    run.run_to_end(&mut NoFiles, None)?;
     let w = &run.world;
     let p = Packing {
         centres: w.particles.pos.clone(),

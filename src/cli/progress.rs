@@ -2,20 +2,16 @@
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::time::Instant;
-use unsatdem::analysis::Analysis;
-use unsatdem::lab::{Run, RunError, RunIo};
-use unsatdem::output::run_dir::RunDir;
-use unsatdem::snapshot::Snapshot;
+use unsatdem::lab::Run;
 
 pub struct Progress {
-    dir: RunDir,
     bar: ProgressBar,
     started: Instant,
     first_step: u64,
 }
 
 impl Progress {
-    pub fn new(dir: RunDir, run: &Run) -> Self {
+    pub fn new(run: &Run) -> Self {
         let bar = ProgressBar::with_draw_target(
             Some(run.scenario.stages.len() as u64),
             ProgressDrawTarget::stderr(),
@@ -26,7 +22,6 @@ impl Progress {
         );
         bar.set_position(run.stage as u64);
         Self {
-            dir,
             bar,
             started: Instant::now(),
             first_step: run.world.step,
@@ -38,30 +33,9 @@ impl Progress {
     }
 }
 
-impl RunIo for Progress {
-    fn checkpoint(&mut self, run: &Run) -> Result<(), RunError> {
-        self.dir.checkpoint(run)
-    }
-
-    fn stage_end(&mut self, run: &Run, stage: usize) -> Result<(), RunError> {
-        self.dir.stage_end(run, stage)
-    }
-
-    fn desaturation(&mut self, run: &Run) -> Result<(), RunError> {
-        self.dir.desaturation(run)
-    }
-
-    fn snapshot(
-        &mut self,
-        run: &Run,
-        label: &str,
-        snap: &Snapshot,
-        analysis: &Analysis,
-    ) -> Result<(), RunError> {
-        self.dir.snapshot(run, label, snap, analysis)
-    }
-
-    fn progress(&mut self, run: &Run) {
+impl Progress {
+    /// Show the run's state (called after every check of the stop criteria).
+    pub fn show(&mut self, run: &Run) {
         if self.bar.is_hidden() {
             return;
         }

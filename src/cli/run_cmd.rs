@@ -4,8 +4,8 @@ use super::progress::Progress;
 use super::refuse;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
-use unsatdem::lab::Run;
 use unsatdem::lab::setup::initial_world;
+use unsatdem::lab::{Run, WithProgress};
 use unsatdem::output::run_dir::{CHECKPOINT, RunDir};
 use unsatdem::scenario::Scenario;
 
@@ -143,9 +143,14 @@ pub fn resume(a: ResumeArgs) -> Result<()> {
 
 fn drive(run: &mut Run, dir: RunDir, abort: Option<u64>) -> Result<()> {
     let path = dir.path.clone();
-    let mut io = Progress::new(dir, run);
+    let mut bar = Progress::new(run);
+    let mut io = WithProgress {
+        io: dir,
+        on_progress: |r: &Run| bar.show(r),
+    };
     let result = run.run_to_end(&mut io, abort);
-    io.finish();
+    drop(io);
+    bar.finish();
     result.with_context(|| format!("run in {}", path.display()))?;
     let s = run.summaries.last();
     if let Some(s) = s {

@@ -10,4 +10,4 @@ pub mod series;
 pub mod setup;
 pub mod stage;
 
-pub use run::{Run, RunError, RunIo};
+pub use run::{NoFiles, Run, RunError, RunIo, WithProgress};

@@ -59,6 +59,53 @@ pub trait RunIo {
     fn progress(&mut self, _run: &Run) {}
 }
 
+/// A `RunIo` that writes nothing: runs kept in memory (calibrations, benchmarks, tests).
+pub struct NoFiles;
+
+impl RunIo for NoFiles {
+    fn checkpoint(&mut self, _: &Run) -> Result<(), RunError> {
+        Ok(())
+    }
+    fn stage_end(&mut self, _: &Run, _: usize) -> Result<(), RunError> {
+        Ok(())
+    }
+}
+
+/// A `RunIo` that writes through `io` and also hands every progress check to `on_progress` (a terminal bar,
+/// a campaign's overview), so the writers are never wrapped method by method.
+pub struct WithProgress<I, F> {
+    pub io: I,
+    pub on_progress: F,
+}
+
+impl<I: RunIo, F: FnMut(&Run)> RunIo for WithProgress<I, F> {
+    fn checkpoint(&mut self, run: &Run) -> Result<(), RunError> {
+        self.io.checkpoint(run)
+    }
+    fn stage_end(&mut self, run: &Run, stage: usize) -> Result<(), RunError> {
+        self.io.stage_end(run, stage)
+    }
+    fn series_row(&mut self, run: &Run) -> Result<(), RunError> {
+        self.io.series_row(run)
+    }
+    fn desaturation(&mut self, run: &Run) -> Result<(), RunError> {
+        self.io.desaturation(run)
+    }
+    fn snapshot(
+        &mut self,
+        run: &Run,
+        label: &str,
+        snap: &Snapshot,
+        analysis: &Analysis,
+    ) -> Result<(), RunError> {
+        self.io.snapshot(run, label, snap, analysis)
+    }
+    fn progress(&mut self, run: &Run) {
+        self.io.progress(run);
+        (self.on_progress)(run);
+    }
+}
+
 /// Keep the scenario as TOML text inside the binary checkpoint (its unit fields need a self-describing format).
 mod scenario_as_toml {
     use crate::scenario::Scenario;

@@ -199,21 +199,34 @@ const BRIDGES: &str = include_str!("../data/exact/cluster22_bridges.csv");
 /// suction, P, particle, Fx, Fy, Fz, area, line_length, n_caps.
 pub const LATTICE: &str = include_str!("../data/exact/cluster22_lattice.csv");
 
+/// Centres and radii of the 22 cluster spheres, in file order (column 0 is the row index).
+pub fn cluster22_spheres() -> (Vec<DVec3>, Vec<f64>) {
+    CONFIGS
+        .lines()
+        .skip(1)
+        .enumerate()
+        .map(|(k, line)| {
+            let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            assert_eq!(f[0] as usize, k, "cluster22 rows are in index order");
+            (DVec3::new(f[1], f[2], f[3]), f[4])
+        })
+        .unzip()
+}
+
 /// Caps of every cluster22 particle at `suction` (policy `drop`): the cap on i of bridge (i, j)
 /// points towards j with half-angle θ_i, the cap on j the other way with θ_j; ruptured bridges wet
 /// nothing.
 pub fn cluster22(suction: f64) -> Vec<ClusterParticle> {
-    let mut centres = Vec::new();
-    let mut out = Vec::new();
-    for line in CONFIGS.lines().skip(1) {
-        let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
-        centres.push(DVec3::new(f[1], f[2], f[3]));
-        out.push(ClusterParticle {
-            index: f[0] as usize,
-            radius: f[4],
+    let (centres, radii) = cluster22_spheres();
+    let mut out: Vec<ClusterParticle> = radii
+        .iter()
+        .enumerate()
+        .map(|(index, &radius)| ClusterParticle {
+            index,
+            radius,
             caps: Vec::new(),
-        });
-    }
+        })
+        .collect();
     for line in BRIDGES.lines().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
         let s: f64 = f[0].parse().unwrap();

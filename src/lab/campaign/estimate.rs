@@ -5,7 +5,7 @@
 
 use super::CampaignError;
 use super::plan::{Job, Plan};
-use crate::lab::run::{Run, RunError, RunIo};
+use crate::lab::run::{NoFiles, Run};
 use crate::lab::setup::{initial_world, timestep};
 use crate::scenario::{Prepare, Scenario, Stage, UpdateMode};
 use serde::{Deserialize, Serialize};
@@ -147,16 +147,6 @@ pub fn job_cost(job: &Job) -> JobCost {
         }
     }
     c
-}
-
-struct NoFiles;
-impl RunIo for NoFiles {
-    fn checkpoint(&mut self, _: &Run) -> Result<(), RunError> {
-        Ok(())
-    }
-    fn stage_end(&mut self, _: &Run, _: usize) -> Result<(), RunError> {
-        Ok(())
-    }
 }
 
 /// Particles of the calibration sample.

@@ -8,11 +8,9 @@
 use super::CampaignError;
 use super::identity::{JobRecord, JobStatus, RECORD, read_record, write_record};
 use super::plan::{Job, JobKind, Plan};
-use crate::analysis::Analysis;
-use crate::lab::run::{Run, RunError, RunIo};
+use crate::lab::run::{Run, WithProgress};
 use crate::lab::setup::initial_world;
 use crate::output::run_dir::{CHECKPOINT, RunDir};
-use crate::snapshot::Snapshot;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::Instant;
@@ -131,40 +129,6 @@ pub fn actions(plan: &Plan, out: &Path, force: bool) -> Result<Vec<Action>, Camp
     Ok(out_actions)
 }
 
-/// Writes a job's files and reports its progress.
-struct JobIo<'a> {
-    dir: RunDir,
-    k: usize,
-    job: &'a Job,
-    start_step: u64,
-    observer: &'a dyn Observer,
-}
-
-impl RunIo for JobIo<'_> {
-    fn checkpoint(&mut self, run: &Run) -> Result<(), RunError> {
-        self.dir.checkpoint(run)
-    }
-    fn stage_end(&mut self, run: &Run, stage: usize) -> Result<(), RunError> {
-        self.dir.stage_end(run, stage)
-    }
-    fn desaturation(&mut self, run: &Run) -> Result<(), RunError> {
-        self.dir.desaturation(run)
-    }
-    fn snapshot(
-        &mut self,
-        run: &Run,
-        label: &str,
-        snap: &Snapshot,
-        analysis: &Analysis,
-    ) -> Result<(), RunError> {
-        self.dir.snapshot(run, label, snap, analysis)
-    }
-    fn progress(&mut self, run: &Run) {
-        self.observer
-            .progress(self.k, self.job, run, run.world.step - self.start_step);
-    }
-}
-
 /// Temporary files a killed writer left (`.<name>.<pid>.tmp`, see `output::atomic`).
 fn remove_stale_temporaries(dir: &Path) {
     let Ok(entries) = std::fs::read_dir(dir) else {
@@ -270,12 +234,10 @@ fn run_job(
     write_record(&dir, &record).map_err(|e| e.to_string())?;
     observer.started(k, job, threads, was_resumed);
     let started = Instant::now();
-    let mut io = JobIo {
-        dir: RunDir::open(&dir),
-        k,
-        job,
-        start_step: record.start_step,
-        observer,
+    let start_step = record.start_step;
+    let mut io = WithProgress {
+        io: RunDir::open(&dir),
+        on_progress: |r: &Run| observer.progress(k, job, r, r.world.step - start_step),
     };
     let result = if run.finished {
         Ok(())

@@ -106,20 +106,19 @@ pub const COLUMNS: [&str; 17] = [
     "status",
 ];
 
-/// Summary fields of a triaxial stage, in the order of COLUMNS[4..15].
-const STAGE_FIELDS: [&str; 11] = [
-    "void_ratio_start_of_shear",
-    "peak_q",
-    "peak_axial_strain",
-    "residual_q",
-    "p_peak",
-    "p_residual",
-    "z_residual",
-    "chi_start",
-    "sr_start",
-    "chi_residual",
-    "sr_residual",
-];
+/// The columns that come from the triaxial stage's summary, COLUMNS[4..15].
+fn stage_columns() -> &'static [&'static str] {
+    &COLUMNS[4..15]
+}
+
+/// The stage summary field behind a column: the same name, but for `e0`.
+fn stage_field(column: &str) -> &str {
+    if column == "e0" {
+        "void_ratio_start_of_shear"
+    } else {
+        column
+    }
+}
 
 /// How a job stands, from its folder.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -222,15 +221,15 @@ pub struct TestRow {
     pub sigma3: f64,
     pub suction: f64,
     pub status: String,
-    /// Values of STAGE_FIELDS.
+    /// Values of the stage columns, in their order.
     pub values: [Option<f64>; 11],
 }
 
 impl TestRow {
     fn get(&self, column: &str) -> Option<f64> {
-        STAGE_FIELDS
+        stage_columns()
             .iter()
-            .position(|f| *f == column || (column == "e0" && *f == "void_ratio_start_of_shear"))
+            .position(|c| *c == column)
             .and_then(|k| self.values[k])
     }
 }
@@ -257,8 +256,8 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
         }
         let st = &states[k];
         let mut values = [None; 11];
-        for (i, f) in STAGE_FIELDS.iter().enumerate() {
-            values[i] = field(st.stage.as_ref(), f);
+        for (i, c) in stage_columns().iter().enumerate() {
+            values[i] = field(st.stage.as_ref(), stage_field(c));
         }
         rows.push(TestRow {
             job: j.name.clone(),
