@@ -23,8 +23,10 @@ pub struct LatticeScratch {
     /// sin and cos of each cap's reach θ + δ.
     reach: Vec<(f64, f64)>,
     spans: Vec<Span>,
+    /// Per cap, then one slot that absorbs the flush before the first run.
     line: Vec<LineSums>,
-    line_chunks: Vec<u32>,
+    /// Indices of the contact-line points, ascending.
+    line_points: Vec<u32>,
 }
 
 /// Per-cap sums over its contact-line points j, with c_j = u_j·n and s_j = |u_j × n|: τ_j = (n − c_j·u_j)/s_j
@@ -37,6 +39,18 @@ struct LineSums {
 }
 
 impl LineSums {
+    /// The sums with every bit outside `mask` (all ones or all zeros) cleared: themselves or +0.
+    #[inline(always)]
+    fn masked(&self, mask: u64) -> LineSums {
+        let m = |x: f64| f64::from_bits(x.to_bits() & mask);
+        let v = |a: DVec3| DVec3::new(m(a.x), m(a.y), m(a.z));
+        LineSums {
+            inv_s: m(self.inv_s),
+            c_u: v(self.c_u),
+            u: v(self.u),
+        }
+    }
+
     fn add(&mut self, o: &LineSums) {
         self.inv_s += o.inv_s;
         self.c_u += o.c_u;
@@ -52,7 +66,7 @@ impl LatticeScratch {
             reach: Vec::new(),
             spans: Vec::new(),
             line: Vec::new(),
-            line_chunks: vec![0; lattice.len() / CHUNK + 1],
+            line_points: vec![0; lattice.len()],
         }
     }
 }
@@ -218,26 +232,28 @@ fn integrate(
     // line points are listed for the tangent pass.
     let mut sums = PointSums::default();
     let full = p / CHUNK * CHUNK;
-    let mut nc = {
+    let nl = {
         let (st, x, y, z) = (&mut state[..full], &xs[..full], &ys[..full], &zs[..full]);
-        let chunks = &mut scratch.line_chunks[..];
+        let lines = &mut scratch.line_points[..];
         let cs = lattice.chunk_sums();
         #[cfg(target_arch = "x86_64")]
         if avx2 {
             // SAFETY: `avx2` is true only where the CPU supports AVX2.
-            unsafe { kernels::avx2::sum_points(&mut sums, st, x, y, z, cs, chunks) }
+            unsafe { kernels::avx2::sum_points(&mut sums, st, x, y, z, cs, lines) }
         } else {
-            kernels::sum_points(&mut sums, st, x, y, z, cs, chunks)
+            kernels::sum_points(&mut sums, st, x, y, z, cs, lines)
         }
         #[cfg(not(target_arch = "x86_64"))]
-        kernels::sum_points(&mut sums, st, x, y, z, cs, chunks)
+        kernels::sum_points(&mut sums, st, x, y, z, cs, lines)
     };
-    let tail = (&mut state[full..], &xs[full..], &ys[full..], &zs[full..]);
-    let mask = kernels::sum_tail(&mut sums, tail.0, tail.1, tail.2, tail.3);
-    if mask != 0 {
-        scratch.line_chunks[nc] = ((full / CHUNK) as u32) << 16 | mask;
-        nc += 1;
-    }
+    let nl = kernels::sum_tail(
+        &mut sums,
+        &mut state[full..],
+        (&xs[full..], &ys[full..], &zs[full..]),
+        full,
+        &mut scratch.line_points,
+        nl,
+    );
     let lane_sum = |a: &[f64; LANES]| (a[0] + a[1]) + (a[2] + a[3]);
     let sum_w = DVec3::new(lane_sum(&sums.x), lane_sum(&sums.y), lane_sum(&sums.z));
     let n_in: u64 = sums.inside.iter().sum();
@@ -245,49 +261,47 @@ fn integrate(
     let n_line = sums.reached.iter().sum::<u64>() - n_in;
 
     // Tangents of the line points (SPEC 3.6: τ = normalize(n_k − (u·n_k)·u), into the cap; not eq. B.3),
-    // summed per cap; a run of points of one cap is summed locally first. The states are cleared.
+    // summed per cap; a run of points of one cap is summed locally first. The run is flushed without a
+    // branch (cap changes are frequent and irregular): adding +0 to a sum that is never −0 changes no bit.
+    // The states are cleared.
+    let nk = caps.len();
     scratch.line.clear();
-    scratch.line.resize(caps.len(), LineSums::default());
-    let (mut run_cap, mut run) = (usize::MAX, LineSums::default());
-    for &entry in &scratch.line_chunks[..nc] {
-        kernels::for_each_line_point(entry, |j| {
-            let s = std::mem::take(&mut state[j]);
-            let u = DVec3::new(xs[j], ys[j], zs[j]);
-            let last = (s & CAP_MASK) as usize;
-            let k = if s & MULTI == 0 {
-                last
-            } else if s & MANY == 0 {
-                choose_of_two(
-                    &scratch.caps,
-                    u,
-                    job.line_cap,
-                    ((s >> CAP_BITS) & CAP_MASK) as usize,
-                    last,
-                )
-            } else {
-                choose_line_cap(&scratch.caps, u, job.line_cap, last)
-            };
-            if k != run_cap {
-                if run_cap != usize::MAX {
-                    scratch.line[run_cap].add(&run);
-                }
-                (run_cap, run) = (k, LineSums::default());
-            }
-            let c = u.dot(scratch.caps[k].axis);
-            let sin = ((1.0 - c) * (1.0 + c)).sqrt();
-            if sin > 0.0 {
-                let inv = 1.0 / sin;
-                run.inv_s += inv;
-                run.c_u += (c * inv) * u;
-                run.u += inv * u;
-            }
-        });
+    scratch.line.resize(nk + 1, LineSums::default());
+    let (mut run_cap, mut run) = (nk, LineSums::default());
+    for &j in &scratch.line_points[..nl] {
+        let j = j as usize;
+        let s = std::mem::take(&mut state[j]);
+        let u = DVec3::new(xs[j], ys[j], zs[j]);
+        let last = (s & CAP_MASK) as usize;
+        let k = if s & MULTI == 0 {
+            last
+        } else if s & MANY == 0 {
+            choose_of_two(
+                &scratch.caps,
+                u,
+                job.line_cap,
+                ((s >> CAP_BITS) & CAP_MASK) as usize,
+                last,
+            )
+        } else {
+            choose_line_cap(&scratch.caps, u, job.line_cap, last)
+        };
+        let flush = (k != run_cap) as u64;
+        scratch.line[run_cap].add(&run.masked(flush.wrapping_neg()));
+        run = run.masked(flush.wrapping_sub(1));
+        run_cap = k;
+        let c = u.dot(scratch.caps[k].axis);
+        let sin = ((1.0 - c) * (1.0 + c)).sqrt();
+        if sin > 0.0 {
+            let inv = 1.0 / sin;
+            run.inv_s += inv;
+            run.c_u += (c * inv) * u;
+            run.u += inv * u;
+        }
     }
-    if run_cap != usize::MAX {
-        scratch.line[run_cap].add(&run);
-    }
+    scratch.line[run_cap].add(&run);
     let (mut sum_tau, mut sum_ut) = (DVec3::ZERO, DVec3::ZERO);
-    for (c, ls) in scratch.caps.iter().zip(&scratch.line) {
+    for (c, ls) in scratch.caps.iter().zip(&scratch.line[..nk]) {
         sum_tau += ls.inv_s * c.axis - ls.c_u;
         sum_ut += ls.u.cross(c.axis);
     }

@@ -87,15 +87,9 @@ fn sum_one(s: &mut PointSums, w: u64, x: f64, y: f64, z: f64, l: usize) -> u64 {
     line
 }
 
-/// A chunk holding line points: its index in the high bits, the mask of its line points in the low 16.
-#[inline(always)]
-fn line_entry(chunk: usize, mask: u32) -> u32 {
-    ((chunk as u32) << 16) | mask
-}
-
 /// The point sums over `state` (its length a multiple of CHUNK), clearing the state of every point that is
-/// not on the line and writing `line_entry`s of the chunks that hold line points to `lines`; returns how
-/// many.
+/// not on the line and writing the indices of the line points, ascending, to `lines` (room for every
+/// point); returns how many.
 /// A chunk whose points are all inside adds its precomputed point sum `chunk_sums[ci]` to lane 0 (both
 /// builds do the same, so they stay bitwise equal).
 pub(crate) fn sum_points(
@@ -123,44 +117,34 @@ pub(crate) fn sum_points(
             continue;
         }
         let j0 = ci * CHUNK;
-        let mut mask = 0u32;
         for (o, w) in ch.iter_mut().enumerate() {
             let line = sum_one(s, *w, xs[j0 + o], ys[j0 + o], zs[j0 + o], o % LANES);
             *w &= line.wrapping_neg();
-            mask |= (line as u32) << o;
+            // Written unconditionally and kept only for a line point: no branch to mispredict.
+            lines[nl] = (j0 + o) as u32;
+            nl += line as usize;
         }
-        lines[nl] = line_entry(ci, mask);
-        nl += (mask != 0) as usize;
     }
     nl
 }
 
-/// The same sums over a last, partial chunk (fewer than CHUNK points), all in lane 0; returns its line mask.
+/// The same sums over a last, partial chunk (fewer than CHUNK points) starting at point `j0`, all in lane 0,
+/// appending its line points to `lines[nl..]`; returns the new count.
 pub(crate) fn sum_tail(
     s: &mut PointSums,
     state: &mut [u64],
-    xs: &[f64],
-    ys: &[f64],
-    zs: &[f64],
-) -> u32 {
-    let mut mask = 0u32;
+    (xs, ys, zs): (&[f64], &[f64], &[f64]),
+    j0: usize,
+    lines: &mut [u32],
+    mut nl: usize,
+) -> usize {
     for (o, w) in state.iter_mut().enumerate() {
         let line = sum_one(s, *w, xs[o], ys[o], zs[o], 0);
         *w &= line.wrapping_neg();
-        mask |= (line as u32) << o;
+        lines[nl] = (j0 + o) as u32;
+        nl += line as usize;
     }
-    mask
-}
-
-/// Calls `f(j)` for the line points of a `line_entry`, in order.
-#[inline(always)]
-pub(crate) fn for_each_line_point(entry: u32, mut f: impl FnMut(usize)) {
-    let base = (entry >> 16) as usize * CHUNK;
-    let mut mask = entry & 0xFFFF;
-    while mask != 0 {
-        f(base + mask.trailing_zeros() as usize);
-        mask &= mask - 1;
-    }
+    nl
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -253,10 +237,10 @@ pub(crate) mod avx2 {
     ) -> usize {
         let len = state.len() / CHUNK * CHUNK;
         let (xs, ys, zs) = (&xs[..len], &ys[..len], &zs[..len]);
-        assert!(lines.len() >= len / CHUNK && chunk_sums.len() >= len / CHUNK);
+        assert!(lines.len() >= len && chunk_sums.len() >= len / CHUNK);
         let mut nl = 0usize;
         // SAFETY: every load and store below stays within the first `len` elements of each slice, and
-        // `nl` ≤ the chunk index < lines.len().
+        // `nl` ≤ the point index < lines.len().
         unsafe {
             let mut ax = _mm256_loadu_pd(s.x.as_ptr());
             let mut ay = _mm256_loadu_pd(s.y.as_ptr());
@@ -293,7 +277,6 @@ pub(crate) mod avx2 {
                     }
                     continue;
                 }
-                let mut mask = 0u32;
                 for q in 0..CHUNK / LANES {
                     let o = ci * CHUNK + q * LANES;
                     let p = state.as_mut_ptr().add(o) as *mut __m256i;
@@ -314,10 +297,12 @@ pub(crate) mod avx2 {
                     let line = _mm256_castsi256_pd(_mm256_andnot_si256(w, r));
                     let keep = _mm256_blendv_pd(zero, _mm256_castsi256_pd(w), line);
                     _mm256_storeu_si256(p, _mm256_castpd_si256(keep));
-                    mask |= (_mm256_movemask_pd(line) as u32) << (q * LANES);
+                    let m = _mm256_movemask_pd(line) as usize;
+                    for b in 0..LANES {
+                        *lines.get_unchecked_mut(nl) = (o + b) as u32;
+                        nl += (m >> b) & 1;
+                    }
                 }
-                *lines.get_unchecked_mut(nl) = line_entry(ci, mask);
-                nl += (mask != 0) as usize;
             }
             _mm256_storeu_pd(s.x.as_mut_ptr(), ax);
             _mm256_storeu_pd(s.y.as_mut_ptr(), ay);
