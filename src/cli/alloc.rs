@@ -55,3 +55,20 @@ pub fn peak() -> usize {
 pub fn reset_peak() {
     PEAK.store(current(), Ordering::Relaxed);
 }
+
+/// Keep freed memory in the process instead of returning it to the kernel (glibc's malloc only).
+///
+/// A capillary update allocates some 20 MB of short-lived vectors (pair lists, caps, bridges, results) and
+/// the DEM repeats it every few thousand steps. By default glibc hands blocks above 128 KB back to the
+/// kernel when freed (mmap threshold, heap trimming), so every update faults the same pages in again and
+/// the kernel zeroes them: a quarter of the interface time on the 10,000-sphere packing. Raising both
+/// thresholds keeps those pages for reuse; the process then holds its peak heap until it exits.
+pub fn keep_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only changes allocator parameters; it is called before any other thread exists.
+    unsafe {
+        // 32 MiB is the largest mmap threshold glibc accepts on 64-bit; larger blocks are still mapped.
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 1 << 30);
+    }
+}

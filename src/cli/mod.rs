@@ -61,6 +61,7 @@ enum Command {
 }
 
 pub fn main() -> ExitCode {
+    alloc::keep_freed_memory();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
