@@ -16,7 +16,7 @@ pub(crate) const CAP_MASK: u64 = (1 << CAP_BITS) - 1;
 
 /// Lanes of the point sums.
 pub(crate) const LANES: usize = 4;
-/// Points per chunk of the summation pass (a multiple of LANES, at most 16 for the line masks).
+/// Points per chunk of the summation pass (a multiple of LANES).
 pub(crate) const CHUNK: usize = 16;
 const ONE: u64 = 0x3FF0_0000_0000_0000; // 1.0f64
 const HALF: u64 = 0x3FE0_0000_0000_0000; // 0.5f64

@@ -61,7 +61,7 @@ pub fn reset_peak() {
 /// A capillary update allocates some 20 MB of short-lived vectors (pair lists, caps, bridges, results) and
 /// the DEM repeats it every few thousand steps. By default glibc hands blocks above 128 KB back to the
 /// kernel when freed (mmap threshold, heap trimming), so every update faults the same pages in again and
-/// the kernel zeroes them: a quarter of the interface time on the 10,000-sphere packing. Raising both
+/// the kernel zeroes them: up to a quarter of the interface time on the 10,000-sphere packing. Raising both
 /// thresholds keeps those pages for reuse; the process then holds its peak heap until it exits.
 pub fn keep_freed_memory() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
