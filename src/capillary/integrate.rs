@@ -23,7 +23,6 @@ pub struct LatticeScratch {
     /// sin and cos of each cap's reach θ + δ.
     reach: Vec<(f64, f64)>,
     spans: Vec<Span>,
-    /// Per cap, then one slot that absorbs the flush before the first run.
     line: Vec<LineSums>,
     /// Indices of the contact-line points, ascending.
     line_points: Vec<u32>,
@@ -39,18 +38,6 @@ struct LineSums {
 }
 
 impl LineSums {
-    /// The sums with every bit outside `mask` (all ones or all zeros) cleared: themselves or +0.
-    #[inline(always)]
-    fn masked(&self, mask: u64) -> LineSums {
-        let m = |x: f64| f64::from_bits(x.to_bits() & mask);
-        let v = |a: DVec3| DVec3::new(m(a.x), m(a.y), m(a.z));
-        LineSums {
-            inv_s: m(self.inv_s),
-            c_u: v(self.c_u),
-            u: v(self.u),
-        }
-    }
-
     fn add(&mut self, o: &LineSums) {
         self.inv_s += o.inv_s;
         self.c_u += o.c_u;
@@ -228,8 +215,8 @@ fn integrate(
     }
 
     // Weighted sum Σ w·u, w = 1 inside and ½ on the line (SPEC 3.6), and the counts, in LANES interleaved
-    // partial sums (a fixed order). The states of all but line points are cleared on the way; chunks holding
-    // line points are listed for the tangent pass.
+    // partial sums (a fixed order). The states of all but line points are cleared on the way; the line
+    // points are listed, ascending, for the tangent pass.
     let mut sums = PointSums::default();
     let full = p / CHUNK * CHUNK;
     let nl = {
@@ -261,13 +248,10 @@ fn integrate(
     let n_line = sums.reached.iter().sum::<u64>() - n_in;
 
     // Tangents of the line points (SPEC 3.6: τ = normalize(n_k − (u·n_k)·u), into the cap; not eq. B.3),
-    // summed per cap; a run of points of one cap is summed locally first. The run is flushed without a
-    // branch (cap changes are frequent and irregular): adding +0 to a sum that is never −0 changes no bit.
-    // The states are cleared.
-    let nk = caps.len();
+    // summed per cap; a run of points of one cap is summed locally first. The states are cleared.
     scratch.line.clear();
-    scratch.line.resize(nk + 1, LineSums::default());
-    let (mut run_cap, mut run) = (nk, LineSums::default());
+    scratch.line.resize(caps.len(), LineSums::default());
+    let (mut run_cap, mut run) = (usize::MAX, LineSums::default());
     for &j in &scratch.line_points[..nl] {
         let j = j as usize;
         let s = std::mem::take(&mut state[j]);
@@ -286,10 +270,12 @@ fn integrate(
         } else {
             choose_line_cap(&scratch.caps, u, job.line_cap, last)
         };
-        let flush = (k != run_cap) as u64;
-        scratch.line[run_cap].add(&run.masked(flush.wrapping_neg()));
-        run = run.masked(flush.wrapping_sub(1));
-        run_cap = k;
+        if k != run_cap {
+            if run_cap != usize::MAX {
+                scratch.line[run_cap].add(&run);
+            }
+            (run_cap, run) = (k, LineSums::default());
+        }
         let c = u.dot(scratch.caps[k].axis);
         let sin = ((1.0 - c) * (1.0 + c)).sqrt();
         if sin > 0.0 {
@@ -299,9 +285,11 @@ fn integrate(
             run.u += inv * u;
         }
     }
-    scratch.line[run_cap].add(&run);
+    if run_cap != usize::MAX {
+        scratch.line[run_cap].add(&run);
+    }
     let (mut sum_tau, mut sum_ut) = (DVec3::ZERO, DVec3::ZERO);
-    for (c, ls) in scratch.caps.iter().zip(&scratch.line[..nk]) {
+    for (c, ls) in scratch.caps.iter().zip(&scratch.line) {
         sum_tau += ls.inv_s * c.axis - ls.c_u;
         sum_ut += ls.u.cross(c.axis);
     }
