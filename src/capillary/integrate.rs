@@ -94,6 +94,18 @@ struct Job<'a> {
     line_cap: LineCap,
 }
 
+impl<'a> Job<'a> {
+    fn new(caps: &'a [Cap], radius: f64, suction: f64, gamma: f64, line_cap: LineCap) -> Self {
+        Self {
+            caps,
+            radius,
+            suction,
+            gamma,
+            line_cap,
+        }
+    }
+}
+
 /// The wetted interface of a particle of radius `radius` with caps `caps` (cap axes are unit vectors),
 /// at suction `suction` (Pa) and surface tension `gamma` (N/m), integrated on `lattice` (SPEC 3.5–3.6).
 /// `scratch` must come from `LatticeScratch::new` on the same lattice.
@@ -106,13 +118,7 @@ pub fn lattice_interface_in(
     gamma: f64,
     line_cap: LineCap,
 ) -> ParticleInterface {
-    let job = Job {
-        caps,
-        radius,
-        suction,
-        gamma,
-        line_cap,
-    };
+    let job = Job::new(caps, radius, suction, gamma, line_cap);
     integrate(scratch, lattice, job, has_avx2())
 }
 
@@ -138,13 +144,7 @@ pub fn lattice_interface_baseline(
     gamma: f64,
     line_cap: LineCap,
 ) -> ParticleInterface {
-    let job = Job {
-        caps,
-        radius,
-        suction,
-        gamma,
-        line_cap,
-    };
+    let job = Job::new(caps, radius, suction, gamma, line_cap);
     integrate(scratch, lattice, job, false)
 }
 
@@ -294,6 +294,7 @@ fn integrate(
         sum_ut += ls.u.cross(c.axis);
     }
 
+    // SPEC 3.4: each point carries A = 4πR²/P and a line element l = √A.
     let area_pt = 4.0 * PI * job.radius * job.radius / p as f64;
     let l = area_pt.sqrt();
     // SPEC 3.6: F_s = s·A·(Σ_inside u + ½·Σ_line u) (the printed eq. 8 has the opposite sign).
@@ -307,6 +308,7 @@ fn integrate(
         pressure,
         tension,
         torque,
+        // SPEC 3.6 diagnostics: wetted area A·(N_in + ½·N_line), contact-line length l·N_line.
         area: area_pt * (n_in as f64 + 0.5 * n_line as f64),
         line_length: l * n_line as f64,
         n_caps: caps.len() as u32,
@@ -316,15 +318,24 @@ fn integrate(
     }
 }
 
+/// The key that `line_cap` maximises over the caps reaching a contact-line point at angle α from a cap of
+/// angle θ (SPEC 3.5); `first` is decided by cap order before any key is needed.
+#[inline(always)]
+fn line_key(rule: LineCap, theta: f64, alpha: f64) -> f64 {
+    match rule {
+        // Largest θ_k − α_k: the cap the point lies deepest in.
+        LineCap::Deepest => theta - alpha,
+        // Smallest |θ_k − α_k|: the nearest rim.
+        LineCap::Nearest | LineCap::First => -(theta - alpha).abs(),
+    }
+}
+
 /// `choose_line_cap` for a point reached by exactly two caps, `a` < `b`.
 fn choose_of_two(caps: &[CapTest], u: DVec3, rule: LineCap, a: usize, b: usize) -> usize {
     if rule == LineCap::First {
         return a;
     }
-    let key = |c: &CapTest, alpha: f64| match rule {
-        LineCap::Deepest => c.theta - alpha,
-        LineCap::Nearest | LineCap::First => -(c.theta - alpha).abs(),
-    };
+    let key = |c: &CapTest, alpha: f64| line_key(rule, c.theta, alpha);
     let approx = |k: usize| key(&caps[k], acos_approx(u.dot(caps[k].axis).clamp(-1.0, 1.0)));
     let (ka, kb) = (approx(a), approx(b));
     if (ka - kb).abs() > 2.0 * ACOS_PAD {
@@ -341,12 +352,7 @@ fn choose_of_two(caps: &[CapTest], u: DVec3, rule: LineCap, a: usize, b: usize) 
 /// point has it in its rim band, since the point is inside none. Keys are first compared with a fast
 /// arccos; the exact atan2 angle decides when the two best are closer than its error bound.
 fn choose_line_cap(caps: &[CapTest], u: DVec3, rule: LineCap, last: usize) -> usize {
-    let key = |c: &CapTest, alpha: f64| match rule {
-        // Largest θ_k − α_k: the cap the point lies deepest in.
-        LineCap::Deepest => c.theta - alpha,
-        // Smallest |θ_k − α_k|: the nearest rim.
-        LineCap::Nearest | LineCap::First => -(c.theta - alpha).abs(),
-    };
+    let key = |c: &CapTest, alpha: f64| line_key(rule, c.theta, alpha);
     let (mut best, mut second) = ((last, f64::NEG_INFINITY), f64::NEG_INFINITY);
     for (k, c) in caps.iter().enumerate() {
         let dot = u.dot(c.axis);

@@ -141,11 +141,22 @@ pub fn interfaces(
     no_root: NoToroidalRoot,
 ) -> Result<Interfaces, CapillaryError> {
     validate(centres, radii, suction)?;
+    interfaces_valid(centres, radii, suction, gamma, no_root)
+}
+
+/// `interfaces` of sphere data and a suction that `validate` has accepted.
+pub(crate) fn interfaces_valid(
+    centres: &[DVec3],
+    radii: &[f64],
+    suction: f64,
+    gamma: f64,
+    no_root: NoToroidalRoot,
+) -> Result<Interfaces, CapillaryError> {
     if suction == 0.0 {
         return Ok(Interfaces::empty(centres.len()));
     }
     let candidates = capillary_candidates(centres, radii, suction, gamma);
-    interfaces_from_candidates(centres, radii, &candidates, suction, gamma, no_root)
+    from_candidates_valid(centres, radii, &candidates, suction, gamma, no_root)
 }
 
 /// As `interfaces`, from a caller's candidate half pair list (any superset of the pairs with gap < 2r, rows
@@ -159,6 +170,18 @@ pub fn interfaces_from_candidates(
     no_root: NoToroidalRoot,
 ) -> Result<Interfaces, CapillaryError> {
     validate(centres, radii, suction)?;
+    from_candidates_valid(centres, radii, candidates, suction, gamma, no_root)
+}
+
+/// `interfaces_from_candidates` of sphere data and a suction that `validate` has accepted.
+fn from_candidates_valid(
+    centres: &[DVec3],
+    radii: &[f64],
+    candidates: &PairList,
+    suction: f64,
+    gamma: f64,
+    no_root: NoToroidalRoot,
+) -> Result<Interfaces, CapillaryError> {
     let n = centres.len();
     if suction == 0.0 || n == 0 {
         return Ok(Interfaces::empty(n));
@@ -179,25 +202,25 @@ pub fn interfaces_from_candidates(
                 let (xi, ri) = (centres[i], radii[i]);
                 for &j in candidates.row(i) {
                     let ju = j as usize;
-                    let (ri_, rj) = (ri, radii[ju]);
+                    let rj = radii[ju];
                     let dv = centres[ju] - xi;
                     let d = dv.length();
-                    if d <= (ri_ - rj).abs() {
+                    if d <= (ri - rj).abs() {
                         return Err(CapillaryError::Nested {
                             i,
                             j: ju,
                             d,
-                            ri: ri_,
+                            ri,
                             rj,
                         });
                     }
-                    if let Some(hemi) = hemisphere_caps(ri_, rj, d, r) {
+                    if let Some(hemi) = hemisphere_caps(ri, rj, d, r) {
                         out.push(PairGeom {
                             i: i as u32,
                             j,
                             n: dv / d,
                             d,
-                            gap: d - ri_ - rj,
+                            gap: d - ri - rj,
                             hemi,
                         });
                     }

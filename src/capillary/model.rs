@@ -3,7 +3,7 @@
 
 use super::error::CapillaryError;
 use super::integrate::{LatticeScratch, MAX_CAPS, lattice_interface_in};
-use super::interfaces::{Interfaces, interfaces, validate};
+use super::interfaces::{Interfaces, interfaces_valid, validate};
 use super::lattice::Lattice;
 use super::{CapillaryOptions, CapillaryResult, Integration, ParticleInterface};
 use glam::DVec3;
@@ -77,7 +77,7 @@ impl CapillaryModel {
     ) -> Result<CapillaryResult, CapillaryError> {
         validate(centres, radii, suction)?;
         let gamma = self.opts.surface_tension;
-        let ifs = interfaces(centres, radii, suction, gamma, self.opts.no_toroidal_root)?;
+        let ifs = interfaces_valid(centres, radii, suction, gamma, self.opts.no_toroidal_root)?;
         let particles = self.integrate(&ifs, radii, suction)?;
         Ok(CapillaryResult {
             particles,

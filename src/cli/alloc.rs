@@ -1,5 +1,5 @@
 //! A counting global allocator: the current and peak heap of the process, for the memory figures of
-//! `unsatdem bench` (peak heap after set-up minus before).
+//! `unsatdem bench` (the peak while the world is built, settled and timed, minus the heap before).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};

@@ -231,12 +231,13 @@ pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
             Ok((seconds, cpu, w.rebuilds - rebuilds, w.len(), w.dt))
         })?;
         let peak = alloc::peak() - before;
+        let rate = n as f64 * steps as f64 / seconds;
         let lanes = if unsatdem::dem::wide_lanes() { 4 } else { 2 };
         if !a.json {
             let cpu = cpu_seconds.map_or(String::new(), |c| format!(", CPU {c:.2} s"));
             println!(
                 "threads {t}: {n} particles, {steps} steps (dt {dt:.3e} s) in {seconds:.2} s{cpu}: {:.3e} particle-steps/s, peak heap {:.1} MB ({:.0} B/particle), {rebuilds} rebuilds, {lanes} lanes",
-                n as f64 * steps as f64 / seconds,
+                rate,
                 peak as f64 / 1e6,
                 peak as f64 / n as f64
             );
@@ -245,7 +246,7 @@ pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
             threads: t,
             particles: n,
             steps,
-            particle_steps_per_second: n as f64 * steps as f64 / seconds,
+            particle_steps_per_second: rate,
             peak_memory_bytes: peak,
             seconds,
             cpu_seconds,

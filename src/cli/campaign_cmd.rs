@@ -9,7 +9,8 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 use unsatdem::lab::Run;
 use unsatdem::lab::campaign::{
-    self as campaign, Action, CampaignError, Estimate, Job, Observer, Options, Outcome, Plan,
+    self as campaign, Action, CampaignError, Collected, Estimate, Job, Observer, Options, Outcome,
+    Plan,
 };
 use unsatdem::lab::stage::StageState;
 
@@ -162,13 +163,7 @@ pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
             _ => None,
         })
         .collect();
-    eprintln!(
-        "summary: {} ({} test rows), {}, report {}",
-        summary.csv.display(),
-        summary.rows.len(),
-        summary.json.display(),
-        summary.report.display()
-    );
+    print_summary(&summary);
     if !failed.is_empty() {
         bail!(
             "{} of {} job(s) did not finish:\n  {}",
@@ -180,6 +175,17 @@ pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
     Ok(())
 }
 
+/// Where the collected summary went.
+fn print_summary(c: &Collected) {
+    eprintln!(
+        "summary: {} ({} test rows), {}, report {}",
+        c.csv.display(),
+        c.rows.len(),
+        c.json.display(),
+        c.report.display()
+    );
+}
+
 fn collect(dir: &Path) -> Result<()> {
     let c = campaign::collect(dir).map_err(lift)?;
     let unfinished: Vec<String> = c
@@ -188,13 +194,7 @@ fn collect(dir: &Path) -> Result<()> {
         .filter(|s| s.status != "finished")
         .map(|s| format!("{} ({})", s.name, s.status))
         .collect();
-    eprintln!(
-        "summary: {} ({} test rows), {}, report {}",
-        c.csv.display(),
-        c.rows.len(),
-        c.json.display(),
-        c.report.display()
-    );
+    print_summary(&c);
     if !unfinished.is_empty() {
         eprintln!(
             "not finished: {} of {} job(s): {}",

@@ -163,15 +163,6 @@ impl Contacts {
         self.incoming_start = counts;
     }
 
-    pub fn row(&self, i: usize) -> std::ops::Range<usize> {
-        self.row_start[i] as usize..self.row_start[i + 1] as usize
-    }
-
-    /// The outputs of the pairs in which `j` is the second particle, by ascending first particle.
-    pub fn incoming(&self, j: usize) -> &[PairOut] {
-        &self.out[self.incoming_start[j] as usize..self.incoming_start[j + 1] as usize]
-    }
-
     pub fn is_indexed(&self, n: usize) -> bool {
         let m = self.pairs.len();
         self.row_start.len() == n + 1

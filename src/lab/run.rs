@@ -207,10 +207,13 @@ impl Run {
         io: &mut dyn RunIo,
         abort_at_step: Option<u64>,
     ) -> Result<(), RunError> {
-        let out = self.scenario.output.clone();
+        let checkpoint_every = self.scenario.output.checkpoint_every;
         let check_every = self.scenario.dem.check_every;
         let started = std::time::Instant::now();
         let base_seconds = self.compute_seconds;
+        // Compute time over all sittings, brought up to date before anything that records it.
+        let clock =
+            |run: &mut Run| run.compute_seconds = base_seconds + started.elapsed().as_secs_f64();
         while !self.finished {
             if matches!(self.state, StageState::Start) {
                 self.begin_stage()?;
@@ -228,24 +231,21 @@ impl Run {
                 .map_err(|e| RunError::Other(e.to_string()))?;
             if self.after_step(updated, io)? {
                 let done = self.stage;
-                self.compute_seconds = base_seconds + started.elapsed().as_secs_f64();
+                clock(self);
                 self.end_stage()?;
                 io.stage_end(self, done)?;
                 io.checkpoint(self)?;
             }
             if step.is_multiple_of(check_every) {
-                self.compute_seconds = base_seconds + started.elapsed().as_secs_f64();
+                clock(self);
                 io.progress(self);
             }
-            if out.checkpoint_every > 0
-                && step.is_multiple_of(out.checkpoint_every)
-                && !self.finished
-            {
-                self.compute_seconds = base_seconds + started.elapsed().as_secs_f64();
+            if checkpoint_every > 0 && step.is_multiple_of(checkpoint_every) && !self.finished {
+                clock(self);
                 io.checkpoint(self)?;
             }
         }
-        self.compute_seconds = base_seconds + started.elapsed().as_secs_f64();
+        clock(self);
         Ok(())
     }
 

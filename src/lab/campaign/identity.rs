@@ -3,7 +3,7 @@
 //! the record `job.json` that carries it in the job folder.
 
 use super::CampaignError;
-use super::plan::JobKind;
+use super::plan::{Job, JobKind, Plan};
 use crate::output::write_atomic;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -70,15 +70,34 @@ pub struct JobRecord {
     pub start_step: u64,
 }
 
+impl JobRecord {
+    /// The record of job `job` of `plan` before it has run: status `status`, no sittings yet, beginning at
+    /// world step `start_step`.
+    pub fn new(plan: &Plan, job: &Job, status: JobStatus, start_step: u64) -> Self {
+        Self {
+            job: job.name.clone(),
+            kind: job.kind,
+            identity: job.identity.clone(),
+            version: crate::VERSION.to_string(),
+            parent: job.parent.map(|p| plan.jobs[p].name.clone()),
+            parent_identity: job.parent.map(|p| plan.jobs[p].identity.clone()),
+            status,
+            error: None,
+            threads: None,
+            wall_seconds: 0.0,
+            steps: None,
+            sittings: 0,
+            start_step,
+        }
+    }
+}
+
 pub fn read_record(dir: &Path) -> Result<Option<JobRecord>, CampaignError> {
     let path = dir.join(RECORD);
     if !path.is_file() {
         return Ok(None);
     }
-    let text = std::fs::read_to_string(&path).map_err(|source| CampaignError::Io {
-        path: path.clone(),
-        source,
-    })?;
+    let text = std::fs::read_to_string(&path).map_err(CampaignError::io(&path))?;
     serde_json::from_str(&text)
         .map(Some)
         .map_err(|e| CampaignError::Other(format!("{}: {e}", path.display())))
@@ -87,7 +106,7 @@ pub fn read_record(dir: &Path) -> Result<Option<JobRecord>, CampaignError> {
 pub fn write_record(dir: &Path, r: &JobRecord) -> Result<(), CampaignError> {
     let path = dir.join(RECORD);
     let text = serde_json::to_string_pretty(r).expect("record serialises");
-    write_atomic(&path, text.as_bytes()).map_err(|source| CampaignError::Io { path, source })
+    write_atomic(&path, text.as_bytes()).map_err(CampaignError::io(&path))
 }
 
 #[cfg(test)]

@@ -18,9 +18,7 @@ pub use estimate::{
 };
 pub use identity::{JobRecord, JobStatus, RECORD, fnv1a128, job_identity, read_record};
 pub use plan::{Job, JobKind, Plan, kpa};
-pub use schedule::{
-    Action, Observer, Options, Outcome, Silent, actions, describe, job_dir, run_plan,
-};
+pub use schedule::{Action, Observer, Options, Outcome, actions, describe, job_dir, run_plan};
 pub use slurm::{JOB_SCENARIO, SCRIPT, export_slurm, script, slurm_time};
 pub use spec::{Axis, CampaignSpec, DesatSpec, Level, Matrix, Templates};
 pub use summary::{COLUMNS, Collected, JobState, PLAN, PlanFile, PlannedJob, TestRow, collect};
@@ -51,6 +49,14 @@ impl CampaignError {
             self,
             CampaignError::Invalid { .. } | CampaignError::Conflict(_)
         )
+    }
+
+    /// For `map_err`: an I/O error on `path`.
+    pub fn io(path: &std::path::Path) -> impl Fn(std::io::Error) -> CampaignError + '_ {
+        move |source| CampaignError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
     }
 }
 

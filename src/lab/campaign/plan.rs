@@ -131,6 +131,8 @@ struct Builder<'a> {
     axes: &'a [Axis],
     keys: Vec<String>,
     jobs: Vec<Job>,
+    /// `unnamed` of each job's scenario, for the duplicate check.
+    contents: Vec<String>,
 }
 
 impl Builder<'_> {
@@ -220,7 +222,9 @@ impl Builder<'_> {
         if let Some(j) = self
             .jobs
             .iter()
-            .find(|j| j.parent == parent && unnamed(&j.scenario) == content)
+            .zip(&self.contents)
+            .find(|(j, c)| j.parent == parent && **c == content)
+            .map(|(j, _)| j)
         {
             let cause = if j.density != density {
                 format!(
@@ -256,6 +260,7 @@ impl Builder<'_> {
             toml,
             identity,
         });
+        self.contents.push(content);
         Ok(self.jobs.len() - 1)
     }
 }
@@ -292,6 +297,7 @@ impl Plan {
             axes,
             keys: axis_keys(axes),
             jobs: Vec::new(),
+            contents: Vec::new(),
         };
         let mut densities: Vec<String> = spec
             .matrix

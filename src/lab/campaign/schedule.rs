@@ -53,9 +53,6 @@ pub trait Observer: Sync {
     fn ended(&self, _k: usize, _job: &Job, _outcome: &Outcome) {}
 }
 
-pub struct Silent;
-impl Observer for Silent {}
-
 /// Scheduler settings.
 #[derive(Debug, Clone)]
 pub struct Options {
@@ -189,13 +186,12 @@ fn run_job(
         Action::Resume => read_record(&dir).ok().flatten(),
         _ => None,
     };
-    let resumed = match (&previous, action) {
-        (Some(_), Action::Resume) if dir.join(CHECKPOINT).is_file() => {
-            match RunDir::open(&dir).load() {
-                Ok(run) if run.scenario.to_toml() == job.toml => Some(run),
-                _ => None,
-            }
-        }
+    // A record exists only when resuming (above).
+    let resumed = match &previous {
+        Some(_) if dir.join(CHECKPOINT).is_file() => match RunDir::open(&dir).load() {
+            Ok(run) if run.scenario.to_toml() == job.toml => Some(run),
+            _ => None,
+        },
         _ => None,
     };
     let was_resumed = resumed.is_some();
@@ -206,21 +202,7 @@ fn run_job(
         }
         None => {
             let run = fresh_run(plan, out, job, &dir)?;
-            let record = JobRecord {
-                job: job.name.clone(),
-                kind: job.kind,
-                identity: job.identity.clone(),
-                version: crate::VERSION.to_string(),
-                parent: job.parent.map(|p| plan.jobs[p].name.clone()),
-                parent_identity: job.parent.map(|p| plan.jobs[p].identity.clone()),
-                status: JobStatus::Running,
-                error: None,
-                threads: None,
-                wall_seconds: 0.0,
-                steps: None,
-                sittings: 0,
-                start_step: run.world.step,
-            };
+            let record = JobRecord::new(plan, job, JobStatus::Running, run.world.step);
             // The record first: a folder without one is not recognised as this job's on a rerun.
             write_record(&dir, &record).map_err(|e| e.to_string())?;
             RunDir::create(&dir, &run).map_err(io_err(&dir))?;

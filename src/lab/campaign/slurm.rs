@@ -20,13 +20,6 @@ pub const JOB_SCENARIO: &str = "job.toml";
 /// Time limit of a level: its longest estimated job times this margin, at least one hour.
 pub const TIME_MARGIN: f64 = 3.0;
 
-fn io(path: &Path) -> impl Fn(std::io::Error) -> CampaignError + '_ {
-    move |source| CampaignError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
 /// `D-HH:MM:SS` (Slurm's time format), rounded up to the minute.
 pub fn slurm_time(seconds: f64) -> String {
     let minutes = (seconds / 60.0).ceil().max(1.0) as u64;
@@ -63,34 +56,19 @@ pub fn export_slurm(
     for job in &plan.jobs {
         let jd = job_dir(dir, &job.name);
         if conflicts.contains(&job.name) {
-            std::fs::remove_dir_all(&jd).map_err(io(&jd))?;
+            std::fs::remove_dir_all(&jd).map_err(CampaignError::io(&jd))?;
         }
-        std::fs::create_dir_all(&jd).map_err(io(&jd))?;
-        write_atomic(&jd.join(JOB_SCENARIO), job.toml.as_bytes()).map_err(io(&jd))?;
+        std::fs::create_dir_all(&jd).map_err(CampaignError::io(&jd))?;
+        write_atomic(&jd.join(JOB_SCENARIO), job.toml.as_bytes())
+            .map_err(CampaignError::io(&jd))?;
         if read_record(&jd).ok().flatten().is_none() {
-            write_record(
-                &jd,
-                &JobRecord {
-                    job: job.name.clone(),
-                    kind: job.kind,
-                    identity: job.identity.clone(),
-                    version: crate::VERSION.into(),
-                    parent: job.parent.map(|p| plan.jobs[p].name.clone()),
-                    parent_identity: job.parent.map(|p| plan.jobs[p].identity.clone()),
-                    status: JobStatus::Exported,
-                    error: None,
-                    threads: None,
-                    wall_seconds: 0.0,
-                    steps: None,
-                    sittings: 0,
-                    start_step: 0,
-                },
-            )?;
+            write_record(&jd, &JobRecord::new(plan, job, JobStatus::Exported, 0))?;
         }
     }
     PlanFile::new(plan, Some(estimate.clone())).write(dir)?;
     let path = dir.join(SCRIPT);
-    write_atomic(&path, script(plan, estimate, threads).as_bytes()).map_err(io(&path))?;
+    write_atomic(&path, script(plan, estimate, threads).as_bytes())
+        .map_err(CampaignError::io(&path))?;
     Ok(path)
 }
 

@@ -69,15 +69,12 @@ impl PlanFile {
     pub fn write(&self, dir: &Path) -> Result<(), CampaignError> {
         let path = dir.join(PLAN);
         let text = serde_json::to_string_pretty(self).expect("plan serialises");
-        write_atomic(&path, text.as_bytes()).map_err(|source| CampaignError::Io { path, source })
+        write_atomic(&path, text.as_bytes()).map_err(CampaignError::io(&path))
     }
 
     pub fn read(dir: &Path) -> Result<PlanFile, CampaignError> {
         let path = dir.join(PLAN);
-        let text = std::fs::read_to_string(&path).map_err(|source| CampaignError::Io {
-            path: path.clone(),
-            source,
-        })?;
+        let text = std::fs::read_to_string(&path).map_err(CampaignError::io(&path))?;
         serde_json::from_str(&text).map_err(|e| CampaignError::Invalid {
             origin: path.display().to_string(),
             message: e.to_string(),
@@ -288,10 +285,7 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
         .into_inner()
         .map_err(|e| CampaignError::Other(format!("campaign.csv: {e}")))?;
     let csv_path = dir.join("campaign.csv");
-    write_atomic(&csv_path, &bytes).map_err(|source| CampaignError::Io {
-        path: csv_path.clone(),
-        source,
-    })?;
+    write_atomic(&csv_path, &bytes).map_err(CampaignError::io(&csv_path))?;
 
     // SPEC 6 envelopes per density (and variant) at peak and residual states.
     let mut groups: Vec<(String, String)> = Vec::new();
@@ -404,10 +398,7 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
     });
     let json_path = dir.join("campaign.json");
     let text = serde_json::to_string_pretty(&doc).expect("summary serialises");
-    write_atomic(&json_path, text.as_bytes()).map_err(|source| CampaignError::Io {
-        path: json_path.clone(),
-        source,
-    })?;
+    write_atomic(&json_path, text.as_bytes()).map_err(CampaignError::io(&json_path))?;
     let report = crate::output::report::write_report(dir)
         .map_err(|e| CampaignError::Other(format!("report: {e}")))?;
     Ok(Collected {
