@@ -174,25 +174,33 @@ impl Contacts {
             && self.ends.len() == m
     }
 
-    /// The arrays the pair pass works on.
-    pub(crate) fn pass_arrays(&mut self) -> PassArrays<'_> {
-        PassArrays {
+    /// The arrays a step works on.
+    pub(crate) fn step_arrays(&mut self) -> StepArrays<'_> {
+        let m = self.pairs.len();
+        StepArrays {
             row_start: &self.row_start,
             pairs: &mut self.pairs,
-            ends: &mut self.ends,
-            slot: &self.slot,
-            out: &mut self.out,
+            ends: &mut self.ends[..m],
+            slot: &self.slot[..m],
+            out: &mut self.out[..m],
             rows: &mut self.rows,
+            owner: &self.owner[..m],
+            incoming_start: &self.incoming_start,
+            ref_pos: &self.ref_pos,
         }
     }
 }
 
-/// Borrowed pieces of `Contacts` for the pair pass.
-pub(crate) struct PassArrays<'a> {
+/// Borrowed pieces of `Contacts` for a step: the pair pass's (row starts, pairs, ends, slots, outputs, row
+/// sums) and the gather's (owners, incoming starts, reference positions).
+pub(crate) struct StepArrays<'a> {
     pub row_start: &'a [u32],
     pub pairs: &'a mut [PairState],
     pub ends: &'a mut [[u32; 2]],
     pub slot: &'a [u32],
     pub out: &'a mut [PairOut],
     pub rows: &'a mut [RowSum],
+    pub owner: &'a [u32],
+    pub incoming_start: &'a [u32],
+    pub ref_pos: &'a [DVec3],
 }

@@ -1,12 +1,15 @@
 //! The DEM engine (SPEC 2): particles as structure of arrays, contacts with tangential history, walls
 //! with servo control, neighbour lists and leapfrog integration.
 
+mod blocks;
 mod contacts;
+mod gather;
 mod lanes;
 mod law;
 mod pair_force;
 mod pair_pass;
 mod particles;
+mod shared_slice;
 mod snapshot;
 mod walls;
 mod world;

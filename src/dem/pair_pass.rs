@@ -1,18 +1,19 @@
-//! The pair pass of a step (SPEC 2.2, 2.6): every Verlet pair once, rows split into fixed tasks run in
-//! parallel. Within a task a cheap test sorts the pairs into open ones (history dropped) and contacts; the
+//! The pair pass of a step (SPEC 2.2, 2.6) over the rows of one block (see `blocks`): each of the rows'
+//! Verlet pairs once. A cheap test sorts the pairs into open ones (history dropped) and contacts; the
 //! contacts go through the kernel four at a time (AVX) or two at a time (SSE2), one per SIMD lane, and each
 //! row sums its own contact forces in pair order. A contact's result does not depend on its lane, width or
 //! batch, so none of this depends on the number of threads or on the processor.
 
-use super::contacts::{PairOut, PairState, PassArrays, RowSum, TOUCHED};
+use super::contacts::{PairOut, PairState, RowSum, TOUCHED};
 use super::lanes::{F2, F4, Lanes, wide_lanes};
 use super::law::PairLaw;
 use super::pair_force::{ContactIn, ContactOut, contact};
+use super::shared_slice::SharedSlice;
 use glam::DVec3;
-use std::marker::PhantomData;
 use std::ops::Range;
 
-/// Particle fields the pass reads, all of one length.
+/// Particle fields the pass reads, all of one length: the particles from the first row of the pass on
+/// (index k is particle `rows.start + k`), the only ones its pairs reach.
 pub struct PassInputs<'a> {
     pub pos: &'a [DVec3],
     pub vel: &'a [DVec3],
@@ -38,128 +39,47 @@ impl PassInputs<'_> {
     }
 }
 
-/// Rows handled by one task: fixed, so that the work split never depends on the thread count.
-const ROWS_PER_TASK: usize = 256;
-
 /// Pairs tested before their contacts go through the kernel.
 const BLOCK: usize = 128;
 
-/// A contact waiting for the kernel: its pair (index in the task's slice), its row (in the task) and its
-/// particles i and j.
+/// A contact waiting for the kernel: its pair (index in the pass's slice) and its particles i and j
+/// (indices into the pass's inputs; i is also its row in the pass).
 #[derive(Clone, Copy, Default)]
 struct Pending {
     k: u32,
-    r: u32,
     i: u32,
     j: u32,
 }
 
-/// `out` shared by the tasks of the pass. Each pair writes only `out[slot]` of its own slot, and the slots
-/// are a permutation of the pairs, so no two pairs — hence no two tasks — write the same element.
-struct SharedOut<'a> {
-    ptr: *mut PairOut,
-    len: usize,
-    _out: PhantomData<&'a mut [PairOut]>,
+/// What one pass works on: its rows' pairs (their histories, ends and slots), the shared outputs and its
+/// rows' sums. Each pair writes only `out[slot]` of its own slot, and the slots are a permutation of the
+/// pairs, so no two passes write the same element of `out`.
+pub(crate) struct TaskOut<'a, 'o> {
+    pub pairs: &'a mut [PairState],
+    pub ends: &'a mut [[u32; 2]],
+    pub slot: &'a [u32],
+    pub out: &'a SharedSlice<'o, PairOut>,
+    pub sums: &'a mut [RowSum],
+    pub monitor: bool,
 }
 
-// SAFETY: the tasks write disjoint elements (see `SharedOut`), and nothing reads `out` during the pass.
-unsafe impl Send for SharedOut<'_> {}
-// SAFETY: as above.
-unsafe impl Sync for SharedOut<'_> {}
-
-impl<'a> SharedOut<'a> {
-    fn new(out: &'a mut [PairOut]) -> Self {
-        Self {
-            ptr: out.as_mut_ptr(),
-            len: out.len(),
-            _out: PhantomData,
-        }
-    }
-
-    /// Set `out[s]`.
-    ///
-    /// # Safety
-    /// No other thread may access `out[s]` during the pass: `s` must be the slot of a pair of the caller's
-    /// task.
-    #[inline(always)]
-    unsafe fn set(&self, s: usize, v: PairOut) {
-        assert!(s < self.len);
-        // SAFETY: in bounds (checked), and exclusive by the caller's contract.
-        unsafe { self.ptr.add(s).write(v) }
-    }
-}
-
-/// What one task works on: its pairs (their histories, ends and slots), the shared outputs and its
-/// rows' sums.
-struct TaskOut<'a, 'o> {
-    pairs: &'a mut [PairState],
-    ends: &'a mut [[u32; 2]],
-    slot: &'a [u32],
-    out: &'a SharedOut<'o>,
-    sums: &'a mut [RowSum],
-    monitor: bool,
-}
-
-/// The pair pass over all rows.
-pub fn pair_pass<L: PairLaw>(law: &L, inp: &PassInputs, a: PassArrays, monitor: bool) {
-    let n = a.rows.len();
-    let out = SharedOut::new(a.out);
-    let m = a.pairs.len();
-    let t = TaskOut {
-        pairs: a.pairs,
-        ends: &mut a.ends[..m],
-        slot: &a.slot[..m],
-        out: &out,
-        sums: a.rows,
-        monitor,
-    };
-    rows_pass(law, inp, 0..n, a.row_start, t);
-}
-
-/// The pair pass over rows `rows` (recursively split at row boundaries, in parallel).
-fn rows_pass<L: PairLaw>(
+/// The pair pass over rows `rows`, whose pairs are `t.pairs` (SPEC 2.2); `inp` starts at particle
+/// `rows.start`.
+///
+/// # Safety
+/// No other thread may access the `out` slots of `t.slot` during the pass.
+pub(crate) unsafe fn pair_rows<L: PairLaw>(
     law: &L,
     inp: &PassInputs,
     rows: Range<usize>,
-    row_start: &[u32],
     t: TaskOut,
 ) {
-    if rows.len() <= ROWS_PER_TASK {
-        if wide_lanes() {
-            // SAFETY: the processor has AVX (just checked).
-            unsafe { task_wide(law, inp, rows, t) };
-        } else {
-            task::<L, false>(law, inp, rows, t);
-        }
-        return;
+    if wide_lanes() {
+        // SAFETY: the processor has AVX (just checked).
+        unsafe { task_wide(law, inp, rows, t) };
+    } else {
+        task::<L, false>(law, inp, rows, t);
     }
-    let mid = rows.start + rows.len() / 2;
-    let split = (row_start[mid] - row_start[rows.start]) as usize;
-    let (pa, pb) = t.pairs.split_at_mut(split);
-    let (ja, jb) = t.ends.split_at_mut(split);
-    let (la, lb) = t.slot.split_at(split);
-    let (sa, sb) = t.sums.split_at_mut(mid - rows.start);
-    let (out, monitor) = (t.out, t.monitor);
-    let ta = TaskOut {
-        pairs: pa,
-        ends: ja,
-        slot: la,
-        out,
-        sums: sa,
-        monitor,
-    };
-    let tb = TaskOut {
-        pairs: pb,
-        ends: jb,
-        slot: lb,
-        out,
-        sums: sb,
-        monitor,
-    };
-    rayon::join(
-        || rows_pass(law, inp, rows.start..mid, row_start, ta),
-        || rows_pass(law, inp, mid..rows.end, row_start, tb),
-    );
 }
 
 /// A task compiled for AVX, with the four-lane kernel.
@@ -191,13 +111,12 @@ fn task<L: PairLaw, const WIDE: bool>(
         let mut np = 0;
         for (k, e) in block.clone().zip(&mut t.ends[block]) {
             let [i, pj] = *e;
-            let (i, j) = (i as usize, (pj & !TOUCHED) as usize);
+            let (i, j) = (i as usize - first, (pj & !TOUCHED) as usize - first);
             let d = pos[j] - pos[i];
             let reach = radius[i] + radius[j];
             let touching = d.length_squared() < reach * reach;
             pending[np] = Pending {
                 k: k as u32,
-                r: i.wrapping_sub(first) as u32,
                 i: i as u32,
                 j: j as u32,
             };
@@ -212,7 +131,7 @@ fn task<L: PairLaw, const WIDE: bool>(
                     let st = &mut t.pairs[k];
                     st.shear = DVec3::ZERO;
                     st.normal = DVec3::ZERO;
-                    // SAFETY: `slot[k]` belongs to pair k of this task (see `SharedOut`).
+                    // SAFETY: `slot[k]` belongs to pair k of this pass (see `TaskOut`).
                     unsafe { t.out.set(t.slot[k] as usize, PairOut::default()) };
                 }
             }
@@ -293,12 +212,12 @@ fn store(
     let st = &mut t.pairs[p.k as usize];
     st.shear = shear;
     st.normal = normal;
-    // SAFETY: the slot of pair k of this task (see `SharedOut`).
+    // SAFETY: the slot of pair k of this pass (see `TaskOut`).
     unsafe {
         t.out
             .set(t.slot[p.k as usize] as usize, PairOut { force, torque_j })
     };
-    let s = &mut t.sums[p.r as usize];
+    let s = &mut t.sums[p.i as usize];
     s.force -= force;
     s.torque += torque_i;
     if t.monitor {

@@ -1,15 +1,15 @@
-//! The DEM world and its time step (SPEC 2.4, 2.6): a pair pass computes every contact once, in parallel;
-//! a gather pass lets each particle sum its contact forces in a fixed order (by partner index), adds wall and
-//! held external forces, applies local damping and integrates (leapfrog). Global sums use fixed-size chunks
-//! combined in index order, so the result never depends on the number of threads.
+//! The DEM world and its time step (SPEC 2.4, 2.6): a pair pass computes every contact once; a gather pass
+//! lets each particle sum its contact forces in a fixed order (by partner index), adds wall and held
+//! external forces, applies local damping and integrates (leapfrog). Both run in parallel over blocks of
+//! particles (see `blocks`). Global sums use fixed-size chunks combined in index order, so the result never
+//! depends on the number of threads.
 
-use super::contacts::{Contacts, PairOut, RowSum};
+use super::blocks::{StepData, Team, run_step};
+use super::contacts::Contacts;
+use super::gather::{ChunkSums, Fixed, GatherParams};
 use super::law::{ContactLaw, PairLaw};
-use super::pair_pass::{PassInputs, pair_pass};
 use super::particles::Particles;
-use super::walls::{WallLoad, Walls};
-use glam::DVec3;
-use rayon::prelude::*;
+use super::walls::Walls;
 use serde::{Deserialize, Serialize};
 
 /// Particles per gather task: fixed, so that every global sum has the same association order.
@@ -67,17 +67,6 @@ impl StepStats {
     }
 }
 
-#[derive(Debug, Clone, Copy, Default)]
-struct ChunkSums {
-    wall: WallLoad,
-    net: f64,
-    contact: f64,
-    contacts: u64,
-    ke: f64,
-    max_disp2: f64,
-    runaway: Option<(usize, &'static str)>,
-}
-
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct World {
     pub particles: Particles,
@@ -102,6 +91,8 @@ pub struct World {
     pub monitor: bool,
     #[serde(skip)]
     sums: Vec<ChunkSums>,
+    #[serde(skip)]
+    team: Team,
 }
 
 /// Critical-step scale sqrt(m(R_min)/K_n,max) (SPEC 2.4); dt = c times this.
@@ -138,6 +129,7 @@ impl World {
             stats: StepStats::default(),
             monitor: true,
             sums: Vec::new(),
+            team: Team::default(),
         }
     }
 
@@ -208,17 +200,12 @@ impl World {
     /// (the neighbour list is built first if due); nothing moves. For benchmarks and diagnostics: `step`
     /// runs it itself.
     pub fn contact_pass(&mut self) {
-        self.ensure_list();
-        match self.law {
-            ContactLaw::RadiusScaled(l) => self.pair_pass(&l),
-            ContactLaw::Global(l) => self.pair_pass(&l),
-        }
+        self.pass(false);
     }
 
     /// One time step.
     pub fn step(&mut self) -> Result<(), DemError> {
-        self.contact_pass();
-        self.gather_and_integrate();
+        self.pass(true);
         let mut total = ChunkSums::default();
         for s in &self.sums {
             total.wall.add(&s.wall);
@@ -260,164 +247,58 @@ impl World {
         Ok(())
     }
 
-    fn pair_pass<L: PairLaw>(&mut self, law: &L) {
-        let p = &self.particles;
-        let n = p.len();
-        let inp = PassInputs {
-            pos: &p.pos[..n],
-            vel: &p.vel[..n],
-            omega: &p.omega[..n],
-            radius: &p.radius[..n],
-            mass: &p.mass[..n],
-            dt: self.dt,
-        };
-        pair_pass(law, &inp, self.contacts.pass_arrays(), self.monitor);
-    }
-
-    fn gather_and_integrate(&mut self) {
-        let n = self.particles.len();
-        self.sums.resize(n.div_ceil(CHUNK), ChunkSums::default());
-        let dt = self.dt;
-        let alpha = self.damping;
-        let monitor = self.monitor;
-        let wall_law = self.wall_law;
-        let (lo, hi) = (self.walls.lo, self.walls.hi);
-        let vmax2 = (0.1 * self.r_min / dt).powi(2);
-        let contacts = &self.contacts;
-        let (out, owner, incoming_start) = (
-            &contacts.out[..],
-            &contacts.owner[..contacts.out.len()],
-            &contacts.incoming_start[..n + 1],
-        );
-        let p = &mut self.particles;
-        let fixed = Fixed {
-            radius: &p.radius[..n],
-            inv_mass: &p.inv_mass[..n],
-            inv_inertia: &p.inv_inertia[..n],
-            mass: &p.mass[..n],
-            ext_force: &p.ext_force[..n],
-            ext_torque: &p.ext_torque[..n],
-            ref_pos: &contacts.ref_pos[..n],
-            rows: &contacts.rows[..n],
-        };
-        p.pos
-            .par_chunks_mut(CHUNK)
-            .zip(p.vel.par_chunks_mut(CHUNK))
-            .zip(p.omega.par_chunks_mut(CHUNK))
-            .zip(self.sums.par_iter_mut())
-            .enumerate()
-            .for_each(|(c, (((xs, vs), ws), sums))| {
-                *sums = ChunkSums::default();
-                let base = c * CHUNK;
-                let m = xs.len();
-                let (vs, ws) = (&mut vs[..m], &mut ws[..m]);
-                let f = fixed.chunk(base..base + m);
-                // Each particle sums its partners below it by ascending index (an open pair adds zero),
-                // then the row sum of its partners above it: a fixed order for every particle, whatever the
-                // thread count. The first sums run as one flat loop over the chunk's outputs (they are
-                // stored by owner), which has no per-particle trip count to mispredict.
-                let mut acc = [PairOut::default(); CHUNK];
-                let slots = incoming_start[base] as usize..incoming_start[base + m] as usize;
-                for (o, &j) in out[slots.clone()].iter().zip(&owner[slots]) {
-                    let a = &mut acc[j as usize - base];
-                    a.force += o.force;
-                    a.torque_j += o.torque_j;
-                }
-                for k in 0..m {
-                    let g = base + k;
-                    let r = f.radius[k];
-                    let row = &f.rows[k];
-                    let mut force = acc[k].force + row.force;
-                    let mut torque = acc[k].torque_j + row.torque;
-                    let x = xs[k];
-                    let kw = wall_law.stiffness(r);
-                    for a in 0..3 {
-                        // SPEC 2.3: frictionless sphere–wall spring, normal force only.
-                        let d_lo = r - (x[a] - lo[a]);
-                        if d_lo > 0.0 {
-                            let fw = kw * d_lo;
-                            force[a] += fw;
-                            sums.wall.force[2 * a] += fw;
-                            sums.wall.contacts[2 * a] += 1;
-                            sums.wall.stiffness[2 * a] += kw;
-                        }
-                        let d_hi = r - (hi[a] - x[a]);
-                        if d_hi > 0.0 {
-                            let fw = kw * d_hi;
-                            force[a] -= fw;
-                            sums.wall.force[2 * a + 1] += fw;
-                            sums.wall.contacts[2 * a + 1] += 1;
-                            sums.wall.stiffness[2 * a + 1] += kw;
-                        }
-                    }
-                    force += f.ext_force[k];
-                    torque += f.ext_torque[k];
-                    let (v, w) = (vs[k], ws[k]);
-                    // SPEC 2.4: local damping −α·|F_i|·sign(v_i) per component, v the half-step velocity.
-                    let fd = force - damping(alpha, force, v);
-                    let td = torque - damping(alpha, torque, w);
-                    let v = v + dt * f.inv_mass[k] * fd;
-                    let w = w + dt * f.inv_inertia[k] * td;
-                    let x = x + dt * v;
-                    vs[k] = v;
-                    ws[k] = w;
-                    xs[k] = x;
-                    if monitor {
-                        sums.net += force.length();
-                        sums.contact += row.contact_force;
-                        sums.contacts += row.contacts as u64;
-                        sums.ke += 0.5 * f.mass[k] * v.length_squared()
-                            + 0.5 * w.length_squared() / f.inv_inertia[k];
-                    }
-                    if sums.runaway.is_none() {
-                        // A NaN or infinity anywhere in x or ω makes the sum non-finite.
-                        if !(x.x + x.y + x.z + w.x + w.y + w.z).is_finite() {
-                            sums.runaway = Some((g, "has a non-finite state"));
-                        } else if v.length_squared() > vmax2 {
-                            sums.runaway = Some((g, "moves more than 0.1·R_min in one step"));
-                        }
-                    }
-                    sums.max_disp2 = sums.max_disp2.max((x - f.ref_pos[k]).length_squared());
-                }
-            });
-    }
-}
-
-/// The particle fields the gather reads, all of one length.
-struct Fixed<'a> {
-    radius: &'a [f64],
-    inv_mass: &'a [f64],
-    inv_inertia: &'a [f64],
-    mass: &'a [f64],
-    ext_force: &'a [DVec3],
-    ext_torque: &'a [DVec3],
-    ref_pos: &'a [DVec3],
-    rows: &'a [RowSum],
-}
-
-impl<'a> Fixed<'a> {
-    /// The same fields for particles `r`, all of length `r.len()`.
-    #[inline(always)]
-    fn chunk(&self, r: std::ops::Range<usize>) -> Fixed<'a> {
-        let m = r.len();
-        Fixed {
-            radius: &self.radius[r.clone()][..m],
-            inv_mass: &self.inv_mass[r.clone()][..m],
-            inv_inertia: &self.inv_inertia[r.clone()][..m],
-            mass: &self.mass[r.clone()][..m],
-            ext_force: &self.ext_force[r.clone()][..m],
-            ext_torque: &self.ext_torque[r.clone()][..m],
-            ref_pos: &self.ref_pos[r.clone()][..m],
-            rows: &self.rows[r][..m],
+    /// The pair pass, and the gather if `gather`, of one step (the neighbour list is built first if due).
+    fn pass(&mut self, gather: bool) {
+        self.ensure_list();
+        match self.law {
+            ContactLaw::RadiusScaled(l) => self.pass_with(&l, gather),
+            ContactLaw::Global(l) => self.pass_with(&l, gather),
         }
     }
-}
 
-/// α·|F_i|·sign(v_i) per component, sign(0) = 0: |F_i|·α with the sign of v_i, or +0 where v_i = 0.
-#[inline(always)]
-fn damping(alpha: f64, f: DVec3, v: DVec3) -> DVec3 {
-    let m = (alpha * f.abs()).copysign(v);
-    DVec3::select(v.cmpeq(DVec3::ZERO), DVec3::ZERO, m)
+    fn pass_with<L: PairLaw>(&mut self, law: &L, gather: bool) {
+        let n = self.particles.len();
+        self.sums.resize(n.div_ceil(CHUNK), ChunkSums::default());
+        let params = GatherParams {
+            dt: self.dt,
+            alpha: self.damping,
+            monitor: self.monitor,
+            wall_law: self.wall_law,
+            lo: self.walls.lo,
+            hi: self.walls.hi,
+            vmax2: (0.1 * self.r_min / self.dt).powi(2),
+        };
+        let c = self.contacts.step_arrays();
+        let p = &mut self.particles;
+        let d = StepData {
+            pos: &mut p.pos[..],
+            vel: &mut p.vel[..],
+            omega: &mut p.omega[..],
+            radius: &p.radius[..],
+            mass: &p.mass[..],
+            fixed: Fixed {
+                radius: &p.radius[..n],
+                inv_mass: &p.inv_mass[..n],
+                inv_inertia: &p.inv_inertia[..n],
+                mass: &p.mass[..n],
+                ext_force: &p.ext_force[..n],
+                ext_torque: &p.ext_torque[..n],
+                ref_pos: &c.ref_pos[..n],
+            },
+            row_start: c.row_start,
+            pairs: c.pairs,
+            ends: c.ends,
+            slot: c.slot,
+            out: c.out,
+            rows: c.rows,
+            owner: c.owner,
+            incoming_start: c.incoming_start,
+            sums: &mut self.sums[..],
+            dt: self.dt,
+            monitor: self.monitor,
+        };
+        run_step(&mut self.team, law, d, gather.then_some(params));
+    }
 }
 
 #[cfg(test)]
@@ -426,6 +307,7 @@ mod tests {
     use crate::dem::lanes::{NARROW_ONLY, wide_lanes};
     use crate::dem::law::RadiusScaled;
     use crate::dem::walls::WallControl;
+    use glam::DVec3;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
     use std::sync::atomic::Ordering;
@@ -433,8 +315,13 @@ mod tests {
     /// 512 spheres on a jittered lattice, pressed by a moving wall, with friction, normal damping and
     /// random spins: contacts open, close, stick and slide.
     fn world() -> World {
+        world_of(8)
+    }
+
+    /// `side`³ spheres.
+    fn world_of(side: usize) -> World {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let (side, s) = (8, 2e-5);
+        let s = 2e-5;
         let mut pos = Vec::new();
         let mut radius = Vec::new();
         for k in 0..side * side * side {
@@ -500,5 +387,30 @@ mod tests {
         );
         assert!(wide.rebuilds > 1, "rebuilds: {}", wide.rebuilds);
         assert_eq!(bits(&wide), bits(&narrow));
+    }
+
+    #[test]
+    fn every_thread_count_gives_the_same_bits() {
+        // 1,728 spheres: 7 chunks, so up to 7 blocks, cut at different places for each thread count.
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let mut w = world_of(12);
+                w.run(300).unwrap();
+                w
+            })
+        };
+        let one = run(1);
+        assert!(one.rebuilds > 1, "rebuilds: {}", one.rebuilds);
+        for threads in [2, 3, 7, 9] {
+            let w = run(threads);
+            assert_eq!(bits(&one), bits(&w), "{threads} threads");
+            assert_eq!(one.stats, w.stats, "{threads} threads");
+            assert_eq!(one.walls.lo, w.walls.lo);
+            assert_eq!(one.walls.hi, w.walls.hi);
+        }
     }
 }
