@@ -1,7 +1,8 @@
 //! The parallel layout of a step (SPEC 2.6). The particles are cut into one block of whole gather chunks
 //! per thread, of about equal work. Each thread runs the pair pass of its block's rows, then the gather of
 //! its block. A row's pairs reach only particles at or above it, so a block's gather waits only for the
-//! pair passes of the blocks before it, and nothing else waits within the step: one fork–join per step, and
+//! pair passes of the blocks before it, and only for its chunks that have pairs with them (integrated
+//! last); nothing else waits within the step: one fork–join per step, and
 //! each thread works on the same pairs and particles (already in its cache) step after step. Every pair and
 //! every chunk is computed the same way wherever the cuts fall, so the result does not depend on the number
 //! of threads.
@@ -154,6 +155,7 @@ pub(crate) struct StepData<'a> {
     pub rows: &'a mut [RowSum],
     pub owner: &'a [u32],
     pub incoming_start: &'a [u32],
+    pub first_row: &'a [u32],
     pub sums: &'a mut [ChunkSums],
     pub dt: f64,
     pub monitor: bool,
@@ -175,6 +177,7 @@ struct Shared<'a> {
     rows: SharedSlice<'a, RowSum>,
     owner: &'a [u32],
     incoming_start: &'a [u32],
+    first_row: &'a [u32],
     sums: SharedSlice<'a, ChunkSums>,
     dt: f64,
     monitor: bool,
@@ -198,6 +201,7 @@ pub(crate) fn run_step<L: PairLaw>(
             && d.row_start.len() == n + 1
             && d.incoming_start.len() == n + 1
             && d.sums.len() == n.div_ceil(CHUNK)
+            && d.first_row.len() == n.div_ceil(CHUNK)
     );
     let m = d.pairs.len();
     assert!(d.ends.len() == m && d.slot.len() == m && d.out.len() == m && d.owner.len() == m);
@@ -218,6 +222,7 @@ pub(crate) fn run_step<L: PairLaw>(
         rows: SharedSlice::new(d.rows),
         owner: d.owner,
         incoming_start: d.incoming_start,
+        first_row: d.first_row,
         sums: SharedSlice::new(d.sums),
         dt: d.dt,
         monitor: d.monitor,
@@ -241,7 +246,8 @@ pub(crate) fn run_step<L: PairLaw>(
 /// - block b's pair pass reads particles from its first row on and writes its rows' pairs, ends and row
 ///   sums and its pairs' `out` slots (a permutation: no two pairs share one);
 /// - block b's gather writes its own particles and chunk sums and reads its row sums and the `out` slots
-///   of its incoming pairs, all written by the pair passes of blocks ≤ b, which it waits for.
+///   of its incoming pairs, all written by the pair passes of blocks ≤ b: those of a chunk whose incoming
+///   pairs all start in block b's rows right away, the others after waiting for the blocks before.
 ///
 /// So a particle of block b is read by the pair passes of blocks ≤ b only, all finished before b's gather
 /// writes it; no later block reads it.
@@ -280,10 +286,8 @@ unsafe fn block<L: PairLaw>(
     }
     let Some(g) = gather else { return };
     team.signal(b);
-    team.wait_before(b);
     let chunks = lo / CHUNK..hi.div_ceil(CHUNK);
-    // SAFETY: see the schedule above: block b's particles, row sums and chunk sums are its own now, and
-    // the `out` slots of its incoming pairs are written.
+    // SAFETY: see the schedule above: block b's particles, row sums and chunk sums are its own now.
     let (xs, vs, ws, rows, sums) = unsafe {
         (
             s.pos.get_mut(lo..hi),
@@ -293,23 +297,35 @@ unsafe fn block<L: PairLaw>(
             s.sums.get_mut(chunks.clone()),
         )
     };
-    for (c, sum) in chunks.zip(sums) {
-        let (a, e) = (c * CHUNK, ((c + 1) * CHUNK).min(n));
-        let slots = s.incoming_start[a] as usize..s.incoming_start[e] as usize;
-        // SAFETY: as above.
-        let out = unsafe { s.out.get(slots.clone()) };
-        let k = a - lo..e - lo;
-        *sum = gather_chunk(
-            g,
-            a,
-            &mut xs[k.clone()],
-            &mut vs[k.clone()],
-            &mut ws[k.clone()],
-            &s.fixed.chunk(a..e),
-            &rows[k],
-            out,
-            &s.owner[slots],
-        );
+    // The chunks whose incoming pairs all come from this block's rows first; then, once the blocks before
+    // have done their pair passes (usually by then), the chunks that have pairs with them.
+    let own = |c: usize| s.first_row[c] as usize >= lo;
+    for after_wait in [false, true] {
+        if after_wait {
+            team.wait_before(b);
+        }
+        for (c, sum) in chunks.clone().zip(sums.iter_mut()) {
+            if own(c) == after_wait {
+                continue;
+            }
+            let (a, e) = (c * CHUNK, ((c + 1) * CHUNK).min(n));
+            let slots = s.incoming_start[a] as usize..s.incoming_start[e] as usize;
+            // SAFETY: the `out` slots of the chunk's incoming pairs are written: by this block's pair pass
+            // (own chunks) or by those of the blocks before (after the wait).
+            let out = unsafe { s.out.get(slots.clone()) };
+            let k = a - lo..e - lo;
+            *sum = gather_chunk(
+                g,
+                a,
+                &mut xs[k.clone()],
+                &mut vs[k.clone()],
+                &mut ws[k.clone()],
+                &s.fixed.chunk(a..e),
+                &rows[k],
+                out,
+                &s.owner[slots],
+            );
+        }
     }
 }
 

@@ -2,6 +2,7 @@
 //! (i ascending, then j ascending). The history is keyed by the pair (i, j): it survives rebuilds and
 //! checkpoints and is dropped when the contact opens.
 
+use super::world::CHUNK;
 use crate::geometry::pairs_within;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -63,6 +64,10 @@ pub struct Contacts {
     /// The particle each entry of `out` belongs to (its pair's j), ascending.
     #[serde(skip)]
     pub owner: Vec<u32>,
+    /// Per chunk of `CHUNK` particles, the lowest row (first particle) among the pairs of its particles as
+    /// second particle (`u32::MAX` if none): the chunk's gather needs the pair passes of rows from there on.
+    #[serde(skip)]
+    pub(crate) first_row: Vec<u32>,
     /// Each pair's [i, j], with `TOUCHED` set in j while the pair may hold a history or a non-zero output:
     /// the pair pass tests contact from this compact array and reads a pair's history only when needed.
     #[serde(skip)]
@@ -155,6 +160,12 @@ impl Contacts {
             let held = p.shear != DVec3::ZERO || p.normal != DVec3::ZERO;
             [p.i, p.j | if held { TOUCHED } else { 0 }]
         }));
+        self.first_row.clear();
+        self.first_row.resize(n.div_ceil(CHUNK), u32::MAX);
+        for p in &self.pairs {
+            let r = &mut self.first_row[p.j as usize / CHUNK];
+            *r = (*r).min(p.i);
+        }
         self.owner.clear();
         self.owner.resize(self.pairs.len(), 0);
         for j in 0..n {
@@ -172,6 +183,7 @@ impl Contacts {
             && self.slot.len() == m
             && self.owner.len() == m
             && self.ends.len() == m
+            && self.first_row.len() == n.div_ceil(CHUNK)
     }
 
     /// The arrays a step works on.
@@ -186,13 +198,14 @@ impl Contacts {
             rows: &mut self.rows,
             owner: &self.owner[..m],
             incoming_start: &self.incoming_start,
+            first_row: &self.first_row,
             ref_pos: &self.ref_pos,
         }
     }
 }
 
 /// Borrowed pieces of `Contacts` for a step: the pair pass's (row starts, pairs, ends, slots, outputs, row
-/// sums) and the gather's (owners, incoming starts, reference positions).
+/// sums) and the gather's (owners, incoming starts, first rows, reference positions).
 pub(crate) struct StepArrays<'a> {
     pub row_start: &'a [u32],
     pub pairs: &'a mut [PairState],
@@ -202,5 +215,6 @@ pub(crate) struct StepArrays<'a> {
     pub rows: &'a mut [RowSum],
     pub owner: &'a [u32],
     pub incoming_start: &'a [u32],
+    pub first_row: &'a [u32],
     pub ref_pos: &'a [DVec3],
 }

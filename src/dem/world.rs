@@ -293,6 +293,7 @@ impl World {
             rows: c.rows,
             owner: c.owner,
             incoming_start: c.incoming_start,
+            first_row: c.first_row,
             sums: &mut self.sums[..],
             dt: self.dt,
             monitor: self.monitor,
