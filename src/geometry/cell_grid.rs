@@ -100,17 +100,38 @@ impl CellGrid {
         (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
     }
 
+    /// How many binned points the 27 cells around `p` hold (the calls of `for_each_near`).
+    pub fn count_near(&self, p: DVec3) -> usize {
+        let c = self.cell_of(p);
+        let range = |k: usize, n: usize| k.saturating_sub(1)..=(k + 1).min(n - 1);
+        let (xs, mut count) = (range(c[0], self.dims[0]), 0);
+        for z in range(c[2], self.dims[2]) {
+            for y in range(c[1], self.dims[1]) {
+                // The cells of one row in x are contiguous.
+                let (a, b) = (
+                    self.linear([*xs.start(), y, z]),
+                    self.linear([*xs.end(), y, z]),
+                );
+                count += (self.starts[b + 1] - self.starts[a]) as usize;
+            }
+        }
+        count
+    }
+
     /// Calls `f(j)` for every binned point in the 27 cells around `p`, cell by cell.
     pub fn for_each_near(&self, p: DVec3, mut f: impl FnMut(u32)) {
         let c = self.cell_of(p);
         let range = |k: usize, n: usize| k.saturating_sub(1)..=(k + 1).min(n - 1);
+        let xs = range(c[0], self.dims[0]);
         for z in range(c[2], self.dims[2]) {
             for y in range(c[1], self.dims[1]) {
-                for x in range(c[0], self.dims[0]) {
-                    let l = self.linear([x, y, z]);
-                    for &j in &self.items[self.starts[l] as usize..self.starts[l + 1] as usize] {
-                        f(j);
-                    }
+                // The cells of one row in x hold one contiguous run of items.
+                let (a, b) = (
+                    self.linear([*xs.start(), y, z]),
+                    self.linear([*xs.end(), y, z]),
+                );
+                for &j in &self.items[self.starts[a] as usize..self.starts[b + 1] as usize] {
+                    f(j);
                 }
             }
         }
@@ -186,15 +207,17 @@ pub fn pairs_within(centres: &[DVec3], radii: &[f64], extra: f64) -> PairList {
             for i in lo..hi {
                 let start = partners.len();
                 let (xi, ri) = (centres[i], radii[i]);
+                // Every candidate is written and only a partner advances the end: the tests j > i (half
+                // of the candidates, in no order) and of the distance have no branch to mispredict.
+                partners.resize(start + grid.count_near(xi), 0);
+                let mut end = start;
                 grid.for_each_near(xi, |j| {
-                    let j = j as usize;
-                    if j > i {
-                        let cut = ri + radii[j] + extra;
-                        if (centres[j] - xi).length_squared() < cut * cut {
-                            partners.push(j as u32);
-                        }
-                    }
+                    let cut = ri + radii[j as usize] + extra;
+                    let near = (centres[j as usize] - xi).length_squared() < cut * cut;
+                    partners[end] = j;
+                    end += (near & (j as usize > i)) as usize;
                 });
+                partners.truncate(end);
                 partners[start..].sort_unstable();
                 counts.push((partners.len() - start) as u32);
             }
