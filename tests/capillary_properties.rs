@@ -5,7 +5,7 @@ use proptest::prelude::*;
 use std::f64::consts::PI;
 use unsatdem::capillary::{
     Cap, Lattice, LatticeScratch, LineCap, hemisphere_caps, lattice_interface,
-    lattice_interface_baseline, lattice_interface_in, meniscus_radius, toroidal_bridge,
+    lattice_interface_in, lattice_interface_with, Kernels, meniscus_radius, toroidal_bridge,
     toroidal_curvature, toroidal_roots, triangle_angles,
 };
 
@@ -117,15 +117,17 @@ proptest! {
         prop_assert_eq!(got.n_caps as usize, caps.len());
     }
 
-    /// The AVX2 build and the baseline build give bitwise the same interface.
+    /// The AVX-512, AVX2 and baseline builds give bitwise the same interface (those this CPU runs).
     #[test]
     fn vector_and_baseline_kernels_agree_bitwise(caps in caps_strategy(30), rule in line_rule()) {
         let lat = Lattice::new(4001);
         let mut a = LatticeScratch::new(&lat);
         let mut b = LatticeScratch::new(&lat);
         let x = lattice_interface_in(&mut a, &lat, &caps, 1e-5, 5e4, GAMMA, rule);
-        let y = lattice_interface_baseline(&mut b, &lat, &caps, 1e-5, 5e4, GAMMA, rule);
-        prop_assert_eq!(x, y);
+        for k in Kernels::available() {
+            let y = lattice_interface_with(k, &mut b, &lat, &caps, 1e-5, 5e4, GAMMA, rule);
+            prop_assert_eq!(x, y, "{:?}", k);
+        }
         // Scratch reuse leaves no trace.
         let z = lattice_interface_in(&mut b, &lat, &caps, 1e-5, 5e4, GAMMA, rule);
         prop_assert_eq!(x, z);

@@ -119,23 +119,64 @@ pub fn lattice_interface_in(
     line_cap: LineCap,
 ) -> ParticleInterface {
     let job = Job::new(caps, radius, suction, gamma, line_cap);
-    integrate(scratch, lattice, job, has_avx2())
+    integrate(scratch, lattice, job, Kernels::best())
 }
 
-/// Whether the AVX2 kernels can run here (the detection result is cached by std).
-fn has_avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
+/// Which build of the two hot loops runs (all give bitwise the same results).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kernels {
+    /// The baseline instruction set (SSE2 on x86-64).
+    Baseline,
+    /// AVX2, four points per vector.
+    Avx2,
+    /// AVX-512F, eight points per vector.
+    Avx512,
+}
+
+impl Kernels {
+    /// The widest build this CPU runs (the detection result is cached by std).
+    pub fn best() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return Kernels::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Kernels::Avx2;
+            }
+        }
+        Kernels::Baseline
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
+
+    /// Every build this CPU runs, narrowest first.
+    pub fn available() -> Vec<Self> {
+        [Kernels::Baseline, Kernels::Avx2, Kernels::Avx512]
+            .into_iter()
+            .filter(|&k| k <= Self::best())
+            .collect()
     }
 }
 
-/// `lattice_interface_in` on the baseline instruction set only (to check that both builds agree).
-pub fn lattice_interface_baseline(
+impl PartialOrd for Kernels {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+impl Ord for Kernels {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        (*self as u8).cmp(&(*o as u8))
+    }
+}
+
+/// `lattice_interface_in` with the given build of the hot loops, which must be one of
+/// `Kernels::available()` (to check that the builds agree).
+///
+/// # Panics
+/// If this CPU cannot run `kernels`.
+#[allow(clippy::too_many_arguments)]
+pub fn lattice_interface_with(
+    kernels: Kernels,
     scratch: &mut LatticeScratch,
     lattice: &Lattice,
     caps: &[Cap],
@@ -144,8 +185,9 @@ pub fn lattice_interface_baseline(
     gamma: f64,
     line_cap: LineCap,
 ) -> ParticleInterface {
+    assert!(kernels <= Kernels::best(), "{kernels:?} cannot run here");
     let job = Job::new(caps, radius, suction, gamma, line_cap);
-    integrate(scratch, lattice, job, false)
+    integrate(scratch, lattice, job, kernels)
 }
 
 /// α = atan2(|u × n|, u·n), accurate at every angle (SPEC 3.5).
@@ -157,7 +199,7 @@ fn integrate(
     scratch: &mut LatticeScratch,
     lattice: &Lattice,
     job: Job,
-    avx2: bool,
+    build: Kernels,
 ) -> ParticleInterface {
     let caps = job.caps;
     if caps.is_empty() {
@@ -176,6 +218,8 @@ fn integrate(
         scratch.caps.push(CapTest {
             axis: c.axis,
             theta: c.theta,
+            sin_theta: st,
+            cos_theta: ct,
             cos_in: if c.theta > delta {
                 ct * cd + st * sd
             } else {
@@ -204,13 +248,15 @@ fn integrate(
         for span in &scratch.spans {
             let (a, b) = (span.start, span.end);
             let (st, x, y, z) = (&mut state[a..b], &xs[a..b], &ys[a..b], &zs[a..b]);
-            #[cfg(target_arch = "x86_64")]
-            if avx2 {
-                // SAFETY: `avx2` is true only where the CPU supports AVX2.
-                unsafe { kernels::avx2::apply_cap(st, x, y, z, c, k as u64) };
-                continue;
+            match build {
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: `build` is never above `Kernels::best()`, what the CPU supports.
+                Kernels::Avx512 => unsafe { kernels::avx512::apply_cap(st, x, y, z, c, k as u64) },
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: as above.
+                Kernels::Avx2 => unsafe { kernels::avx2::apply_cap(st, x, y, z, c, k as u64) },
+                _ => kernels::apply_cap(st, x, y, z, c, k as u64),
             }
-            kernels::apply_cap(st, x, y, z, c, k as u64);
         }
     }
 
@@ -223,15 +269,15 @@ fn integrate(
         let (st, x, y, z) = (&mut state[..full], &xs[..full], &ys[..full], &zs[..full]);
         let lines = &mut scratch.line_points[..];
         let cs = lattice.chunk_sums();
-        #[cfg(target_arch = "x86_64")]
-        if avx2 {
-            // SAFETY: `avx2` is true only where the CPU supports AVX2.
-            unsafe { kernels::avx2::sum_points(&mut sums, st, x, y, z, cs, lines) }
-        } else {
-            kernels::sum_points(&mut sums, st, x, y, z, cs, lines)
+        match build {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `build` is never above `Kernels::best()`, what the CPU supports.
+            Kernels::Avx512 => unsafe { kernels::avx512::sum_points(&mut sums, st, x, y, z, cs, lines) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above.
+            Kernels::Avx2 => unsafe { kernels::avx2::sum_points(&mut sums, st, x, y, z, cs, lines) },
+            _ => kernels::sum_points(&mut sums, st, x, y, z, cs, lines),
         }
-        #[cfg(not(target_arch = "x86_64"))]
-        kernels::sum_points(&mut sums, st, x, y, z, cs, lines)
     };
     let nl = kernels::sum_tail(
         &mut sums,
@@ -241,7 +287,8 @@ fn integrate(
         &mut scratch.line_points,
         nl,
     );
-    let lane_sum = |a: &[f64; LANES]| (a[0] + a[1]) + (a[2] + a[3]);
+    let lane_sum =
+        |a: &[f64; LANES]| ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
     let sum_w = DVec3::new(lane_sum(&sums.x), lane_sum(&sums.y), lane_sum(&sums.z));
     let n_in: u64 = sums.inside.iter().sum();
     // Inside implies reached, so the line count is reached − inside.
@@ -257,8 +304,9 @@ fn integrate(
         let s = std::mem::take(&mut state[j]);
         let u = DVec3::new(xs[j], ys[j], zs[j]);
         let last = (s & CAP_MASK) as usize;
-        let k = if s & MULTI == 0 {
-            last
+        let (k, c, sin) = if s & MULTI == 0 {
+            let c = u.dot(scratch.caps[last].axis);
+            (last, c, sin_of(c))
         } else if s & MANY == 0 {
             choose_of_two(
                 &scratch.caps,
@@ -268,7 +316,9 @@ fn integrate(
                 last,
             )
         } else {
-            choose_line_cap(&scratch.caps, u, job.line_cap, last)
+            let k = choose_line_cap(&scratch.caps, u, job.line_cap, last);
+            let c = u.dot(scratch.caps[k].axis);
+            (k, c, sin_of(c))
         };
         if k != run_cap {
             if run_cap != usize::MAX {
@@ -276,8 +326,6 @@ fn integrate(
             }
             (run_cap, run) = (k, LineSums::default());
         }
-        let c = u.dot(scratch.caps[k].axis);
-        let sin = ((1.0 - c) * (1.0 + c)).sqrt();
         if sin > 0.0 {
             let inv = 1.0 / sin;
             run.inv_s += inv;
@@ -330,22 +378,40 @@ fn line_key(rule: LineCap, theta: f64, alpha: f64) -> f64 {
     }
 }
 
-/// `choose_line_cap` for a point reached by exactly two caps, `a` < `b`.
-fn choose_of_two(caps: &[CapTest], u: DVec3, rule: LineCap, a: usize, b: usize) -> usize {
+/// sin α from c = cos α (α ∈ [0, π]).
+#[inline(always)]
+fn sin_of(c: f64) -> f64 {
+    ((1.0 - c) * (1.0 + c)).sqrt()
+}
+
+/// Below this |gap| of the sines the exact angles decide (the sines' rounding is far below it).
+const SIN_GAP: f64 = 1e-10;
+
+/// `choose_line_cap` for a point reached by exactly two caps, `a` < `b`; also u·n and sin α of the cap
+/// chosen. On the contact line e_k = α_k − θ_k lies within ±δ (half a lattice spacing), where sin is
+/// monotonic, so sin e_k = sin α_k·cos θ_k − cos α_k·sin θ_k orders the keys as e_k does: no arccos is needed
+/// unless the two are within SIN_GAP, or a point is so near an axis that sin α is inaccurate.
+#[inline(always)]
+fn choose_of_two(caps: &[CapTest], u: DVec3, rule: LineCap, a: usize, b: usize) -> (usize, f64, f64) {
+    let (ca, cb) = (u.dot(caps[a].axis), u.dot(caps[b].axis));
+    let (sa, sb) = (sin_of(ca), sin_of(cb));
     if rule == LineCap::First {
-        return a;
+        return (a, ca, sa);
     }
-    let key = |c: &CapTest, alpha: f64| line_key(rule, c.theta, alpha);
-    let approx = |k: usize| key(&caps[k], acos_approx(u.dot(caps[k].axis).clamp(-1.0, 1.0)));
-    let (ka, kb) = (approx(a), approx(b));
-    if (ka - kb).abs() > 2.0 * ACOS_PAD {
-        return if kb > ka { b } else { a };
-    }
-    let (ea, eb) = (
-        key(&caps[a], angle(u, caps[a].axis)),
-        key(&caps[b], angle(u, caps[b].axis)),
-    );
-    if eb > ea { b } else { a }
+    let e = |c: &CapTest, cos_a: f64, sin_a: f64| sin_a * c.cos_theta - cos_a * c.sin_theta;
+    let (ea, eb) = (e(&caps[a], ca, sa), e(&caps[b], cb, sb));
+    // b wins when its key is larger: a smaller e (deepest) or a smaller |e| (nearest rim).
+    let gap = match rule {
+        LineCap::Deepest => ea - eb,
+        LineCap::Nearest | LineCap::First => ea.abs() - eb.abs(),
+    };
+    let pick_b = if gap.abs() > SIN_GAP && sa.min(sb) > 1e-3 {
+        gap > 0.0
+    } else {
+        let key = |c: &CapTest| line_key(rule, c.theta, angle(u, c.axis));
+        key(&caps[b]) > key(&caps[a])
+    };
+    if pick_b { (b, cb, sb) } else { (a, ca, sa) }
 }
 
 /// The cap whose τ a contact-line point in several rim bands takes (SPEC 3.5). Every cap reaching the

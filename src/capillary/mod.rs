@@ -25,7 +25,7 @@ pub use cap::Cap;
 pub use error::CapillaryError;
 pub use hemisphere::{BridgeGeometry, has_bridge, hemisphere_caps, meniscus_radius};
 pub use integrate::{
-    LatticeScratch, MAX_CAPS, half_spacing_angle, lattice_interface, lattice_interface_baseline,
+    LatticeScratch, MAX_CAPS, half_spacing_angle, lattice_interface, lattice_interface_with, Kernels,
     lattice_interface_in,
 };
 pub use interfaces::{
