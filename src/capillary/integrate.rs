@@ -37,14 +37,6 @@ struct LineSums {
     u: DVec3,
 }
 
-impl LineSums {
-    fn add(&mut self, o: &LineSums) {
-        self.inv_s += o.inv_s;
-        self.c_u += o.c_u;
-        self.u += o.u;
-    }
-}
-
 impl LatticeScratch {
     pub fn new(lattice: &Lattice) -> Self {
         Self {
@@ -295,10 +287,9 @@ fn integrate(
     let n_line = sums.reached.iter().sum::<u64>() - n_in;
 
     // Tangents of the line points (SPEC 3.6: τ = normalize(n_k − (u·n_k)·u), into the cap; not eq. B.3),
-    // summed per cap; a run of points of one cap is summed locally first. The states are cleared.
+    // summed per cap in point order. The states are cleared.
     scratch.line.clear();
     scratch.line.resize(caps.len(), LineSums::default());
-    let (mut run_cap, mut run) = (usize::MAX, LineSums::default());
     for &j in &scratch.line_points[..nl] {
         let j = j as usize;
         let s = std::mem::take(&mut state[j]);
@@ -320,21 +311,13 @@ fn integrate(
             let c = u.dot(scratch.caps[k].axis);
             (k, c, sin_of(c))
         };
-        if k != run_cap {
-            if run_cap != usize::MAX {
-                scratch.line[run_cap].add(&run);
-            }
-            (run_cap, run) = (k, LineSums::default());
-        }
         if sin > 0.0 {
             let inv = 1.0 / sin;
-            run.inv_s += inv;
-            run.c_u += (c * inv) * u;
-            run.u += inv * u;
+            let l = &mut scratch.line[k];
+            l.inv_s += inv;
+            l.c_u += (c * inv) * u;
+            l.u += inv * u;
         }
-    }
-    if run_cap != usize::MAX {
-        scratch.line[run_cap].add(&run);
     }
     let (mut sum_tau, mut sum_ut) = (DVec3::ZERO, DVec3::ZERO);
     for (c, ls) in scratch.caps.iter().zip(&scratch.line) {
