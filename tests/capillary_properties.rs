@@ -4,8 +4,8 @@ use glam::DVec3;
 use proptest::prelude::*;
 use std::f64::consts::PI;
 use unsatdem::capillary::{
-    Cap, Lattice, LatticeScratch, LineCap, hemisphere_caps, lattice_interface,
-    lattice_interface_in, lattice_interface_with, Kernels, meniscus_radius, toroidal_bridge,
+    Cap, Kernels, Lattice, LatticeScratch, LineCap, hemisphere_caps, lattice_interface,
+    lattice_interface_in, lattice_interface_with, meniscus_radius, toroidal_bridge,
     toroidal_curvature, toroidal_roots, triangle_angles,
 };
 

@@ -237,18 +237,16 @@ fn integrate(
             cos_rho,
             &mut scratch.spans,
         );
-        for span in &scratch.spans {
-            let (a, b) = (span.start, span.end);
-            let (st, x, y, z) = (&mut state[a..b], &xs[a..b], &ys[a..b], &zs[a..b]);
-            match build {
-                #[cfg(target_arch = "x86_64")]
-                // SAFETY: `build` is never above `Kernels::best()`, what the CPU supports.
-                Kernels::Avx512 => unsafe { kernels::avx512::apply_cap(st, x, y, z, c, k as u64) },
-                #[cfg(target_arch = "x86_64")]
-                // SAFETY: as above.
-                Kernels::Avx2 => unsafe { kernels::avx2::apply_cap(st, x, y, z, c, k as u64) },
-                _ => kernels::apply_cap(st, x, y, z, c, k as u64),
-            }
+        let pts = (&mut state[..], xs, ys, zs);
+        let spans = &scratch.spans[..];
+        match build {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `build` is never above `Kernels::best()`, what the CPU supports.
+            Kernels::Avx512 => unsafe { kernels::avx512::apply_cap(pts, spans, c, k as u64) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above.
+            Kernels::Avx2 => unsafe { kernels::avx2::apply_cap(pts, spans, c, k as u64) },
+            _ => kernels::apply_cap(pts, spans, c, k as u64),
         }
     }
 
@@ -264,10 +262,14 @@ fn integrate(
         match build {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `build` is never above `Kernels::best()`, what the CPU supports.
-            Kernels::Avx512 => unsafe { kernels::avx512::sum_points(&mut sums, st, x, y, z, cs, lines) },
+            Kernels::Avx512 => unsafe {
+                kernels::avx512::sum_points(&mut sums, st, x, y, z, cs, lines)
+            },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as above.
-            Kernels::Avx2 => unsafe { kernels::avx2::sum_points(&mut sums, st, x, y, z, cs, lines) },
+            Kernels::Avx2 => unsafe {
+                kernels::avx2::sum_points(&mut sums, st, x, y, z, cs, lines)
+            },
             _ => kernels::sum_points(&mut sums, st, x, y, z, cs, lines),
         }
     };
@@ -375,7 +377,13 @@ const SIN_GAP: f64 = 1e-10;
 /// monotonic, so sin e_k = sin α_k·cos θ_k − cos α_k·sin θ_k orders the keys as e_k does: no arccos is needed
 /// unless the two are within SIN_GAP, or a point is so near an axis that sin α is inaccurate.
 #[inline(always)]
-fn choose_of_two(caps: &[CapTest], u: DVec3, rule: LineCap, a: usize, b: usize) -> (usize, f64, f64) {
+fn choose_of_two(
+    caps: &[CapTest],
+    u: DVec3,
+    rule: LineCap,
+    a: usize,
+    b: usize,
+) -> (usize, f64, f64) {
     let (ca, cb) = (u.dot(caps[a].axis), u.dot(caps[b].axis));
     let (sa, sb) = (sin_of(ca), sin_of(cb));
     if rule == LineCap::First {

@@ -2,6 +2,7 @@
 //! IEEE operations in the same order (no fused multiply–add; the point sums run in four interleaved lanes
 //! either way), so they give bitwise the same results and the choice never shows in the output.
 
+use super::lattice::Span;
 use glam::DVec3;
 
 // Per-point state while the caps of one particle are applied (64 bits, the lane width of the f64
@@ -57,21 +58,26 @@ fn apply_one(w: u64, dot: f64, c: &CapTest, k: u64) -> u64 {
     if dot >= c.cos_out { new } else { w }
 }
 
-/// Apply cap `k` to the points of a run (state and coordinates of the run's points).
+/// Apply cap `k` to the points of the runs `spans` (of the lattice's states and coordinates).
 pub(crate) fn apply_cap(
-    state: &mut [u64],
-    xs: &[f64],
-    ys: &[f64],
-    zs: &[f64],
+    (state, xs, ys, zs): (&mut [u64], &[f64], &[f64], &[f64]),
+    spans: &[Span],
     c: &CapTest,
     k: u64,
 ) {
     let n = c.axis;
-    let len = state.len();
-    let (xs, ys, zs) = (&xs[..len], &ys[..len], &zs[..len]);
-    for j in 0..len {
-        let dot = xs[j] * n.x + ys[j] * n.y + zs[j] * n.z;
-        state[j] = apply_one(state[j], dot, c, k);
+    for sp in spans {
+        let state = &mut state[sp.clone()];
+        let len = state.len();
+        let (xs, ys, zs) = (
+            &xs[sp.clone()][..len],
+            &ys[sp.clone()][..len],
+            &zs[sp.clone()][..len],
+        );
+        for j in 0..len {
+            let dot = xs[j] * n.x + ys[j] * n.y + zs[j] * n.z;
+            state[j] = apply_one(state[j], dot, c, k);
+        }
     }
 }
 
@@ -161,15 +167,11 @@ pub(crate) mod avx2 {
     /// The CPU must support AVX2.
     #[target_feature(enable = "avx2")]
     pub(crate) unsafe fn apply_cap(
-        state: &mut [u64],
-        xs: &[f64],
-        ys: &[f64],
-        zs: &[f64],
+        (state, xs, ys, zs): (&mut [u64], &[f64], &[f64], &[f64]),
+        spans: &[Span],
         c: &CapTest,
         k: u64,
     ) {
-        let len = state.len();
-        let (xs, ys, zs) = (&xs[..len], &ys[..len], &zs[..len]);
         let n = c.axis;
         let (nx, ny, nz) = (
             _mm256_set1_pd(n.x),
@@ -183,44 +185,53 @@ pub(crate) mod avx2 {
         let multi = _mm256_set1_epi64x(MULTI as i64);
         let cap = _mm256_set1_epi64x(CAP_MASK as i64);
         let tag = _mm256_set1_epi64x((REACHED | k) as i64);
-        let quads = len / 4;
-        for q in 0..quads {
-            let o = 4 * q;
-            // SAFETY: o + 4 ≤ len for every slice (all have length len).
-            unsafe {
-                let x = _mm256_loadu_pd(xs.as_ptr().add(o));
-                let y = _mm256_loadu_pd(ys.as_ptr().add(o));
-                let z = _mm256_loadu_pd(zs.as_ptr().add(o));
-                let dot = _mm256_add_pd(
-                    _mm256_add_pd(_mm256_mul_pd(x, nx), _mm256_mul_pd(y, ny)),
-                    _mm256_mul_pd(z, nz),
-                );
-                let is_in = _mm256_castpd_si256(_mm256_cmp_pd::<_CMP_GT_OQ>(dot, cin));
-                let reach = _mm256_castpd_si256(_mm256_cmp_pd::<_CMP_GE_OQ>(dot, cout));
-                let p = state.as_mut_ptr().add(o) as *mut __m256i;
-                let w = _mm256_loadu_si256(p);
-                let new = _mm256_or_si256(
-                    _mm256_or_si256(
+        for sp in spans {
+            let state = &mut state[sp.clone()];
+            let len = state.len();
+            let (xs, ys, zs) = (
+                &xs[sp.clone()][..len],
+                &ys[sp.clone()][..len],
+                &zs[sp.clone()][..len],
+            );
+            let quads = len / 4;
+            for q in 0..quads {
+                let o = 4 * q;
+                // SAFETY: o + 4 ≤ len for every slice (all have length len).
+                unsafe {
+                    let x = _mm256_loadu_pd(xs.as_ptr().add(o));
+                    let y = _mm256_loadu_pd(ys.as_ptr().add(o));
+                    let z = _mm256_loadu_pd(zs.as_ptr().add(o));
+                    let dot = _mm256_add_pd(
+                        _mm256_add_pd(_mm256_mul_pd(x, nx), _mm256_mul_pd(y, ny)),
+                        _mm256_mul_pd(z, nz),
+                    );
+                    let is_in = _mm256_castpd_si256(_mm256_cmp_pd::<_CMP_GT_OQ>(dot, cin));
+                    let reach = _mm256_castpd_si256(_mm256_cmp_pd::<_CMP_GE_OQ>(dot, cout));
+                    let p = state.as_mut_ptr().add(o) as *mut __m256i;
+                    let w = _mm256_loadu_si256(p);
+                    let new = _mm256_or_si256(
                         _mm256_or_si256(
-                            _mm256_and_si256(w, flags),
-                            _mm256_and_si256(is_in, inside_bit),
+                            _mm256_or_si256(
+                                _mm256_and_si256(w, flags),
+                                _mm256_and_si256(is_in, inside_bit),
+                            ),
+                            _mm256_or_si256(
+                                _mm256_slli_epi64::<1>(_mm256_and_si256(w, reached)),
+                                _mm256_srli_epi64::<2>(_mm256_and_si256(w, multi)),
+                            ),
                         ),
                         _mm256_or_si256(
-                            _mm256_slli_epi64::<1>(_mm256_and_si256(w, reached)),
-                            _mm256_srli_epi64::<2>(_mm256_and_si256(w, multi)),
+                            _mm256_slli_epi64::<{ CAP_BITS as i32 }>(_mm256_and_si256(w, cap)),
+                            tag,
                         ),
-                    ),
-                    _mm256_or_si256(
-                        _mm256_slli_epi64::<{ CAP_BITS as i32 }>(_mm256_and_si256(w, cap)),
-                        tag,
-                    ),
-                );
-                _mm256_storeu_si256(p, _mm256_blendv_epi8(w, new, reach));
+                    );
+                    _mm256_storeu_si256(p, _mm256_blendv_epi8(w, new, reach));
+                }
             }
-        }
-        for j in 4 * quads..len {
-            let dot = xs[j] * n.x + ys[j] * n.y + zs[j] * n.z;
-            state[j] = apply_one(state[j], dot, c, k);
+            for j in 4 * quads..len {
+                let dot = xs[j] * n.x + ys[j] * n.y + zs[j] * n.z;
+                state[j] = apply_one(state[j], dot, c, k);
+            }
         }
     }
 
@@ -246,9 +257,18 @@ pub(crate) mod avx2 {
         // `nl` ≤ the point index < lines.len().
         unsafe {
             // Lanes 0–3 and 4–7 of each sum.
-            let mut ax = [_mm256_loadu_pd(s.x.as_ptr()), _mm256_loadu_pd(s.x.as_ptr().add(4))];
-            let mut ay = [_mm256_loadu_pd(s.y.as_ptr()), _mm256_loadu_pd(s.y.as_ptr().add(4))];
-            let mut az = [_mm256_loadu_pd(s.z.as_ptr()), _mm256_loadu_pd(s.z.as_ptr().add(4))];
+            let mut ax = [
+                _mm256_loadu_pd(s.x.as_ptr()),
+                _mm256_loadu_pd(s.x.as_ptr().add(4)),
+            ];
+            let mut ay = [
+                _mm256_loadu_pd(s.y.as_ptr()),
+                _mm256_loadu_pd(s.y.as_ptr().add(4)),
+            ];
+            let mut az = [
+                _mm256_loadu_pd(s.z.as_ptr()),
+                _mm256_loadu_pd(s.z.as_ptr().add(4)),
+            ];
             let mut n_in = _mm256_setzero_si256();
             let mut n_re = _mm256_setzero_si256();
             let (zero, half, one) = (
@@ -342,15 +362,11 @@ pub(crate) mod avx512 {
     /// The CPU must support AVX-512F.
     #[target_feature(enable = "avx512f")]
     pub(crate) unsafe fn apply_cap(
-        state: &mut [u64],
-        xs: &[f64],
-        ys: &[f64],
-        zs: &[f64],
+        (state, xs, ys, zs): (&mut [u64], &[f64], &[f64], &[f64]),
+        spans: &[Span],
         c: &CapTest,
         k: u64,
     ) {
-        let len = state.len();
-        let (xs, ys, zs) = (&xs[..len], &ys[..len], &zs[..len]);
         let n = c.axis;
         let (nx, ny, nz) = (
             _mm512_set1_pd(n.x),
@@ -364,47 +380,56 @@ pub(crate) mod avx512 {
         let multi = _mm512_set1_epi64(MULTI as i64);
         let cap = _mm512_set1_epi64(CAP_MASK as i64);
         let tag = _mm512_set1_epi64((REACHED | k) as i64);
-        // Whole vectors, then one masked to the points left (a masked-off lane is neither read nor written).
-        let mut step = |o: usize, m: __mmask8| {
-            // SAFETY: the lanes of `m` are points o .. o + 8 or fewer, < len for every slice (all have length
-            // len); the target features are those of the enclosing function.
-            unsafe {
-                let x = _mm512_maskz_loadu_pd(m, xs.as_ptr().add(o));
-                let y = _mm512_maskz_loadu_pd(m, ys.as_ptr().add(o));
-                let z = _mm512_maskz_loadu_pd(m, zs.as_ptr().add(o));
-                let dot = _mm512_add_pd(
-                    _mm512_add_pd(_mm512_mul_pd(x, nx), _mm512_mul_pd(y, ny)),
-                    _mm512_mul_pd(z, nz),
-                );
-                let is_in = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(dot, cin);
-                let reach = _mm512_mask_cmp_pd_mask::<_CMP_GE_OQ>(m, dot, cout);
-                let p = state.as_mut_ptr().add(o) as *mut i64;
-                let w = _mm512_maskz_loadu_epi64(m, p);
-                let new = _mm512_or_si512(
-                    _mm512_or_si512(
+        for sp in spans {
+            let state = &mut state[sp.clone()];
+            let len = state.len();
+            let (xs, ys, zs) = (
+                &xs[sp.clone()][..len],
+                &ys[sp.clone()][..len],
+                &zs[sp.clone()][..len],
+            );
+            // Whole vectors, then one masked to the points left (a masked-off lane is neither read nor written).
+            let mut step = |o: usize, m: __mmask8| {
+                // SAFETY: the lanes of `m` are points o .. o + 8 or fewer, < len for every slice (all have length
+                // len); the target features are those of the enclosing function.
+                unsafe {
+                    let x = _mm512_maskz_loadu_pd(m, xs.as_ptr().add(o));
+                    let y = _mm512_maskz_loadu_pd(m, ys.as_ptr().add(o));
+                    let z = _mm512_maskz_loadu_pd(m, zs.as_ptr().add(o));
+                    let dot = _mm512_add_pd(
+                        _mm512_add_pd(_mm512_mul_pd(x, nx), _mm512_mul_pd(y, ny)),
+                        _mm512_mul_pd(z, nz),
+                    );
+                    let is_in = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(dot, cin);
+                    let reach = _mm512_mask_cmp_pd_mask::<_CMP_GE_OQ>(m, dot, cout);
+                    let p = state.as_mut_ptr().add(o) as *mut i64;
+                    let w = _mm512_maskz_loadu_epi64(m, p);
+                    let new = _mm512_or_si512(
                         _mm512_or_si512(
-                            _mm512_and_si512(w, flags),
-                            _mm512_maskz_mov_epi64(is_in, inside_bit),
+                            _mm512_or_si512(
+                                _mm512_and_si512(w, flags),
+                                _mm512_maskz_mov_epi64(is_in, inside_bit),
+                            ),
+                            _mm512_or_si512(
+                                _mm512_slli_epi64::<1>(_mm512_and_si512(w, reached)),
+                                _mm512_srli_epi64::<2>(_mm512_and_si512(w, multi)),
+                            ),
                         ),
                         _mm512_or_si512(
-                            _mm512_slli_epi64::<1>(_mm512_and_si512(w, reached)),
-                            _mm512_srli_epi64::<2>(_mm512_and_si512(w, multi)),
+                            _mm512_slli_epi64::<{ CAP_BITS }>(_mm512_and_si512(w, cap)),
+                            tag,
                         ),
-                    ),
-                    _mm512_or_si512(
-                        _mm512_slli_epi64::<{ CAP_BITS }>(_mm512_and_si512(w, cap)),
-                        tag,
-                    ),
-                );
-                _mm512_mask_storeu_epi64(p, reach, new);
+                    );
+                    _mm512_mask_storeu_epi64(p, reach, new);
+                }
+            };
+            for q in 0..len / 8 {
+                step(8 * q, 0xFF);
             }
-        };
-        for q in 0..len / 8 {
-            step(8 * q, 0xFF);
-        }
-        let left = len % 8;
-        if left > 0 {
-            step(len - left, ((1u32 << left) - 1) as u8);
+            let left = len % 8;
+            if left > 0 {
+                step(len - left, ((1u32 << left) - 1) as u8);
+            }
         }
     }
 
@@ -467,7 +492,8 @@ pub(crate) mod avx512 {
                     // Bit 61 (reached) becomes the sign bit after a shift by 2.
                     let m_in = _mm512_cmplt_epi64_mask(w, zi);
                     let m_re = _mm512_cmplt_epi64_mask(_mm512_slli_epi64::<2>(w), zi);
-                    let wt = _mm512_mask_blend_pd(m_in, _mm512_mask_blend_pd(m_re, zero, half), one);
+                    let wt =
+                        _mm512_mask_blend_pd(m_in, _mm512_mask_blend_pd(m_re, zero, half), one);
                     ax = _mm512_add_pd(ax, _mm512_mul_pd(wt, _mm512_loadu_pd(xs.as_ptr().add(o))));
                     ay = _mm512_add_pd(ay, _mm512_mul_pd(wt, _mm512_loadu_pd(ys.as_ptr().add(o))));
                     az = _mm512_add_pd(az, _mm512_mul_pd(wt, _mm512_loadu_pd(zs.as_ptr().add(o))));

@@ -25,8 +25,8 @@ pub use cap::Cap;
 pub use error::CapillaryError;
 pub use hemisphere::{BridgeGeometry, has_bridge, hemisphere_caps, meniscus_radius};
 pub use integrate::{
-    LatticeScratch, MAX_CAPS, half_spacing_angle, lattice_interface, lattice_interface_with, Kernels,
-    lattice_interface_in,
+    Kernels, LatticeScratch, MAX_CAPS, half_spacing_angle, lattice_interface, lattice_interface_in,
+    lattice_interface_with,
 };
 pub use interfaces::{
     Interfaces, capillary_candidates, caps_disjoint, interfaces, interfaces_from_candidates,
