@@ -7,7 +7,7 @@
 //! every chunk is computed the same way wherever the cuts fall, so the result does not depend on the number
 //! of threads.
 
-use super::contacts::{PairOut, PairState, RowSum};
+use super::contacts::{PairOut, PairState, RowSum, StepArrays};
 use super::gather::{ChunkSums, Fixed, GatherParams, gather_chunk};
 use super::law::PairLaw;
 use super::pair_pass::{PassInputs, TaskOut, pair_rows};
@@ -147,15 +147,7 @@ pub(crate) struct StepData<'a> {
     pub radius: &'a [f64],
     pub mass: &'a [f64],
     pub fixed: Fixed<'a>,
-    pub row_start: &'a [u32],
-    pub pairs: &'a mut [PairState],
-    pub ends: &'a mut [[u32; 2]],
-    pub slot: &'a [u32],
-    pub out: &'a mut [PairOut],
-    pub rows: &'a mut [RowSum],
-    pub owner: &'a [u32],
-    pub incoming_start: &'a [u32],
-    pub first_row: &'a [u32],
+    pub contacts: StepArrays<'a>,
     pub sums: &'a mut [ChunkSums],
     pub dt: f64,
     pub monitor: bool,
@@ -192,21 +184,22 @@ pub(crate) fn run_step<L: PairLaw>(
     gather: Option<GatherParams>,
 ) {
     let n = d.pos.len();
+    let c = d.contacts;
     assert!(
         d.vel.len() == n
             && d.omega.len() == n
             && d.radius.len() == n
             && d.mass.len() == n
-            && d.rows.len() == n
-            && d.row_start.len() == n + 1
-            && d.incoming_start.len() == n + 1
+            && c.rows.len() == n
+            && c.row_start.len() == n + 1
+            && c.incoming_start.len() == n + 1
             && d.sums.len() == n.div_ceil(CHUNK)
-            && d.first_row.len() == n.div_ceil(CHUNK)
+            && c.first_row.len() == n.div_ceil(CHUNK)
     );
-    let m = d.pairs.len();
-    assert!(d.ends.len() == m && d.slot.len() == m && d.out.len() == m && d.owner.len() == m);
-    assert!(d.row_start[n] as usize == m && d.incoming_start[n] as usize == m);
-    team.cut(d.row_start, n, rayon::current_num_threads());
+    let m = c.pairs.len();
+    assert!(c.ends.len() == m && c.slot.len() == m && c.out.len() == m && c.owner.len() == m);
+    assert!(c.row_start[n] as usize == m && c.incoming_start[n] as usize == m);
+    team.cut(c.row_start, n, rayon::current_num_threads());
     let s = Shared {
         pos: SharedSlice::new(d.pos),
         vel: SharedSlice::new(d.vel),
@@ -214,15 +207,15 @@ pub(crate) fn run_step<L: PairLaw>(
         radius: d.radius,
         mass: d.mass,
         fixed: d.fixed,
-        row_start: d.row_start,
-        pairs: SharedSlice::new(d.pairs),
-        ends: SharedSlice::new(d.ends),
-        slot: d.slot,
-        out: SharedSlice::new(d.out),
-        rows: SharedSlice::new(d.rows),
-        owner: d.owner,
-        incoming_start: d.incoming_start,
-        first_row: d.first_row,
+        row_start: c.row_start,
+        pairs: SharedSlice::new(c.pairs),
+        ends: SharedSlice::new(c.ends),
+        slot: c.slot,
+        out: SharedSlice::new(c.out),
+        rows: SharedSlice::new(c.rows),
+        owner: c.owner,
+        incoming_start: c.incoming_start,
+        first_row: c.first_row,
         sums: SharedSlice::new(d.sums),
         dt: d.dt,
         monitor: d.monitor,
