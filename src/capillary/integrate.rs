@@ -114,8 +114,8 @@ pub fn lattice_interface_in(
     integrate(scratch, lattice, job, Kernels::best())
 }
 
-/// Which build of the two hot loops runs (all give bitwise the same results).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Which build of the two hot loops runs (all give bitwise the same results), ordered narrowest first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Kernels {
     /// The baseline instruction set (SSE2 on x86-64).
     Baseline,
@@ -146,18 +146,6 @@ impl Kernels {
             .into_iter()
             .filter(|&k| k <= Self::best())
             .collect()
-    }
-}
-
-impl PartialOrd for Kernels {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
-    }
-}
-
-impl Ord for Kernels {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        (*self as u8).cmp(&(*o as u8))
     }
 }
 
@@ -372,8 +360,12 @@ fn sin_of(c: f64) -> f64 {
 /// Below this |gap| of the sines the exact angles decide (the sines' rounding is far below it).
 const SIN_GAP: f64 = 1e-10;
 
-/// `choose_line_cap` for a point reached by exactly two caps, `a` < `b`; also u·n and sin α of the cap
-/// chosen. On the contact line e_k = α_k − θ_k lies within ±δ (half a lattice spacing), where sin is
+/// Below this sin α the exact angles decide: sin α = √(1 − c²) loses accuracy as 1/sin α near an axis, and
+/// at 1e-3 its error is still below 1e-12, far under SIN_GAP.
+const MIN_SIN: f64 = 1e-3;
+
+/// `choose_line_cap` (SPEC 3.5) for a point reached by exactly two caps, `a` < `b`; also u·n and sin α of
+/// the cap chosen. On the contact line e_k = α_k − θ_k lies within ±δ (half a lattice spacing), where sin is
 /// monotonic, so sin e_k = sin α_k·cos θ_k − cos α_k·sin θ_k orders the keys as e_k does: no arccos is needed
 /// unless the two are within SIN_GAP, or a point is so near an axis that sin α is inaccurate.
 #[inline(always)]
@@ -396,7 +388,7 @@ fn choose_of_two(
         LineCap::Deepest => ea - eb,
         LineCap::Nearest | LineCap::First => ea.abs() - eb.abs(),
     };
-    let pick_b = if gap.abs() > SIN_GAP && sa.min(sb) > 1e-3 {
+    let pick_b = if gap.abs() > SIN_GAP && sa.min(sb) > MIN_SIN {
         gap > 0.0
     } else {
         let key = |c: &CapTest| line_key(rule, c.theta, angle(u, c.axis));

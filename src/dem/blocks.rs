@@ -8,7 +8,7 @@
 //! of threads.
 
 use super::contacts::{PairOut, PairState, RowSum, StepArrays};
-use super::gather::{ChunkSums, Fixed, GatherParams, gather_chunk};
+use super::gather::{ChunkSums, Fixed, StepParams, gather_chunk};
 use super::law::PairLaw;
 use super::pair_pass::{PassInputs, TaskOut, pair_rows};
 use super::shared_slice::SharedSlice;
@@ -144,13 +144,10 @@ pub(crate) struct StepData<'a> {
     pub pos: &'a mut [DVec3],
     pub vel: &'a mut [DVec3],
     pub omega: &'a mut [DVec3],
-    pub radius: &'a [f64],
-    pub mass: &'a [f64],
     pub fixed: Fixed<'a>,
     pub contacts: StepArrays<'a>,
     pub sums: &'a mut [ChunkSums],
-    pub dt: f64,
-    pub monitor: bool,
+    pub params: StepParams,
 }
 
 /// The same, shared between the blocks: each takes its parts when the schedule makes them its own.
@@ -158,8 +155,6 @@ struct Shared<'a> {
     pos: SharedSlice<'a, DVec3>,
     vel: SharedSlice<'a, DVec3>,
     omega: SharedSlice<'a, DVec3>,
-    radius: &'a [f64],
-    mass: &'a [f64],
     fixed: Fixed<'a>,
     row_start: &'a [u32],
     pairs: SharedSlice<'a, PairState>,
@@ -171,25 +166,19 @@ struct Shared<'a> {
     incoming_start: &'a [u32],
     first_row: &'a [u32],
     sums: SharedSlice<'a, ChunkSums>,
-    dt: f64,
-    monitor: bool,
+    params: StepParams,
 }
 
-/// One step's pair pass, and its gather unless `gather` is None, on the current rayon pool; the chunks'
-/// sums are left in `d.sums` (one per chunk).
-pub(crate) fn run_step<L: PairLaw>(
-    team: &mut Team,
-    law: &L,
-    d: StepData,
-    gather: Option<GatherParams>,
-) {
+/// One step's pair pass, and its gather if `gather`, on the current rayon pool; the chunks' sums are left
+/// in `d.sums` (one per chunk).
+pub(crate) fn run_step<L: PairLaw>(team: &mut Team, law: &L, d: StepData, gather: bool) {
     let n = d.pos.len();
     let c = d.contacts;
     assert!(
         d.vel.len() == n
             && d.omega.len() == n
-            && d.radius.len() == n
-            && d.mass.len() == n
+            && d.fixed.radius.len() == n
+            && d.fixed.mass.len() == n
             && c.rows.len() == n
             && c.row_start.len() == n + 1
             && c.incoming_start.len() == n + 1
@@ -204,8 +193,6 @@ pub(crate) fn run_step<L: PairLaw>(
         pos: SharedSlice::new(d.pos),
         vel: SharedSlice::new(d.vel),
         omega: SharedSlice::new(d.omega),
-        radius: d.radius,
-        mass: d.mass,
         fixed: d.fixed,
         row_start: c.row_start,
         pairs: SharedSlice::new(c.pairs),
@@ -217,13 +204,12 @@ pub(crate) fn run_step<L: PairLaw>(
         incoming_start: c.incoming_start,
         first_row: c.first_row,
         sums: SharedSlice::new(d.sums),
-        dt: d.dt,
-        monitor: d.monitor,
+        params: d.params,
     };
     let team = &*team;
     let one = |b: usize| {
         // SAFETY: the schedule of `block` (see there).
-        unsafe { block(team, law, &s, gather.as_ref(), b) }
+        unsafe { block(team, law, &s, gather, b) }
     };
     if team.blocks() == 1 {
         one(0);
@@ -247,13 +233,7 @@ pub(crate) fn run_step<L: PairLaw>(
 ///
 /// # Safety
 /// Each block b is run exactly once per pass, on any thread, and `team` was cut for `s`.
-unsafe fn block<L: PairLaw>(
-    team: &Team,
-    law: &L,
-    s: &Shared,
-    gather: Option<&GatherParams>,
-    b: usize,
-) {
+unsafe fn block<L: PairLaw>(team: &Team, law: &L, s: &Shared, gather: bool, b: usize) {
     let n = s.pos.len();
     let (lo, hi) = (team.bounds[b], team.bounds[b + 1]);
     let pairs = s.row_start[lo] as usize..s.row_start[hi] as usize;
@@ -263,9 +243,9 @@ unsafe fn block<L: PairLaw>(
             pos: s.pos.get(lo..n),
             vel: s.vel.get(lo..n),
             omega: s.omega.get(lo..n),
-            radius: &s.radius[lo..n],
-            mass: &s.mass[lo..n],
-            dt: s.dt,
+            radius: &s.fixed.radius[lo..n],
+            mass: &s.fixed.mass[lo..n],
+            dt: s.params.dt,
         };
         let t = TaskOut {
             pairs: s.pairs.get_mut(pairs.clone()),
@@ -273,11 +253,13 @@ unsafe fn block<L: PairLaw>(
             slot: &s.slot[pairs],
             out: &s.out,
             sums: s.rows.get_mut(lo..hi),
-            monitor: s.monitor,
+            monitor: s.params.monitor,
         };
         pair_rows(law, &inp, lo..hi, t);
     }
-    let Some(g) = gather else { return };
+    if !gather {
+        return;
+    }
     team.signal(b);
     let chunks = lo / CHUNK..hi.div_ceil(CHUNK);
     // SAFETY: see the schedule above: block b's particles, row sums and chunk sums are its own now.
@@ -308,7 +290,7 @@ unsafe fn block<L: PairLaw>(
             let out = unsafe { s.out.get(slots.clone()) };
             let k = a - lo..e - lo;
             *sum = gather_chunk(
-                g,
+                &s.params,
                 a,
                 &mut xs[k.clone()],
                 &mut vs[k.clone()],

@@ -19,9 +19,9 @@ pub(crate) struct ChunkSums {
     pub runaway: Option<(usize, &'static str)>,
 }
 
-/// The step's constants.
+/// The constants of a step: the pair pass reads `dt` and `monitor`, the gather all of them.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct GatherParams {
+pub(crate) struct StepParams {
     pub dt: f64,
     /// Local damping α.
     pub alpha: f64,
@@ -67,7 +67,7 @@ impl<'a> Fixed<'a> {
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(crate) fn gather_chunk(
-    g: &GatherParams,
+    g: &StepParams,
     base: usize,
     xs: &mut [DVec3],
     vs: &mut [DVec3],
@@ -124,6 +124,7 @@ pub(crate) fn gather_chunk(
         // SPEC 2.4: local damping −α·|F_i|·sign(v_i) per component, v the half-step velocity.
         let fd = force - damping(g.alpha, force, v);
         let td = torque - damping(g.alpha, torque, w);
+        // SPEC 2.4: leapfrog, v^{n+1/2} = v^{n−1/2} + Δt·F/m, x^{n+1} = x^n + Δt·v^{n+1/2} (ω alike with I).
         let v = v + g.dt * f.inv_mass[k] * fd;
         let w = w + g.dt * f.inv_inertia[k] * td;
         let x = x + g.dt * v;

@@ -6,7 +6,7 @@
 
 use super::blocks::{StepData, Team, run_step};
 use super::contacts::Contacts;
-use super::gather::{ChunkSums, Fixed, GatherParams};
+use super::gather::{ChunkSums, Fixed, StepParams};
 use super::law::{ContactLaw, PairLaw};
 use super::particles::Particles;
 use super::walls::Walls;
@@ -259,7 +259,7 @@ impl World {
     fn pass_with<L: PairLaw>(&mut self, law: &L, gather: bool) {
         let n = self.particles.len();
         self.sums.resize(n.div_ceil(CHUNK), ChunkSums::default());
-        let params = GatherParams {
+        let params = StepParams {
             dt: self.dt,
             alpha: self.damping,
             monitor: self.monitor,
@@ -274,8 +274,6 @@ impl World {
             pos: &mut p.pos[..],
             vel: &mut p.vel[..],
             omega: &mut p.omega[..],
-            radius: &p.radius[..],
-            mass: &p.mass[..],
             fixed: Fixed {
                 radius: &p.radius[..n],
                 inv_mass: &p.inv_mass[..n],
@@ -287,10 +285,9 @@ impl World {
             },
             contacts: c,
             sums: &mut self.sums[..],
-            dt: self.dt,
-            monitor: self.monitor,
+            params,
         };
-        run_step(&mut self.team, law, d, gather.then_some(params));
+        run_step(&mut self.team, law, d, gather);
     }
 }
 

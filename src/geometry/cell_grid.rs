@@ -100,39 +100,32 @@ impl CellGrid {
         (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
     }
 
-    /// How many binned points the 27 cells around `p` hold (the calls of `for_each_near`).
-    pub fn count_near(&self, p: DVec3) -> usize {
+    /// The items of the 27 cells around `p`, cell by cell, as one run of `items` per row of cells in x (the
+    /// cells of a row are contiguous).
+    fn runs_near(&self, p: DVec3) -> impl Iterator<Item = &[u32]> + '_ {
         let c = self.cell_of(p);
         let range = |k: usize, n: usize| k.saturating_sub(1)..=(k + 1).min(n - 1);
-        let (xs, mut count) = (range(c[0], self.dims[0]), 0);
-        for z in range(c[2], self.dims[2]) {
-            for y in range(c[1], self.dims[1]) {
-                // The cells of one row in x are contiguous.
-                let (a, b) = (
-                    self.linear([*xs.start(), y, z]),
-                    self.linear([*xs.end(), y, z]),
-                );
-                count += (self.starts[b + 1] - self.starts[a]) as usize;
-            }
-        }
-        count
+        let xs = range(c[0], self.dims[0]);
+        let (x0, x1) = (*xs.start(), *xs.end());
+        let ys = range(c[1], self.dims[1]);
+        range(c[2], self.dims[2]).flat_map(move |z| {
+            ys.clone().map(move |y| {
+                let (a, b) = (self.linear([x0, y, z]), self.linear([x1, y, z]));
+                &self.items[self.starts[a] as usize..self.starts[b + 1] as usize]
+            })
+        })
+    }
+
+    /// How many binned points the 27 cells around `p` hold (the calls of `for_each_near`).
+    pub fn count_near(&self, p: DVec3) -> usize {
+        self.runs_near(p).map(<[u32]>::len).sum()
     }
 
     /// Calls `f(j)` for every binned point in the 27 cells around `p`, cell by cell.
     pub fn for_each_near(&self, p: DVec3, mut f: impl FnMut(u32)) {
-        let c = self.cell_of(p);
-        let range = |k: usize, n: usize| k.saturating_sub(1)..=(k + 1).min(n - 1);
-        let xs = range(c[0], self.dims[0]);
-        for z in range(c[2], self.dims[2]) {
-            for y in range(c[1], self.dims[1]) {
-                // The cells of one row in x hold one contiguous run of items.
-                let (a, b) = (
-                    self.linear([*xs.start(), y, z]),
-                    self.linear([*xs.end(), y, z]),
-                );
-                for &j in &self.items[self.starts[a] as usize..self.starts[b + 1] as usize] {
-                    f(j);
-                }
+        for run in self.runs_near(p) {
+            for &j in run {
+                f(j);
             }
         }
     }
