@@ -6,7 +6,10 @@
 //! two are `kernels`, built for the baseline CPU and with AVX2 (chosen at run time); neither uses fused
 //! multiply–add, so both give bitwise the same result.
 
-use super::kernels::{self, CAP_BITS, CAP_MASK, CHUNK, CapTest, LANES, MANY, MULTI, PointSums};
+use super::kernels::{
+    self, CAP_BITS, CAP_MASK, CHUNK, CapAxes, CapTest, LANES, LineList, MANY, PointSums,
+    TangentSums,
+};
 use super::lattice::{ACOS_PAD, Lattice, Span, acos_approx};
 use super::{Cap, LineCap, ParticleInterface};
 use glam::DVec3;
@@ -23,18 +26,10 @@ pub struct LatticeScratch {
     /// sin and cos of each cap's reach θ + δ.
     reach: Vec<(f64, f64)>,
     spans: Vec<Span>,
-    line: Vec<LineSums>,
-    /// Indices of the contact-line points, ascending.
-    line_points: Vec<u32>,
-}
-
-/// Per-cap sums over its contact-line points j, with c_j = u_j·n and s_j = |u_j × n|: τ_j = (n − c_j·u_j)/s_j
-/// and u_j × τ_j = (u_j × n)/s_j, so Σ τ = n·Σ 1/s − Σ (c/s)·u and Σ u × τ = (Σ u/s) × n.
-#[derive(Debug, Clone, Copy, Default)]
-struct LineSums {
-    inv_s: f64,
-    c_u: DVec3,
-    u: DVec3,
+    axes: CapAxes,
+    lines: LineList,
+    /// Positions in `lines` of the line points that several caps reach.
+    multi: Vec<u32>,
 }
 
 impl LatticeScratch {
@@ -44,8 +39,9 @@ impl LatticeScratch {
             caps: Vec::new(),
             reach: Vec::new(),
             spans: Vec::new(),
-            line: Vec::new(),
-            line_points: vec![0; lattice.len()],
+            axes: CapAxes::default(),
+            lines: LineList::new(lattice.len()),
+            multi: vec![0; lattice.len() + 16],
         }
     }
 }
@@ -239,13 +235,13 @@ fn integrate(
     }
 
     // Weighted sum Σ w·u, w = 1 inside and ½ on the line (SPEC 3.6), and the counts, in LANES interleaved
-    // partial sums (a fixed order). The states of all but line points are cleared on the way; the line
-    // points are listed, ascending, for the tangent pass.
+    // partial sums (a fixed order). The states are cleared on the way; the line points are listed,
+    // ascending, for the tangent pass.
     let mut sums = PointSums::default();
     let full = p / CHUNK * CHUNK;
     let nl = {
         let (st, x, y, z) = (&mut state[..full], &xs[..full], &ys[..full], &zs[..full]);
-        let lines = &mut scratch.line_points[..];
+        let lines = &mut scratch.lines;
         let cs = lattice.chunk_sums();
         match build {
             #[cfg(target_arch = "x86_64")]
@@ -265,8 +261,7 @@ fn integrate(
         &mut sums,
         &mut state[full..],
         (&xs[full..], &ys[full..], &zs[full..]),
-        full,
-        &mut scratch.line_points,
+        &mut scratch.lines,
         nl,
     );
     let lane_sum =
@@ -276,44 +271,40 @@ fn integrate(
     // Inside implies reached, so the line count is reached − inside.
     let n_line = sums.reached.iter().sum::<u64>() - n_in;
 
-    // Tangents of the line points (SPEC 3.6: τ = normalize(n_k − (u·n_k)·u), into the cap; not eq. B.3),
-    // summed per cap in point order. The states are cleared.
-    scratch.line.clear();
-    scratch.line.resize(caps.len(), LineSums::default());
-    for &j in &scratch.line_points[..nl] {
-        let j = j as usize;
-        let s = std::mem::take(&mut state[j]);
-        let u = DVec3::new(xs[j], ys[j], zs[j]);
-        let last = (s & CAP_MASK) as usize;
-        let (k, c, sin) = if s & MULTI == 0 {
-            let c = u.dot(scratch.caps[last].axis);
-            (last, c, sin_of(c))
-        } else if s & MANY == 0 {
-            choose_of_two(
-                &scratch.caps,
-                u,
-                job.line_cap,
-                ((s >> CAP_BITS) & CAP_MASK) as usize,
-                last,
-            )
-        } else {
-            let k = choose_line_cap(&scratch.caps, u, job.line_cap, last);
-            let c = u.dot(scratch.caps[k].axis);
-            (k, c, sin_of(c))
+    // Tangents of the line points (SPEC 3.6: τ = normalize(n_k − (u·n_k)·u), into the cap; not eq. B.3)
+    // and u × τ, summed in LANES interleaved partial sums.
+    scratch.axes.fill(&scratch.caps);
+    let mut t = TangentSums::default();
+    {
+        let (tests, rule) = (&scratch.caps[..], job.line_cap);
+        let choose = |u: DVec3, s: u64| {
+            let last = (s & CAP_MASK) as usize;
+            if s & MANY == 0 {
+                choose_of_two(tests, u, rule, ((s >> CAP_BITS) & CAP_MASK) as usize, last)
+            } else {
+                choose_line_cap(tests, u, rule, last)
+            }
         };
-        if sin > 0.0 {
-            let inv = 1.0 / sin;
-            let l = &mut scratch.line[k];
-            l.inv_s += inv;
-            l.c_u += (c * inv) * u;
-            l.u += inv * u;
+        let lines = &mut scratch.lines;
+        match build {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `build` is never above `Kernels::best()`, what the CPU supports.
+            Kernels::Avx512 => unsafe {
+                kernels::avx512::resolve_multi(lines, nl, &mut scratch.multi, choose)
+            },
+            _ => kernels::resolve_multi(lines, nl, choose),
         }
     }
-    let (mut sum_tau, mut sum_ut) = (DVec3::ZERO, DVec3::ZERO);
-    for (c, ls) in scratch.caps.iter().zip(&scratch.line) {
-        sum_tau += ls.inv_s * c.axis - ls.c_u;
-        sum_ut += ls.u.cross(c.axis);
+    let (lines, axes) = (&scratch.lines, &scratch.axes);
+    match build {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `build` is never above `Kernels::best()`, what the CPU supports.
+        Kernels::Avx512 => unsafe { kernels::avx512::tangent_sums(&mut t, lines, nl, axes) },
+        _ => kernels::tangent_sums(&mut t, lines, nl, axes),
     }
+    let lanes3 =
+        |a: &[[f64; LANES]; 3]| DVec3::new(lane_sum(&a[0]), lane_sum(&a[1]), lane_sum(&a[2]));
+    let (sum_tau, sum_ut) = (lanes3(&t.tau), lanes3(&t.u_tau));
 
     // SPEC 3.4: each point carries A = 4πR²/P and a line element l = √A.
     let area_pt = 4.0 * PI * job.radius * job.radius / p as f64;
@@ -364,23 +355,16 @@ const SIN_GAP: f64 = 1e-10;
 /// at 1e-3 its error is still below 1e-12, far under SIN_GAP.
 const MIN_SIN: f64 = 1e-3;
 
-/// `choose_line_cap` (SPEC 3.5) for a point reached by exactly two caps, `a` < `b`; also u·n and sin α of
-/// the cap chosen. On the contact line e_k = α_k − θ_k lies within ±δ (half a lattice spacing), where sin is
+/// `choose_line_cap` (SPEC 3.5) for a point reached by exactly two caps, `a` < `b`. On the contact line e_k = α_k − θ_k lies within ±δ (half a lattice spacing), where sin is
 /// monotonic, so sin e_k = sin α_k·cos θ_k − cos α_k·sin θ_k orders the keys as e_k does: no arccos is needed
 /// unless the two are within SIN_GAP, or a point is so near an axis that sin α is inaccurate.
 #[inline(always)]
-fn choose_of_two(
-    caps: &[CapTest],
-    u: DVec3,
-    rule: LineCap,
-    a: usize,
-    b: usize,
-) -> (usize, f64, f64) {
+fn choose_of_two(caps: &[CapTest], u: DVec3, rule: LineCap, a: usize, b: usize) -> usize {
+    if rule == LineCap::First {
+        return a;
+    }
     let (ca, cb) = (u.dot(caps[a].axis), u.dot(caps[b].axis));
     let (sa, sb) = (sin_of(ca), sin_of(cb));
-    if rule == LineCap::First {
-        return (a, ca, sa);
-    }
     let e = |c: &CapTest, cos_a: f64, sin_a: f64| sin_a * c.cos_theta - cos_a * c.sin_theta;
     let (ea, eb) = (e(&caps[a], ca, sa), e(&caps[b], cb, sb));
     // b wins when its key is larger: a smaller e (deepest) or a smaller |e| (nearest rim).
@@ -388,13 +372,12 @@ fn choose_of_two(
         LineCap::Deepest => ea - eb,
         LineCap::Nearest | LineCap::First => ea.abs() - eb.abs(),
     };
-    let pick_b = if gap.abs() > SIN_GAP && sa.min(sb) > MIN_SIN {
-        gap > 0.0
-    } else {
-        let key = |c: &CapTest| line_key(rule, c.theta, angle(u, c.axis));
-        key(&caps[b]) > key(&caps[a])
-    };
-    if pick_b { (b, cb, sb) } else { (a, ca, sa) }
+    if gap.abs() > SIN_GAP && sa.min(sb) > MIN_SIN {
+        // An index, not a branch: which cap wins is as good as random, and a branch would mispredict.
+        return [a, b][usize::from(gap > 0.0)];
+    }
+    let key = |c: &CapTest| line_key(rule, c.theta, angle(u, c.axis));
+    if key(&caps[b]) > key(&caps[a]) { b } else { a }
 }
 
 /// The cap whose τ a contact-line point in several rim bands takes (SPEC 3.5). Every cap reaching the

@@ -6,14 +6,19 @@ use super::lattice::Span;
 use glam::DVec3;
 
 // Per-point state while the caps of one particle are applied (64 bits, the lane width of the f64
-// comparisons): bit 63 inside some cap, bit 62 reached by two or more caps, bit 61 reached by at least one,
-// bit 60 reached by three or more; bits 30–59 the previous cap that reached it, bits 0–29 the last one.
+// comparisons): bit 63 inside some cap; bits 60, 61, 62 reached by at least one, two, three caps (a count
+// in unary, so that one shift counts a cap); bits 30–59 the previous cap that reached it, bits 0–29 the last
+// one. Applying a cap is then two shifts and a few masks:
+// new = (w << 30 & PREV) | (w << 1 & (MULTI | MANY)) | (w & INSIDE) | [inside]·INSIDE | REACHED | k.
 pub(crate) const INSIDE: u64 = 1 << 63;
-pub(crate) const MULTI: u64 = 1 << 62;
-pub(crate) const REACHED: u64 = 1 << 61;
-pub(crate) const MANY: u64 = 1 << 60;
+pub(crate) const MANY: u64 = 1 << 62;
+pub(crate) const MULTI: u64 = 1 << 61;
+pub(crate) const REACHED: u64 = 1 << 60;
 pub(crate) const CAP_BITS: u32 = 30;
 pub(crate) const CAP_MASK: u64 = (1 << CAP_BITS) - 1;
+const PREV: u64 = CAP_MASK << CAP_BITS;
+/// Shift that moves the reached bit to the sign bit.
+const REACHED_TO_SIGN: u32 = 3;
 
 /// Lanes of the point sums: point o of a chunk goes to lane o mod 8, two AVX2 vectors or one AVX-512
 /// vector (two independent accumulators per coordinate keep the additions from waiting on each other).
@@ -45,15 +50,73 @@ pub(crate) struct PointSums {
     pub reached: [u64; LANES],
 }
 
+/// The contact-line points that the point sums find, in ascending lattice order: their coordinates and
+/// states. Each list has room for every lattice point and one vector more (compressed stores write a whole
+/// vector).
+#[derive(Debug, Clone)]
+pub(crate) struct LineList {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub z: Vec<f64>,
+    pub w: Vec<u64>,
+}
+
+impl LineList {
+    pub fn new(points: usize) -> Self {
+        let n = points + LANES;
+        Self {
+            x: vec![0.0; n],
+            y: vec![0.0; n],
+            z: vec![0.0; n],
+            w: vec![0; n],
+        }
+    }
+
+    /// Writes point `nl` unconditionally (kept only if the caller then counts it: no branch to mispredict).
+    #[inline(always)]
+    fn put(&mut self, nl: usize, x: f64, y: f64, z: f64, w: u64) {
+        self.x[nl] = x;
+        self.y[nl] = y;
+        self.z[nl] = z;
+        self.w[nl] = w;
+    }
+}
+
+/// Lane sums of the tangent pass (SPEC 3.6): Σ τ and Σ u × τ over the contact-line points, line point i in
+/// lane i mod LANES.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct TangentSums {
+    pub tau: [[f64; LANES]; 3],
+    pub u_tau: [[f64; LANES]; 3],
+}
+
+/// The caps' axes by coordinate, padded with zeros to at least 16 entries (for vector table lookups).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct CapAxes {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub z: Vec<f64>,
+}
+
+impl CapAxes {
+    pub fn fill(&mut self, caps: &[CapTest]) {
+        let n = caps.len().max(16);
+        for (v, d) in [(&mut self.x, 0), (&mut self.y, 1), (&mut self.z, 2)] {
+            v.clear();
+            v.extend(caps.iter().map(|c| c.axis[d]));
+            v.resize(n, 0.0);
+        }
+    }
+}
+
 /// The state after cap `k` with u·n = `dot` has been applied to state `w`.
 #[inline(always)]
 fn apply_one(w: u64, dot: f64, c: &CapTest, k: u64) -> u64 {
-    let new = (w & (INSIDE | MULTI | MANY))
+    let new = ((w << CAP_BITS) & PREV)
+        | ((w << 1) & (MULTI | MANY))
+        | (w & INSIDE)
         | (((dot > c.cos_in) as u64) << 63)
-        | ((w & REACHED) << 1)
-        | ((w & MULTI) >> 2)
         | REACHED
-        | ((w & CAP_MASK) << CAP_BITS)
         | k;
     if dot >= c.cos_out { new } else { w }
 }
@@ -85,7 +148,7 @@ pub(crate) fn apply_cap(
 #[inline(always)]
 fn sum_one(s: &mut PointSums, w: u64, x: f64, y: f64, z: f64, l: usize) -> u64 {
     let inside = w >> 63;
-    let reached = (w >> 61) & 1;
+    let reached = (w >> REACHED.trailing_zeros()) & 1;
     let line = reached & (inside ^ 1);
     let wt = f64::from_bits((ONE & inside.wrapping_neg()) | (HALF & line.wrapping_neg()));
     s.x[l] += wt * x;
@@ -96,9 +159,8 @@ fn sum_one(s: &mut PointSums, w: u64, x: f64, y: f64, z: f64, l: usize) -> u64 {
     line
 }
 
-/// The point sums over `state` (its length a multiple of CHUNK), clearing the state of every point that is
-/// not on the line and writing the indices of the line points, ascending, to `lines` (room for every
-/// point); returns how many.
+/// The point sums over `state` (its length a multiple of CHUNK), clearing every state and listing the line
+/// points, ascending, in `lines`; returns how many.
 /// A chunk whose points are all inside adds its precomputed point sum `chunk_sums[ci]` to lane 0 (both
 /// builds do the same, so they stay bitwise equal).
 pub(crate) fn sum_points(
@@ -108,7 +170,7 @@ pub(crate) fn sum_points(
     ys: &[f64],
     zs: &[f64],
     chunk_sums: &[[f64; 3]],
-    lines: &mut [u32],
+    lines: &mut LineList,
 ) -> usize {
     let mut nl = 0;
     for (ci, ch) in state.chunks_exact_mut(CHUNK).enumerate() {
@@ -127,33 +189,73 @@ pub(crate) fn sum_points(
         }
         let j0 = ci * CHUNK;
         for (o, w) in ch.iter_mut().enumerate() {
-            let line = sum_one(s, *w, xs[j0 + o], ys[j0 + o], zs[j0 + o], o % LANES);
-            *w &= line.wrapping_neg();
-            // Written unconditionally and kept only for a line point: no branch to mispredict.
-            lines[nl] = (j0 + o) as u32;
+            let (x, y, z) = (xs[j0 + o], ys[j0 + o], zs[j0 + o]);
+            let line = sum_one(s, *w, x, y, z, o % LANES);
+            lines.put(nl, x, y, z, std::mem::take(w));
             nl += line as usize;
         }
     }
     nl
 }
 
-/// The same sums over a last, partial chunk (fewer than CHUNK points) starting at point `j0`, all in lane 0,
-/// appending its line points to `lines[nl..]`; returns the new count.
+/// The same sums over a last, partial chunk (fewer than CHUNK points), all in lane 0, appending its line
+/// points to `lines` after the first `nl`; returns the new count.
 pub(crate) fn sum_tail(
     s: &mut PointSums,
     state: &mut [u64],
     (xs, ys, zs): (&[f64], &[f64], &[f64]),
-    j0: usize,
-    lines: &mut [u32],
+    lines: &mut LineList,
     mut nl: usize,
 ) -> usize {
     for (o, w) in state.iter_mut().enumerate() {
         let line = sum_one(s, *w, xs[o], ys[o], zs[o], 0);
-        *w &= line.wrapping_neg();
-        lines[nl] = (j0 + o) as u32;
+        lines.put(nl, xs[o], ys[o], zs[o], std::mem::take(w));
         nl += line as usize;
     }
     nl
+}
+
+/// The terms of one contact-line point u with the axis n of the cap it takes its tangent from
+/// (SPEC 3.6): τ = (n − (u·n)·u)/|u × n| and u × τ = (u × n)/|u × n|, each component as
+/// `(τ, u × τ)`; zero where u lies on the axis.
+#[inline(always)]
+fn tangent_terms(u: [f64; 3], n: [f64; 3]) -> [(f64, f64); 3] {
+    let [x, y, z] = u;
+    let [nx, ny, nz] = n;
+    let c = x * nx + y * ny + z * nz;
+    let s = ((1.0 - c) * (1.0 + c)).sqrt();
+    let inv = if s > 0.0 { 1.0 / s } else { 0.0 };
+    [
+        ((nx - c * x) * inv, (y * nz - z * ny) * inv),
+        ((ny - c * y) * inv, (z * nx - x * nz) * inv),
+        ((nz - c * z) * inv, (x * ny - y * nx) * inv),
+    ]
+}
+
+/// Decides the cap of each of the first `nl` line points that several caps reach: its state becomes the
+/// index `choose(u, state)` returns (SPEC 3.5), so that every state's last-cap bits name the cap.
+pub(crate) fn resolve_multi(lines: &mut LineList, nl: usize, choose: impl Fn(DVec3, u64) -> usize) {
+    for i in 0..nl {
+        let w = lines.w[i];
+        if w & MULTI != 0 {
+            lines.w[i] = choose(DVec3::new(lines.x[i], lines.y[i], lines.z[i]), w) as u64;
+        }
+    }
+}
+
+/// The tangent sums over the first `nl` line points, each with the cap its last-cap bits name (after
+/// `resolve_multi`).
+pub(crate) fn tangent_sums(t: &mut TangentSums, lines: &LineList, nl: usize, axes: &CapAxes) {
+    for i in 0..nl {
+        let (x, y, z, w) = (lines.x[i], lines.y[i], lines.z[i], lines.w[i]);
+        debug_assert!(w & MULTI == 0, "an unresolved line point");
+        let k = (w & CAP_MASK) as usize;
+        let terms = tangent_terms([x, y, z], [axes.x[k], axes.y[k], axes.z[k]]);
+        for (d, (tau, ut)) in terms.into_iter().enumerate() {
+            t.tau[d][i % LANES] += tau;
+            t.u_tau[d][i % LANES] += ut;
+        }
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -179,11 +281,9 @@ pub(crate) mod avx2 {
             _mm256_set1_pd(n.z),
         );
         let (cin, cout) = (_mm256_set1_pd(c.cos_in), _mm256_set1_pd(c.cos_out));
-        let flags = _mm256_set1_epi64x((INSIDE | MULTI | MANY) as i64);
         let inside_bit = _mm256_set1_epi64x(INSIDE as i64);
-        let reached = _mm256_set1_epi64x(REACHED as i64);
-        let multi = _mm256_set1_epi64x(MULTI as i64);
-        let cap = _mm256_set1_epi64x(CAP_MASK as i64);
+        let counts = _mm256_set1_epi64x((MULTI | MANY) as i64);
+        let prev = _mm256_set1_epi64x(PREV as i64);
         let tag = _mm256_set1_epi64x((REACHED | k) as i64);
         for sp in spans {
             let state = &mut state[sp.clone()];
@@ -211,17 +311,11 @@ pub(crate) mod avx2 {
                     let w = _mm256_loadu_si256(p);
                     let new = _mm256_or_si256(
                         _mm256_or_si256(
-                            _mm256_or_si256(
-                                _mm256_and_si256(w, flags),
-                                _mm256_and_si256(is_in, inside_bit),
-                            ),
-                            _mm256_or_si256(
-                                _mm256_slli_epi64::<1>(_mm256_and_si256(w, reached)),
-                                _mm256_srli_epi64::<2>(_mm256_and_si256(w, multi)),
-                            ),
+                            _mm256_and_si256(_mm256_slli_epi64::<{ CAP_BITS as i32 }>(w), prev),
+                            _mm256_and_si256(_mm256_slli_epi64::<1>(w), counts),
                         ),
                         _mm256_or_si256(
-                            _mm256_slli_epi64::<{ CAP_BITS as i32 }>(_mm256_and_si256(w, cap)),
+                            _mm256_and_si256(_mm256_or_si256(w, is_in), inside_bit),
                             tag,
                         ),
                     );
@@ -247,14 +341,13 @@ pub(crate) mod avx2 {
         ys: &[f64],
         zs: &[f64],
         chunk_sums: &[[f64; 3]],
-        lines: &mut [u32],
+        lines: &mut LineList,
     ) -> usize {
         let len = state.len() / CHUNK * CHUNK;
         let (xs, ys, zs) = (&xs[..len], &ys[..len], &zs[..len]);
-        assert!(lines.len() >= len && chunk_sums.len() >= len / CHUNK);
+        assert!(chunk_sums.len() >= len / CHUNK);
         let mut nl = 0usize;
-        // SAFETY: every load and store below stays within the first `len` elements of each slice, and
-        // `nl` ≤ the point index < lines.len().
+        // SAFETY: every load and store below stays within the first `len` elements of each slice.
         unsafe {
             // Lanes 0–3 and 4–7 of each sum.
             let mut ax = [
@@ -306,8 +399,8 @@ pub(crate) mod avx2 {
                     let h = q % 2;
                     let p = state.as_mut_ptr().add(o) as *mut __m256i;
                     let w = _mm256_loadu_si256(p);
-                    // Bit 63 (inside) is the sign bit; bit 61 (reached) becomes it after a shift by 2.
-                    let r = _mm256_slli_epi64::<2>(w);
+                    // Bit 63 (inside) is the sign bit; the reached bit becomes it after a shift.
+                    let r = _mm256_slli_epi64::<{ REACHED_TO_SIGN as i32 }>(w);
                     let wt = _mm256_blendv_pd(
                         _mm256_blendv_pd(zero, half, _mm256_castsi256_pd(r)),
                         one,
@@ -323,13 +416,14 @@ pub(crate) mod avx2 {
                     az[h] = _mm256_add_pd(az[h], _mm256_mul_pd(wt, z));
                     n_in = _mm256_add_epi64(n_in, _mm256_srli_epi64::<63>(w));
                     n_re = _mm256_add_epi64(n_re, _mm256_srli_epi64::<63>(r));
-                    // Line points (reached, not inside: sign of r and not of w) keep their state.
+                    // Line points: reached, not inside (sign of r and not of w).
                     let line = _mm256_castsi256_pd(_mm256_andnot_si256(w, r));
-                    let keep = _mm256_blendv_pd(zero, _mm256_castsi256_pd(w), line);
-                    _mm256_storeu_si256(p, _mm256_castpd_si256(keep));
+                    _mm256_storeu_si256(p, _mm256_setzero_si256());
                     let m = _mm256_movemask_pd(line) as usize;
-                    for b in 0..4 {
-                        *lines.get_unchecked_mut(nl) = (o + b) as u32;
+                    let mut ws = [0u64; 4];
+                    _mm256_storeu_si256(ws.as_mut_ptr() as *mut __m256i, w);
+                    for (b, &wb) in ws.iter().enumerate() {
+                        lines.put(nl, xs[o + b], ys[o + b], zs[o + b], wb);
                         nl += (m >> b) & 1;
                     }
                 }
@@ -374,11 +468,9 @@ pub(crate) mod avx512 {
             _mm512_set1_pd(n.z),
         );
         let (cin, cout) = (_mm512_set1_pd(c.cos_in), _mm512_set1_pd(c.cos_out));
-        let flags = _mm512_set1_epi64((INSIDE | MULTI | MANY) as i64);
         let inside_bit = _mm512_set1_epi64(INSIDE as i64);
-        let reached = _mm512_set1_epi64(REACHED as i64);
-        let multi = _mm512_set1_epi64(MULTI as i64);
-        let cap = _mm512_set1_epi64(CAP_MASK as i64);
+        let counts = _mm512_set1_epi64((MULTI | MANY) as i64);
+        let prev = _mm512_set1_epi64(PREV as i64);
         let tag = _mm512_set1_epi64((REACHED | k) as i64);
         for sp in spans {
             let state = &mut state[sp.clone()];
@@ -404,22 +496,14 @@ pub(crate) mod avx512 {
                     let reach = _mm512_mask_cmp_pd_mask::<_CMP_GE_OQ>(m, dot, cout);
                     let p = state.as_mut_ptr().add(o) as *mut i64;
                     let w = _mm512_maskz_loadu_epi64(m, p);
-                    let new = _mm512_or_si512(
+                    let kept = _mm512_or_si512(
                         _mm512_or_si512(
-                            _mm512_or_si512(
-                                _mm512_and_si512(w, flags),
-                                _mm512_maskz_mov_epi64(is_in, inside_bit),
-                            ),
-                            _mm512_or_si512(
-                                _mm512_slli_epi64::<1>(_mm512_and_si512(w, reached)),
-                                _mm512_srli_epi64::<2>(_mm512_and_si512(w, multi)),
-                            ),
+                            _mm512_and_si512(_mm512_slli_epi64::<{ CAP_BITS }>(w), prev),
+                            _mm512_and_si512(_mm512_slli_epi64::<1>(w), counts),
                         ),
-                        _mm512_or_si512(
-                            _mm512_slli_epi64::<{ CAP_BITS }>(_mm512_and_si512(w, cap)),
-                            tag,
-                        ),
+                        _mm512_or_si512(_mm512_and_si512(w, inside_bit), tag),
                     );
+                    let new = _mm512_mask_or_epi64(kept, is_in, kept, inside_bit);
                     _mm512_mask_storeu_epi64(p, reach, new);
                 }
             };
@@ -445,16 +529,18 @@ pub(crate) mod avx512 {
         ys: &[f64],
         zs: &[f64],
         chunk_sums: &[[f64; 3]],
-        lines: &mut [u32],
+        lines: &mut LineList,
     ) -> usize {
         let len = state.len() / CHUNK * CHUNK;
         let (xs, ys, zs) = (&xs[..len], &ys[..len], &zs[..len]);
-        assert!(lines.len() >= len && chunk_sums.len() >= len / CHUNK);
+        assert!(chunk_sums.len() >= len / CHUNK);
+        let room = [lines.x.len(), lines.y.len(), lines.z.len(), lines.w.len()];
+        assert!(room.iter().all(|&r| r >= len + LANES));
         const { assert!(CHUNK == 16 && LANES == 8) };
         let mut nl = 0usize;
         let (mut n_in, mut n_re) = (0u64, 0u64);
-        // SAFETY: every load and store below stays within the first `len` elements of each slice; the 16
-        // indices stored at `lines[nl..]` fit, since nl ≤ the chunk's first point and the chunk ends by len.
+        // SAFETY: every load and store below stays within the first `len` elements of each slice; the 8
+        // entries stored at `lines.*[nl..]` fit, since nl ≤ the vector's first point < len.
         unsafe {
             let mut ax = _mm512_loadu_pd(s.x.as_ptr());
             let mut ay = _mm512_loadu_pd(s.y.as_ptr());
@@ -465,7 +551,6 @@ pub(crate) mod avx512 {
                 _mm512_set1_pd(1.0),
             );
             let zi = _mm512_setzero_si512();
-            let offsets = _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
             for ci in 0..len / CHUNK {
                 let c = state.as_mut_ptr().add(ci * CHUNK) as *mut i64;
                 let (w0, w1) = (_mm512_loadu_epi64(c), _mm512_loadu_epi64(c.add(8)));
@@ -486,28 +571,34 @@ pub(crate) mod avx512 {
                     _mm512_storeu_epi64(c.add(8), zi);
                     continue;
                 }
-                let mut line_bits = 0u16;
                 for (h, w) in [w0, w1].into_iter().enumerate() {
                     let o = ci * CHUNK + 8 * h;
-                    // Bit 61 (reached) becomes the sign bit after a shift by 2.
+                    // The reached bit becomes the sign bit after a shift.
                     let m_in = _mm512_cmplt_epi64_mask(w, zi);
-                    let m_re = _mm512_cmplt_epi64_mask(_mm512_slli_epi64::<2>(w), zi);
+                    let m_re = _mm512_cmplt_epi64_mask(_mm512_slli_epi64::<REACHED_TO_SIGN>(w), zi);
                     let wt =
                         _mm512_mask_blend_pd(m_in, _mm512_mask_blend_pd(m_re, zero, half), one);
-                    ax = _mm512_add_pd(ax, _mm512_mul_pd(wt, _mm512_loadu_pd(xs.as_ptr().add(o))));
-                    ay = _mm512_add_pd(ay, _mm512_mul_pd(wt, _mm512_loadu_pd(ys.as_ptr().add(o))));
-                    az = _mm512_add_pd(az, _mm512_mul_pd(wt, _mm512_loadu_pd(zs.as_ptr().add(o))));
+                    let x = _mm512_loadu_pd(xs.as_ptr().add(o));
+                    let y = _mm512_loadu_pd(ys.as_ptr().add(o));
+                    let z = _mm512_loadu_pd(zs.as_ptr().add(o));
+                    ax = _mm512_add_pd(ax, _mm512_mul_pd(wt, x));
+                    ay = _mm512_add_pd(ay, _mm512_mul_pd(wt, y));
+                    az = _mm512_add_pd(az, _mm512_mul_pd(wt, z));
                     n_in += m_in.count_ones() as u64;
                     n_re += m_re.count_ones() as u64;
-                    // Line points (reached, not inside) keep their state.
+                    _mm512_storeu_epi64(c.add(8 * h), zi);
+                    // Line points (reached, not inside), compressed into place.
                     let line = m_re & !m_in;
-                    _mm512_storeu_epi64(c.add(8 * h), _mm512_maskz_mov_epi64(line, w));
-                    line_bits |= (line as u16) << (8 * h);
+                    let put = |v: &mut Vec<f64>, a: __m512d| {
+                        _mm512_storeu_pd(v.as_mut_ptr().add(nl), _mm512_maskz_compress_pd(line, a))
+                    };
+                    put(&mut lines.x, x);
+                    put(&mut lines.y, y);
+                    put(&mut lines.z, z);
+                    let ws = _mm512_maskz_compress_epi64(line, w);
+                    _mm512_storeu_epi64(lines.w.as_mut_ptr().add(nl) as *mut i64, ws);
+                    nl += line.count_ones() as usize;
                 }
-                let idx = _mm512_add_epi32(_mm512_set1_epi32((ci * CHUNK) as i32), offsets);
-                let packed = _mm512_maskz_compress_epi32(line_bits, idx);
-                _mm512_storeu_epi32(lines.as_mut_ptr().add(nl) as *mut i32, packed);
-                nl += line_bits.count_ones() as usize;
             }
             _mm512_storeu_pd(s.x.as_mut_ptr(), ax);
             _mm512_storeu_pd(s.y.as_mut_ptr(), ay);
@@ -516,5 +607,114 @@ pub(crate) mod avx512 {
         s.inside[0] += n_in;
         s.reached[0] += n_re;
         nl
+    }
+
+    /// `tangent_sums` with AVX-512, eight line points at a time (lane l of the vector is lane l of the
+    /// baseline); the caps' axes come from a vector table lookup of up to 16 caps, else a gather.
+    ///
+    /// # Safety
+    /// The CPU must support AVX-512F.
+    #[target_feature(enable = "avx512f")]
+    pub(crate) unsafe fn tangent_sums(
+        t: &mut TangentSums,
+        lines: &LineList,
+        nl: usize,
+        axes: &CapAxes,
+    ) {
+        let room = [lines.x.len(), lines.y.len(), lines.z.len(), lines.w.len()];
+        assert!(room.iter().all(|&r| r >= nl));
+        let na = axes.x.len();
+        assert!(na >= 16 && axes.y.len() == na && axes.z.len() == na);
+        // SAFETY: the loads read lanes < nl of the lists and the first 16 axes (checked above); a gather
+        // reads axes at cap indices, each < the number of caps ≤ na.
+        unsafe {
+            let table = |v: &[f64]| {
+                (
+                    _mm512_loadu_pd(v.as_ptr()),
+                    _mm512_loadu_pd(v.as_ptr().add(8)),
+                )
+            };
+            let (tx, ty, tz) = (table(&axes.x), table(&axes.y), table(&axes.z));
+            let lookup = |k: __m512i, tab: (__m512d, __m512d), v: &[f64]| {
+                if na <= 16 {
+                    _mm512_permutex2var_pd(tab.0, k, tab.1)
+                } else {
+                    _mm512_i64gather_pd::<8>(k, v.as_ptr())
+                }
+            };
+            let load =
+                |p: &[f64], o: usize, m: __mmask8| _mm512_maskz_loadu_pd(m, p.as_ptr().add(o));
+            let mut tau = [0, 1, 2].map(|d| _mm512_loadu_pd(t.tau[d].as_ptr()));
+            let mut ut = [0, 1, 2].map(|d| _mm512_loadu_pd(t.u_tau[d].as_ptr()));
+            let (zero, one) = (_mm512_setzero_pd(), _mm512_set1_pd(1.0));
+            let cap_mask = _mm512_set1_epi64(CAP_MASK as i64);
+            for o in (0..nl).step_by(8) {
+                let m = (((1u32 << (nl - o).min(8)) - 1) & 0xFF) as u8;
+                let (x, y, z) = (
+                    load(&lines.x, o, m),
+                    load(&lines.y, o, m),
+                    load(&lines.z, o, m),
+                );
+                let w = _mm512_maskz_loadu_epi64(m, lines.w.as_ptr().add(o) as *const i64);
+                let k = _mm512_and_si512(w, cap_mask);
+                let nx = lookup(k, tx, &axes.x);
+                let ny = lookup(k, ty, &axes.y);
+                let nz = lookup(k, tz, &axes.z);
+                let mul = _mm512_mul_pd;
+                let sub = _mm512_sub_pd;
+                let c = _mm512_add_pd(_mm512_add_pd(mul(x, nx), mul(y, ny)), mul(z, nz));
+                let s = _mm512_sqrt_pd(mul(sub(one, c), _mm512_add_pd(one, c)));
+                let pos = _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(m, s, zero);
+                let inv = _mm512_maskz_div_pd(pos, one, s);
+                let terms = [
+                    (sub(nx, mul(c, x)), sub(mul(y, nz), mul(z, ny))),
+                    (sub(ny, mul(c, y)), sub(mul(z, nx), mul(x, nz))),
+                    (sub(nz, mul(c, z)), sub(mul(x, ny), mul(y, nx))),
+                ];
+                for (d, (a, b)) in terms.into_iter().enumerate() {
+                    tau[d] = _mm512_add_pd(tau[d], mul(a, inv));
+                    ut[d] = _mm512_add_pd(ut[d], mul(b, inv));
+                }
+            }
+            for d in 0..3 {
+                _mm512_storeu_pd(t.tau[d].as_mut_ptr(), tau[d]);
+                _mm512_storeu_pd(t.u_tau[d].as_mut_ptr(), ut[d]);
+            }
+        }
+    }
+
+    /// `resolve_multi` with the points to decide found eight at a time.
+    ///
+    /// # Safety
+    /// The CPU must support AVX-512F.
+    #[target_feature(enable = "avx512f")]
+    pub(crate) unsafe fn resolve_multi(
+        lines: &mut LineList,
+        nl: usize,
+        found: &mut [u32],
+        choose: impl Fn(DVec3, u64) -> usize,
+    ) {
+        assert!(lines.w.len() >= nl && found.len() >= nl + 16);
+        let mut nm = 0usize;
+        // SAFETY: the loads read lanes < nl of `lines.w`; the 16 indices stored at found[nm..] fit, since
+        // nm ≤ o < nl (checked above).
+        unsafe {
+            let multi_bit = _mm512_set1_epi64(MULTI as i64);
+            let offsets = _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
+            for o in (0..nl).step_by(8) {
+                let m = (((1u32 << (nl - o).min(8)) - 1) & 0xFF) as u8;
+                let w = _mm512_maskz_loadu_epi64(m, lines.w.as_ptr().add(o) as *const i64);
+                let multi = _mm512_test_epi64_mask(w, multi_bit);
+                let idx = _mm512_add_epi32(_mm512_set1_epi32(o as i32), offsets);
+                let packed = _mm512_maskz_compress_epi32(multi as u16, idx);
+                _mm512_storeu_epi32(found.as_mut_ptr().add(nm) as *mut i32, packed);
+                nm += multi.count_ones() as usize;
+            }
+        }
+        for &i in &found[..nm] {
+            let i = i as usize;
+            let u = DVec3::new(lines.x[i], lines.y[i], lines.z[i]);
+            lines.w[i] = choose(u, lines.w[i]) as u64;
+        }
     }
 }
