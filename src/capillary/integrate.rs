@@ -290,7 +290,8 @@ fn integrate(
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `build` is never above `Kernels::best()`, what the CPU supports.
             Kernels::Avx512 => unsafe {
-                kernels::avx512::resolve_multi(lines, nl, &mut scratch.multi, choose)
+                let axes = &scratch.axes;
+                kernels::avx512::resolve_multi(lines, nl, &mut scratch.multi, axes, rule, choose)
             },
             _ => kernels::resolve_multi(lines, nl, choose),
         }
@@ -349,11 +350,11 @@ fn sin_of(c: f64) -> f64 {
 }
 
 /// Below this |gap| of the sines the exact angles decide (the sines' rounding is far below it).
-const SIN_GAP: f64 = 1e-10;
+pub(crate) const SIN_GAP: f64 = 1e-10;
 
 /// Below this sin α the exact angles decide: sin α = √(1 − c²) loses accuracy as 1/sin α near an axis, and
 /// at 1e-3 its error is still below 1e-12, far under SIN_GAP.
-const MIN_SIN: f64 = 1e-3;
+pub(crate) const MIN_SIN: f64 = 1e-3;
 
 /// `choose_line_cap` (SPEC 3.5) for a point reached by exactly two caps, `a` < `b`. On the contact line e_k = α_k − θ_k lies within ±δ (half a lattice spacing), where sin is
 /// monotonic, so sin e_k = sin α_k·cos θ_k − cos α_k·sin θ_k orders the keys as e_k does: no arccos is needed
@@ -372,7 +373,8 @@ fn choose_of_two(caps: &[CapTest], u: DVec3, rule: LineCap, a: usize, b: usize) 
         LineCap::Deepest => ea - eb,
         LineCap::Nearest | LineCap::First => ea.abs() - eb.abs(),
     };
-    if gap.abs() > SIN_GAP && sa.min(sb) > MIN_SIN {
+    // The AVX-512 `resolve_multi` does these same operations for eight points at a time.
+    if gap.abs() > SIN_GAP && sa > MIN_SIN && sb > MIN_SIN {
         // An index, not a branch: which cap wins is as good as random, and a branch would mispredict.
         return [a, b][usize::from(gap > 0.0)];
     }

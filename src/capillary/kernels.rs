@@ -2,6 +2,8 @@
 //! IEEE operations in the same order (no fused multiply–add; the point sums run in four interleaved lanes
 //! either way), so they give bitwise the same results and the choice never shows in the output.
 
+use super::LineCap;
+use super::integrate::{MIN_SIN, SIN_GAP};
 use super::lattice::Span;
 use glam::DVec3;
 
@@ -90,22 +92,30 @@ pub(crate) struct TangentSums {
     pub u_tau: [[f64; LANES]; 3],
 }
 
-/// The caps' axes by coordinate, padded with zeros to at least 16 entries (for vector table lookups).
+/// The caps' axes by coordinate, and cos θ and sin θ, padded with zeros to at least 16 entries (for vector
+/// table lookups).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct CapAxes {
     pub x: Vec<f64>,
     pub y: Vec<f64>,
     pub z: Vec<f64>,
+    pub cos_theta: Vec<f64>,
+    pub sin_theta: Vec<f64>,
 }
 
 impl CapAxes {
     pub fn fill(&mut self, caps: &[CapTest]) {
         let n = caps.len().max(16);
-        for (v, d) in [(&mut self.x, 0), (&mut self.y, 1), (&mut self.z, 2)] {
+        let fill = |v: &mut Vec<f64>, f: fn(&CapTest) -> f64| {
             v.clear();
-            v.extend(caps.iter().map(|c| c.axis[d]));
+            v.extend(caps.iter().map(f));
             v.resize(n, 0.0);
-        }
+        };
+        fill(&mut self.x, |c| c.axis.x);
+        fill(&mut self.y, |c| c.axis.y);
+        fill(&mut self.z, |c| c.axis.z);
+        fill(&mut self.cos_theta, |c| c.cos_theta);
+        fill(&mut self.sin_theta, |c| c.sin_theta);
     }
 }
 
@@ -683,7 +693,9 @@ pub(crate) mod avx512 {
         }
     }
 
-    /// `resolve_multi` with the points to decide found eight at a time.
+    /// `resolve_multi` with the points to decide found eight at a time, and those that exactly two caps
+    /// reach decided eight at a time by the fast path of `integrate::choose_of_two` (the same operations,
+    /// lane by lane); the others, and those it cannot decide, call `choose`.
     ///
     /// # Safety
     /// The CPU must support AVX-512F.
@@ -692,9 +704,15 @@ pub(crate) mod avx512 {
         lines: &mut LineList,
         nl: usize,
         found: &mut [u32],
+        axes: &CapAxes,
+        rule: LineCap,
         choose: impl Fn(DVec3, u64) -> usize,
     ) {
-        assert!(lines.w.len() >= nl && found.len() >= nl + 16);
+        let room = [lines.x.len(), lines.y.len(), lines.z.len(), lines.w.len()];
+        assert!(room.iter().all(|&r| r >= nl) && found.len() >= nl + 16);
+        let na = axes.x.len();
+        let tables = [&axes.x, &axes.y, &axes.z, &axes.cos_theta, &axes.sin_theta];
+        assert!(na >= 16 && tables.iter().all(|t| t.len() == na));
         let mut nm = 0usize;
         // SAFETY: the loads read lanes < nl of `lines.w`; the 16 indices stored at found[nm..] fit, since
         // nm ≤ o < nl (checked above).
@@ -711,10 +729,83 @@ pub(crate) mod avx512 {
                 nm += multi.count_ones() as usize;
             }
         }
-        for &i in &found[..nm] {
-            let i = i as usize;
-            let u = DVec3::new(lines.x[i], lines.y[i], lines.z[i]);
-            lines.w[i] = choose(u, lines.w[i]) as u64;
+        // SAFETY: the gathers read, in the lanes of `m`, line points found[o..o + 8] < nl and caps' entries
+        // at cap indices < the number of caps ≤ na; the 8 indices loaded from found[o..] lie within its
+        // nl + 16 entries, since o < nm ≤ nl.
+        unsafe {
+            let table = |v: &[f64]| {
+                (
+                    _mm512_loadu_pd(v.as_ptr()),
+                    _mm512_loadu_pd(v.as_ptr().add(8)),
+                )
+            };
+            let tabs = tables.map(|v| table(v));
+            let lookup = |k: __m512i, f: usize| {
+                if na <= 16 {
+                    _mm512_permutex2var_pd(tabs[f].0, k, tabs[f].1)
+                } else {
+                    _mm512_i64gather_pd::<8>(k, tables[f].as_ptr())
+                }
+            };
+            let (zero, one) = (_mm512_setzero_pd(), _mm512_set1_pd(1.0));
+            let (sin_gap, min_sin) = (_mm512_set1_pd(SIN_GAP), _mm512_set1_pd(MIN_SIN));
+            let cap_mask = _mm512_set1_epi64(CAP_MASK as i64);
+            let many_bit = _mm512_set1_epi64(MANY as i64);
+            for o in (0..nm).step_by(8) {
+                let m = (((1u32 << (nm - o).min(8)) - 1) & 0xFF) as u8;
+                let idx = _mm256_loadu_si256(found.as_ptr().add(o) as *const __m256i);
+                let gather = |v: &[f64]| _mm512_mask_i32gather_pd::<8>(zero, m, idx, v.as_ptr());
+                let (x, y, z) = (gather(&lines.x), gather(&lines.y), gather(&lines.z));
+                let w = _mm512_mask_i32gather_epi64::<8>(
+                    _mm512_setzero_si512(),
+                    m,
+                    idx,
+                    lines.w.as_ptr() as *const i64,
+                );
+                let a = _mm512_and_si512(_mm512_srli_epi64::<CAP_BITS>(w), cap_mask);
+                let b = _mm512_and_si512(w, cap_mask);
+                let two = m & _mm512_testn_epi64_mask(w, many_bit);
+                let (k, decided) = if rule == LineCap::First {
+                    (a, two)
+                } else {
+                    let mul = _mm512_mul_pd;
+                    let dot = |k: __m512i| {
+                        let (nx, ny, nz) = (lookup(k, 0), lookup(k, 1), lookup(k, 2));
+                        _mm512_add_pd(_mm512_add_pd(mul(x, nx), mul(y, ny)), mul(z, nz))
+                    };
+                    let (ca, cb) = (dot(a), dot(b));
+                    let sin_of = |c: __m512d| {
+                        _mm512_sqrt_pd(mul(_mm512_sub_pd(one, c), _mm512_add_pd(one, c)))
+                    };
+                    let (sa, sb) = (sin_of(ca), sin_of(cb));
+                    let e = |k: __m512i, c: __m512d, s: __m512d| {
+                        _mm512_sub_pd(mul(s, lookup(k, 3)), mul(c, lookup(k, 4)))
+                    };
+                    let (ea, eb) = (e(a, ca, sa), e(b, cb, sb));
+                    let gap = match rule {
+                        LineCap::Deepest => _mm512_sub_pd(ea, eb),
+                        LineCap::Nearest | LineCap::First => {
+                            _mm512_sub_pd(_mm512_abs_pd(ea), _mm512_abs_pd(eb))
+                        }
+                    };
+                    let fast =
+                        _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(two, _mm512_abs_pd(gap), sin_gap)
+                            & _mm512_cmp_pd_mask::<_CMP_GT_OQ>(sa, min_sin)
+                            & _mm512_cmp_pd_mask::<_CMP_GT_OQ>(sb, min_sin);
+                    let pick_b = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(gap, zero);
+                    (_mm512_mask_blend_epi64(pick_b, a, b), fast)
+                };
+                let mut ks = [0u64; 8];
+                _mm512_storeu_epi64(ks.as_mut_ptr() as *mut i64, k);
+                for (l, &kl) in ks.iter().enumerate().take((nm - o).min(8)) {
+                    let i = found[o + l] as usize;
+                    lines.w[i] = if decided >> l & 1 != 0 {
+                        kl
+                    } else {
+                        choose(DVec3::new(lines.x[i], lines.y[i], lines.z[i]), lines.w[i]) as u64
+                    };
+                }
+            }
         }
     }
 }
