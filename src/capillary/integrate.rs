@@ -1,10 +1,11 @@
 //! Lattice integration of one particle's caps (SPEC 3.5–3.6): classify the Fibonacci points as inside, on
 //! the contact line or dry, and sum the pressure force, the surface-tension force and the lattice torque.
 //!
-//! The work is one pass per cap over the lattice points it can reach (`Lattice::spans_within`),
-//! one pass over the lattice for the weighted point sums, and one over the contact-line points. The first
-//! two are `kernels`, built for the baseline CPU and with AVX2 (chosen at run time); neither uses fused
-//! multiply–add, so both give bitwise the same result.
+//! The work is one pass per cap over the lattice points it can reach (`Lattice::spans_within`), one pass
+//! over the lattice for the weighted point sums that also lists the contact-line points, the choice of cap
+//! for line points that several caps reach, and one pass over the line points for the tangent sums. The
+//! loops are `kernels`, built for the baseline CPU and with AVX2 or AVX-512F (chosen at run time); all give
+//! bitwise the same result.
 
 use super::kernels::{
     self, CAP_BITS, CAP_MASK, CHUNK, CapAxes, CapTest, LANES, LineList, MANY, PointSums,

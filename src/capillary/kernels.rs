@@ -1,6 +1,7 @@
-//! The two hot loops of lattice integration, for the baseline CPU and with AVX2 intrinsics. Both do the same
-//! IEEE operations in the same order (no fused multiply–add; the point sums run in four interleaved lanes
-//! either way), so they give bitwise the same results and the choice never shows in the output.
+//! The hot loops of lattice integration (the cap pass, the point sums, the line points' cap choice and the
+//! tangent sums), for the baseline CPU and with AVX2 or AVX-512F intrinsics. Every build does the same IEEE
+//! operations in the same lanes and order (no fused multiply–add), so they give bitwise the same results and
+//! the choice never shows in the output.
 
 use super::LineCap;
 use super::integrate::{MIN_SIN, SIN_GAP};

@@ -79,42 +79,94 @@ fn brent(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64, mut fb: f6
     b
 }
 
-/// Golden-section search for the maximum of a unimodal `g` on [a, b]. Stops early, returning the point, as
-/// soon as g exceeds `stop`; otherwise returns the best point and value once the bracket is 1e-10 relative
-/// (κ is smooth at its maximum, so its value is then known to ~1e-20 relative).
-fn golden_max(mut a: f64, mut b: f64, stop: f64, g: impl Fn(f64) -> f64) -> (f64, f64) {
-    let ratio = 0.5 * (5f64.sqrt() - 1.0);
-    let mut x1 = b - ratio * (b - a);
-    let mut x2 = a + ratio * (b - a);
-    let g1 = g(x1);
-    if g1 > stop {
-        return (x1, g1);
+/// Relative tolerance on the location of the maximum of κ: about 2√ε, the finest that function values
+/// resolve (κ is smooth at its maximum, so κ there is then known to ~1e-15 relative).
+const MAX_TOL: f64 = 3e-8;
+
+/// The maximum of a smooth unimodal `g` on [a, b] by Brent's method for a minimum (of −g): parabolic
+/// interpolation through the three best points, golden-section steps where a parabola is not trusted, until
+/// the maximum is located to MAX_TOL relative. Stops early, returning the point, as soon as g exceeds
+/// `stop`.
+fn brent_max(mut a: f64, mut b: f64, stop: f64, g: impl Fn(f64) -> f64) -> (f64, f64) {
+    // (3 − √5)/2: the golden-section fraction.
+    const GOLD: f64 = 0.381_966_011_250_105_1;
+    let mut x = a + GOLD * (b - a);
+    let gx = g(x);
+    if gx > stop {
+        return (x, gx);
     }
-    let g2 = g(x2);
-    if g2 > stop {
-        return (x2, g2);
-    }
-    let (mut g1, mut g2) = (g1, g2);
-    while (b - a) > 1e-10 * b.abs() {
-        if g1 >= g2 {
-            b = x2;
-            (x2, g2) = (x1, g1);
-            x1 = b - ratio * (b - a);
-            g1 = g(x1);
-            if g1 > stop {
-                return (x1, g1);
+    // Minimise f = −g: x the best point, w the second best, v the previous w.
+    let (mut w, mut v) = (x, x);
+    let (mut fx, mut fw, mut fv) = (-gx, -gx, -gx);
+    // d: the last step; e: the step before it (a parabola must shrink the step to be accepted).
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    for _ in 0..200 {
+        let xm = 0.5 * (a + b);
+        let tol1 = MAX_TOL * x.abs() + f64::MIN_POSITIVE;
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut parabolic = false;
+        if e.abs() > tol1 {
+            let r = (x - w) * (fx - fv);
+            let q0 = (x - v) * (fx - fw);
+            let mut p = (x - v) * q0 - (x - w) * r;
+            let mut q = 2.0 * (q0 - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
             }
+            if p.abs() < (0.5 * q * e).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                // Never evaluate within tol2 of an end of the bracket.
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(xm - x);
+                }
+                parabolic = true;
+            }
+        }
+        if !parabolic {
+            e = if x >= xm { a - x } else { b - x };
+            d = GOLD * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
         } else {
-            a = x1;
-            (x1, g1) = (x2, g2);
-            x2 = a + ratio * (b - a);
-            g2 = g(x2);
-            if g2 > stop {
-                return (x2, g2);
+            x + tol1.copysign(d)
+        };
+        let gu = g(u);
+        if gu > stop {
+            return (u, gu);
+        }
+        let fu = -gu;
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv) = (w, fw);
+            (w, fw) = (x, fx);
+            (x, fx) = (u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv) = (w, fw);
+                (w, fw) = (u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
             }
         }
     }
-    if g1 >= g2 { (x1, g1) } else { (x2, g2) }
+    (x, -fx)
 }
 
 /// The interval (r1_lo, r1_hi) where h(r1) > 2·r1 (reference D4: roots of h = 2·r1, the lower by Vieta to
@@ -156,7 +208,7 @@ fn stable_root(ra: f64, rb: f64, d: f64, k: f64, (r1_lo, r1_hi): (f64, f64)) -> 
     // Separated: κ = 0 at both ends, positive and unimodal between. Any point with κ > k starts a bracket
     // of the larger root (exactly one root lies between it and r1_hi, on the falling branch), so the
     // maximum search stops at the first such point; no such point means no root (ruptured).
-    let (x, kx) = golden_max(r1_lo, r1_hi, k, |r1| toroidal_curvature(ra, rb, d, r1));
+    let (x, kx) = brent_max(r1_lo, r1_hi, k, |r1| toroidal_curvature(ra, rb, d, r1));
     if kx < k {
         return None;
     }
@@ -181,7 +233,7 @@ pub fn toroidal_roots(ra: f64, rb: f64, d: f64, suction: f64, gamma: f64) -> Opt
     }
     let f = |r1: f64| toroidal_curvature(ra, rb, d, r1) - k;
     let kappa = |r1: f64| toroidal_curvature(ra, rb, d, r1);
-    let (x_max, kappa_max) = golden_max(r1_lo, r1_hi, f64::INFINITY, kappa);
+    let (x_max, kappa_max) = brent_max(r1_lo, r1_hi, f64::INFINITY, kappa);
     let unstable = stable.and_then(|_| {
         let fm = kappa_max - k;
         (fm >= 0.0).then(|| brent(f, r1_lo, x_max, f(r1_lo), fm))
