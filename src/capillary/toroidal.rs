@@ -2,7 +2,7 @@
 //! both spheres, neck radius r2 = h(r1) − r1, and Young–Laplace s = γ·(1/r1 − 1/r2) (the printed eq. 2 has "+").
 
 use super::hemisphere::BridgeGeometry;
-use super::triangle::{meniscus_height, triangle_angles};
+use super::triangle::{kahan_area, meniscus_height, triangle_angles};
 
 /// Everything about the toroidal roots of one pair at one suction (SPEC 3.3), radii in metres.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,6 +22,57 @@ pub struct ToroidalRoots {
 /// κ(r1) = 1/r1 − 1/(h(r1) − r1): Young–Laplace curvature, so that s = γ·κ at a root (SPEC 3.3).
 pub fn toroidal_curvature(ra: f64, rb: f64, d: f64, r1: f64) -> f64 {
     1.0 / r1 - 1.0 / (meniscus_height(ra, rb, d, r1) - r1)
+}
+
+/// κ(r1) and dκ/dr1 = −1/r1² + (h′ − 1)/(h − r1)², with h = 2A/d and Heron's 16A² = P·Q1·Q2·Q3 over the
+/// triangle (R_A + r1, R_B + r1, d), where Q1 = R_B − R_A + d and Q2 = R_A − R_B + d do not depend on r1 and
+/// P, Q3 grow by 2 per unit r1, so A′ = Q1·Q2·(P + Q3)/(16A) (SPEC 3.3).
+fn curvature_and_slope(ra: f64, rb: f64, d: f64, r1: f64) -> (f64, f64) {
+    let area = kahan_area(ra + r1, rb + r1, d);
+    let h = 2.0 * area / d;
+    let kappa = 1.0 / r1 - 1.0 / (h - r1);
+    let (p, q3) = (ra + rb + 2.0 * r1 + d, ra + rb + 2.0 * r1 - d);
+    let (q1, q2) = (rb - ra + d, ra - rb + d);
+    let dh = 2.0 * (q1 * q2 * (p + q3) / (16.0 * area)) / d;
+    let slope = -1.0 / (r1 * r1) + (dh - 1.0) / ((h - r1) * (h - r1));
+    (kappa, slope)
+}
+
+/// Root of f = κ − k between `lo` (f > 0) and `hi` (f < 0), exactly one root between them, by Newton's
+/// method from `x`, a step that would leave the bracket or not halve |f| being a bisection instead; to full
+/// precision: it stops when a step or the bracket is at most 4ε·|root| (SPEC 3.3).
+fn newton_root(ra: f64, rb: f64, d: f64, k: f64, (mut lo, mut hi): (f64, f64), mut x: f64) -> f64 {
+    // The last two steps' lengths.
+    let (mut dx, mut dx_before) = ((hi - lo).abs(), (hi - lo).abs());
+    for _ in 0..200 {
+        let (kappa, slope) = curvature_and_slope(ra, rb, d, x);
+        let fx = kappa - k;
+        if fx == 0.0 {
+            return x;
+        }
+        if fx > 0.0 {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let step = fx / slope;
+        let next = x - step;
+        let inside = (next - lo) * (next - hi) < 0.0;
+        let limit = dx_before;
+        dx_before = dx;
+        if inside && step.is_finite() && (2.0 * step).abs() <= limit {
+            dx = step.abs();
+            x = next;
+        } else {
+            dx = 0.5 * (hi - lo).abs();
+            x = 0.5 * (lo + hi);
+        }
+        let tol = 4.0 * f64::EPSILON * x.abs();
+        if dx <= tol || (hi - lo).abs() <= tol {
+            return x;
+        }
+    }
+    x
 }
 
 /// Root of `f` bracketed by a and b (f(a), f(b) of opposite signs) by Brent's method, to full precision:
@@ -202,8 +253,8 @@ fn stable_root(ra: f64, rb: f64, d: f64, k: f64, (r1_lo, r1_hi): (f64, f64)) -> 
     if d - ra - rb <= 0.0 {
         // Touching or overlapping: κ falls from +∞ to 0, one root for every s > 0.
         let b = r1_hi.min(1.0 / k);
-        let (a, fa) = touching_bracket(f, b)?;
-        return Some(brent(f, a, b, fa, f(b)));
+        let (a, _) = touching_bracket(f, b)?;
+        return Some(newton_root(ra, rb, d, k, (a, b), b));
     }
     // Separated: κ = 0 at both ends, positive and unimodal between. Any point with κ > k starts a bracket
     // of the larger root (exactly one root lies between it and r1_hi, on the falling branch), so the
@@ -212,7 +263,7 @@ fn stable_root(ra: f64, rb: f64, d: f64, k: f64, (r1_lo, r1_hi): (f64, f64)) -> 
     if kx < k {
         return None;
     }
-    Some(brent(f, x, r1_hi, kx - k, f(r1_hi)))
+    Some(newton_root(ra, rb, d, k, (x, r1_hi), x))
 }
 
 /// The roots of s = γ·κ(r1) for spheres `ra`, `rb` at centre distance `d` (SPEC 3.3), with the rupture
@@ -264,4 +315,39 @@ pub fn toroidal_bridge(
         r1,
         r2: h - r1,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The analytic slope against a central difference, whose truncation error is O(h²·κ‴) and rounding
+    /// error O(ε·κ/h): with h = 1e-5·r1 both stay below the 1e-8 relative asked.
+    #[test]
+    fn slope_matches_a_central_difference() {
+        let cases = [
+            (1e-5, 1e-5, 2.0e-5),
+            (1e-5, 1e-5, 2.02e-5),
+            (6e-6, 1.7e-5, 2.25e-5),
+            (1.7e-5, 6e-6, 2.31e-5),
+            (1.2e-5, 9e-6, 2.05e-5),
+        ];
+        for (ra, rb, d) in cases {
+            let (lo, hi) = r1_bounds(ra, rb, d).expect("a positive-suction interval");
+            for t in [0.2, 0.4, 0.6, 0.8] {
+                let r1 = lo.max(0.0) + t * (hi - lo.max(0.0));
+                let (kappa, slope) = curvature_and_slope(ra, rb, d, r1);
+                assert!((kappa - toroidal_curvature(ra, rb, d, r1)).abs() <= 1e-12 * kappa.abs());
+                let h = 1e-5 * r1;
+                let fd = (toroidal_curvature(ra, rb, d, r1 + h)
+                    - toroidal_curvature(ra, rb, d, r1 - h))
+                    / (2.0 * h);
+                let scale = slope.abs().max(kappa.abs() / r1);
+                assert!(
+                    (slope - fd).abs() <= 1e-8 * scale,
+                    "ra {ra:e} rb {rb:e} d {d:e} r1 {r1:e}: {slope:e} against {fd:e}"
+                );
+            }
+        }
+    }
 }
