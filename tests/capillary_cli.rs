@@ -246,3 +246,37 @@ fn exact_integration_writes_the_library_result_without_lattice_counts() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `bench --capillary --json` prints the array of objects issue 3 names, one per suction × thread count,
+/// with a whole suction in pascals as an integer. Only the shape is checked, never the time.
+#[test]
+fn capillary_bench_prints_the_json_it_promises() {
+    let packing = data("packing400.csv");
+    let o = Command::new(env!("CARGO_BIN_EXE_unsatdem"))
+        .args(["bench", "--capillary", "--packing"])
+        .arg(&packing)
+        .args([
+            "--suctions",
+            "50kPa,12.5kPa",
+            "--threads",
+            "1",
+            "--lattice",
+            "1001",
+            "--json",
+        ])
+        .output()
+        .expect("the binary runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON on stdout");
+    let cases = v.as_array().expect("an array");
+    assert_eq!(cases.len(), 2);
+    let n = read_packing(&packing).unwrap().radii.len() as u64;
+    for (c, suction) in cases.iter().zip([50_000u64, 12_500]) {
+        assert_eq!(c["suction_pa"].as_u64(), Some(suction), "{c}");
+        assert_eq!(c["threads"].as_u64(), Some(1));
+        assert_eq!(c["lattice"].as_u64(), Some(1001));
+        assert_eq!(c["particles"].as_u64(), Some(n));
+        let t = c["seconds_per_update"].as_f64().expect("a number");
+        assert!(t.is_finite() && t > 0.0);
+    }
+}

@@ -13,11 +13,22 @@ const REPEATS: usize = 7;
 
 #[derive(serde::Serialize)]
 struct Case {
+    #[serde(serialize_with = "whole_as_integer")]
     suction_pa: f64,
     threads: usize,
     lattice: usize,
     particles: usize,
     seconds_per_update: f64,
+}
+
+/// A whole number of pascals as a JSON integer (`50000`, as issue 3 writes it, which strict readers such as
+/// integer fields accept), any other value as a float.
+fn whole_as_integer<S: serde::Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    if v.fract() == 0.0 && v.abs() < 9.0e15 {
+        s.serialize_i64(*v as i64)
+    } else {
+        s.serialize_f64(*v)
+    }
 }
 
 fn median(v: &mut [f64]) -> f64 {
