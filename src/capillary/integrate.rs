@@ -9,7 +9,7 @@
 
 use super::kernels::{
     self, CAP_BITS, CAP_MASK, CHUNK, CapAxes, CapTest, LANES, LineList, MANY, PointSums,
-    TangentSums,
+    TangentSums, sin_of,
 };
 use super::lattice::{ACOS_PAD, Lattice, Span, acos_approx};
 use super::{Cap, LineCap, ParticleInterface};
@@ -42,7 +42,7 @@ impl LatticeScratch {
             spans: Vec::new(),
             axes: CapAxes::default(),
             lines: LineList::new(lattice.len()),
-            multi: vec![0; lattice.len() + 16],
+            multi: vec![0; lattice.len() + kernels::INDEX_ROOM],
         }
     }
 }
@@ -344,12 +344,6 @@ fn line_key(rule: LineCap, theta: f64, alpha: f64) -> f64 {
     }
 }
 
-/// sin α from c = cos α (α ∈ [0, π]).
-#[inline(always)]
-fn sin_of(c: f64) -> f64 {
-    ((1.0 - c) * (1.0 + c)).sqrt()
-}
-
 /// Below this |gap| of the sines the exact angles decide (the sines' rounding is far below it).
 pub(crate) const SIN_GAP: f64 = 1e-10;
 
@@ -357,9 +351,10 @@ pub(crate) const SIN_GAP: f64 = 1e-10;
 /// at 1e-3 its error is still below 1e-12, far under SIN_GAP.
 pub(crate) const MIN_SIN: f64 = 1e-3;
 
-/// `choose_line_cap` (SPEC 3.5) for a point reached by exactly two caps, `a` < `b`. On the contact line e_k = α_k − θ_k lies within ±δ (half a lattice spacing), where sin is
-/// monotonic, so sin e_k = sin α_k·cos θ_k − cos α_k·sin θ_k orders the keys as e_k does: no arccos is needed
-/// unless the two are within SIN_GAP, or a point is so near an axis that sin α is inaccurate.
+/// `choose_line_cap` (SPEC 3.5) for a point reached by exactly two caps, `a` < `b`. On the contact line
+/// e_k = α_k − θ_k lies within ±δ (half a lattice spacing), where sin is monotonic, so
+/// sin e_k = sin α_k·cos θ_k − cos α_k·sin θ_k orders the keys as e_k does: no arccos is needed unless the
+/// two are within SIN_GAP, or a point is so near an axis that sin α is inaccurate.
 #[inline(always)]
 fn choose_of_two(caps: &[CapTest], u: DVec3, rule: LineCap, a: usize, b: usize) -> usize {
     if rule == LineCap::First {

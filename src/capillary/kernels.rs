@@ -23,9 +23,14 @@ const PREV: u64 = CAP_MASK << CAP_BITS;
 /// Shift that moves the reached bit to the sign bit.
 const REACHED_TO_SIGN: u32 = 3;
 
-/// Lanes of the point sums: point o of a chunk goes to lane o mod 8, two AVX2 vectors or one AVX-512
-/// vector (two independent accumulators per coordinate keep the additions from waiting on each other).
+/// Lanes of the point sums and the tangent sums: point o of a chunk (line point i) goes to lane o mod 8
+/// (i mod 8), one AVX-512 vector or two AVX2 vectors (whose two accumulators per coordinate keep the
+/// additions from waiting on each other).
 pub(crate) const LANES: usize = 8;
+/// Entries of the caps' tables (`CapAxes`) that a vector lookup reaches: two AVX-512 registers.
+pub(crate) const TABLE: usize = 16;
+/// Room past the last entry that a compressed store of 32-bit indices needs (one AVX-512 vector of them).
+pub(crate) const INDEX_ROOM: usize = 16;
 /// Points per chunk of the summation pass (a multiple of LANES).
 pub(crate) const CHUNK: usize = 16;
 const ONE: u64 = 0x3FF0_0000_0000_0000; // 1.0f64
@@ -93,8 +98,8 @@ pub(crate) struct TangentSums {
     pub u_tau: [[f64; LANES]; 3],
 }
 
-/// The caps' axes by coordinate, and cos θ and sin θ, padded with zeros to at least 16 entries (for vector
-/// table lookups).
+/// The caps' axes by coordinate, and cos θ and sin θ, padded with zeros to at least TABLE entries (for
+/// vector table lookups).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct CapAxes {
     pub x: Vec<f64>,
@@ -106,7 +111,7 @@ pub(crate) struct CapAxes {
 
 impl CapAxes {
     pub fn fill(&mut self, caps: &[CapTest]) {
-        let n = caps.len().max(16);
+        let n = caps.len().max(TABLE);
         let fill = |v: &mut Vec<f64>, f: fn(&CapTest) -> f64| {
             v.clear();
             v.extend(caps.iter().map(f));
@@ -226,6 +231,12 @@ pub(crate) fn sum_tail(
     nl
 }
 
+/// sin α from c = cos α (α ∈ [0, π]).
+#[inline(always)]
+pub(crate) fn sin_of(c: f64) -> f64 {
+    ((1.0 - c) * (1.0 + c)).sqrt()
+}
+
 /// The terms of one contact-line point u with the axis n of the cap it takes its tangent from
 /// (SPEC 3.6): τ = (n − (u·n)·u)/|u × n| and u × τ = (u × n)/|u × n|, each component as
 /// `(τ, u × τ)`; zero where u lies on the axis.
@@ -234,7 +245,7 @@ fn tangent_terms(u: [f64; 3], n: [f64; 3]) -> [(f64, f64); 3] {
     let [x, y, z] = u;
     let [nx, ny, nz] = n;
     let c = x * nx + y * ny + z * nz;
-    let s = ((1.0 - c) * (1.0 + c)).sqrt();
+    let s = sin_of(c);
     let inv = if s > 0.0 { 1.0 / s } else { 0.0 };
     [
         ((nx - c * x) * inv, (y * nz - z * ny) * inv),
@@ -460,6 +471,50 @@ pub(crate) mod avx512 {
     use super::*;
     use std::arch::x86_64::*;
 
+    /// The lanes o .. min(o + 8, n) of a vector starting at item o of n.
+    #[inline(always)]
+    fn live(n: usize, o: usize) -> __mmask8 {
+        (((1u32 << (n - o).min(8)) - 1) & 0xFF) as u8
+    }
+
+    /// One of the caps' tables (`CapAxes`), looked up eight cap indices at a time: a permute of two
+    /// registers when every cap is among the first TABLE entries, else a gather.
+    #[derive(Clone, Copy)]
+    struct CapTable<'a> {
+        lo: __m512d,
+        hi: __m512d,
+        all: &'a [f64],
+    }
+
+    impl<'a> CapTable<'a> {
+        #[target_feature(enable = "avx512f")]
+        fn new(all: &'a [f64]) -> Self {
+            assert!(all.len() >= TABLE, "cap table shorter than {TABLE}");
+            // SAFETY: both loads read within the first TABLE = 16 entries (checked above).
+            unsafe {
+                Self {
+                    lo: _mm512_loadu_pd(all.as_ptr()),
+                    hi: _mm512_loadu_pd(all.as_ptr().add(8)),
+                    all,
+                }
+            }
+        }
+
+        /// The entries at indices `k`.
+        ///
+        /// # Safety
+        /// Every index must be below the table's length (a cap index always is).
+        #[target_feature(enable = "avx512f")]
+        unsafe fn get(&self, k: __m512i) -> __m512d {
+            if self.all.len() <= TABLE {
+                _mm512_permutex2var_pd(self.lo, k, self.hi)
+            } else {
+                // SAFETY: the caller keeps every index below the table's length.
+                unsafe { _mm512_i64gather_pd::<8>(k, self.all.as_ptr()) }
+            }
+        }
+    }
+
     /// `apply_cap` with AVX-512, eight points at a time; a point is written only where the cap reaches it.
     /// Every lane does the IEEE operations of `apply_one`, so the result is the same.
     ///
@@ -634,25 +689,14 @@ pub(crate) mod avx512 {
     ) {
         let room = [lines.x.len(), lines.y.len(), lines.z.len(), lines.w.len()];
         assert!(room.iter().all(|&r| r >= nl));
-        let na = axes.x.len();
-        assert!(na >= 16 && axes.y.len() == na && axes.z.len() == na);
-        // SAFETY: the loads read lanes < nl of the lists and the first 16 axes (checked above); a gather
-        // reads axes at cap indices, each < the number of caps ≤ na.
+        let (tx, ty, tz) = (
+            CapTable::new(&axes.x),
+            CapTable::new(&axes.y),
+            CapTable::new(&axes.z),
+        );
+        // SAFETY: the loads read lanes < nl of the lists (checked above); the table lookups take cap
+        // indices (from line states), below the number of caps and so the tables' length.
         unsafe {
-            let table = |v: &[f64]| {
-                (
-                    _mm512_loadu_pd(v.as_ptr()),
-                    _mm512_loadu_pd(v.as_ptr().add(8)),
-                )
-            };
-            let (tx, ty, tz) = (table(&axes.x), table(&axes.y), table(&axes.z));
-            let lookup = |k: __m512i, tab: (__m512d, __m512d), v: &[f64]| {
-                if na <= 16 {
-                    _mm512_permutex2var_pd(tab.0, k, tab.1)
-                } else {
-                    _mm512_i64gather_pd::<8>(k, v.as_ptr())
-                }
-            };
             let load =
                 |p: &[f64], o: usize, m: __mmask8| _mm512_maskz_loadu_pd(m, p.as_ptr().add(o));
             let mut tau = [0, 1, 2].map(|d| _mm512_loadu_pd(t.tau[d].as_ptr()));
@@ -660,7 +704,7 @@ pub(crate) mod avx512 {
             let (zero, one) = (_mm512_setzero_pd(), _mm512_set1_pd(1.0));
             let cap_mask = _mm512_set1_epi64(CAP_MASK as i64);
             for o in (0..nl).step_by(8) {
-                let m = (((1u32 << (nl - o).min(8)) - 1) & 0xFF) as u8;
+                let m = live(nl, o);
                 let (x, y, z) = (
                     load(&lines.x, o, m),
                     load(&lines.y, o, m),
@@ -668,9 +712,7 @@ pub(crate) mod avx512 {
                 );
                 let w = _mm512_maskz_loadu_epi64(m, lines.w.as_ptr().add(o) as *const i64);
                 let k = _mm512_and_si512(w, cap_mask);
-                let nx = lookup(k, tx, &axes.x);
-                let ny = lookup(k, ty, &axes.y);
-                let nz = lookup(k, tz, &axes.z);
+                let (nx, ny, nz) = (tx.get(k), ty.get(k), tz.get(k));
                 let mul = _mm512_mul_pd;
                 let sub = _mm512_sub_pd;
                 let c = _mm512_add_pd(_mm512_add_pd(mul(x, nx), mul(y, ny)), mul(z, nz));
@@ -710,10 +752,7 @@ pub(crate) mod avx512 {
         choose: impl Fn(DVec3, u64) -> usize,
     ) {
         let room = [lines.x.len(), lines.y.len(), lines.z.len(), lines.w.len()];
-        assert!(room.iter().all(|&r| r >= nl) && found.len() >= nl + 16);
-        let na = axes.x.len();
-        let tables = [&axes.x, &axes.y, &axes.z, &axes.cos_theta, &axes.sin_theta];
-        assert!(na >= 16 && tables.iter().all(|t| t.len() == na));
+        assert!(room.iter().all(|&r| r >= nl) && found.len() >= nl + INDEX_ROOM);
         let mut nm = 0usize;
         // SAFETY: the loads read lanes < nl of `lines.w`; the 16 indices stored at found[nm..] fit, since
         // nm ≤ o < nl (checked above).
@@ -721,8 +760,8 @@ pub(crate) mod avx512 {
             let multi_bit = _mm512_set1_epi64(MULTI as i64);
             let offsets = _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
             for o in (0..nl).step_by(8) {
-                let m = (((1u32 << (nl - o).min(8)) - 1) & 0xFF) as u8;
-                let w = _mm512_maskz_loadu_epi64(m, lines.w.as_ptr().add(o) as *const i64);
+                let w =
+                    _mm512_maskz_loadu_epi64(live(nl, o), lines.w.as_ptr().add(o) as *const i64);
                 let multi = _mm512_test_epi64_mask(w, multi_bit);
                 let idx = _mm512_add_epi32(_mm512_set1_epi32(o as i32), offsets);
                 let packed = _mm512_maskz_compress_epi32(multi as u16, idx);
@@ -730,30 +769,18 @@ pub(crate) mod avx512 {
                 nm += multi.count_ones() as usize;
             }
         }
-        // SAFETY: the gathers read, in the lanes of `m`, line points found[o..o + 8] < nl and caps' entries
-        // at cap indices < the number of caps ≤ na; the 8 indices loaded from found[o..] lie within its
-        // nl + 16 entries, since o < nm ≤ nl.
+        let [tx, ty, tz, cos_t, sin_t] =
+            [&axes.x, &axes.y, &axes.z, &axes.cos_theta, &axes.sin_theta].map(|v| CapTable::new(v));
+        // SAFETY: the gathers read, in the lanes of `m`, line points found[o..o + 8] < nl; the 8 indices
+        // loaded from found[o..] lie within its nl + INDEX_ROOM entries, since o < nm ≤ nl; the table
+        // lookups take cap indices (from line states, zero in masked-off lanes), below the tables' length.
         unsafe {
-            let table = |v: &[f64]| {
-                (
-                    _mm512_loadu_pd(v.as_ptr()),
-                    _mm512_loadu_pd(v.as_ptr().add(8)),
-                )
-            };
-            let tabs = tables.map(|v| table(v));
-            let lookup = |k: __m512i, f: usize| {
-                if na <= 16 {
-                    _mm512_permutex2var_pd(tabs[f].0, k, tabs[f].1)
-                } else {
-                    _mm512_i64gather_pd::<8>(k, tables[f].as_ptr())
-                }
-            };
             let (zero, one) = (_mm512_setzero_pd(), _mm512_set1_pd(1.0));
             let (sin_gap, min_sin) = (_mm512_set1_pd(SIN_GAP), _mm512_set1_pd(MIN_SIN));
             let cap_mask = _mm512_set1_epi64(CAP_MASK as i64);
             let many_bit = _mm512_set1_epi64(MANY as i64);
             for o in (0..nm).step_by(8) {
-                let m = (((1u32 << (nm - o).min(8)) - 1) & 0xFF) as u8;
+                let m = live(nm, o);
                 let idx = _mm256_loadu_si256(found.as_ptr().add(o) as *const __m256i);
                 let gather = |v: &[f64]| _mm512_mask_i32gather_pd::<8>(zero, m, idx, v.as_ptr());
                 let (x, y, z) = (gather(&lines.x), gather(&lines.y), gather(&lines.z));
@@ -771,7 +798,7 @@ pub(crate) mod avx512 {
                 } else {
                     let mul = _mm512_mul_pd;
                     let dot = |k: __m512i| {
-                        let (nx, ny, nz) = (lookup(k, 0), lookup(k, 1), lookup(k, 2));
+                        let (nx, ny, nz) = (tx.get(k), ty.get(k), tz.get(k));
                         _mm512_add_pd(_mm512_add_pd(mul(x, nx), mul(y, ny)), mul(z, nz))
                     };
                     let (ca, cb) = (dot(a), dot(b));
@@ -780,7 +807,7 @@ pub(crate) mod avx512 {
                     };
                     let (sa, sb) = (sin_of(ca), sin_of(cb));
                     let e = |k: __m512i, c: __m512d, s: __m512d| {
-                        _mm512_sub_pd(mul(s, lookup(k, 3)), mul(c, lookup(k, 4)))
+                        _mm512_sub_pd(mul(s, cos_t.get(k)), mul(c, sin_t.get(k)))
                     };
                     let (ea, eb) = (e(a, ca, sa), e(b, cb, sb));
                     let gap = match rule {

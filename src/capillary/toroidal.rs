@@ -24,7 +24,8 @@ pub fn toroidal_curvature(ra: f64, rb: f64, d: f64, r1: f64) -> f64 {
     1.0 / r1 - 1.0 / (meniscus_height(ra, rb, d, r1) - r1)
 }
 
-/// κ(r1) and dκ/dr1 = −1/r1² + (h′ − 1)/(h − r1)², with h = 2A/d and Heron's 16A² = P·Q1·Q2·Q3 over the
+/// κ(r1) (the operations of `toroidal_curvature`, with the area kept for the slope) and
+/// dκ/dr1 = −1/r1² + (h′ − 1)/(h − r1)², with h = 2A/d and Heron's 16A² = P·Q1·Q2·Q3 over the
 /// triangle (R_A + r1, R_B + r1, d), where Q1 = R_B − R_A + d and Q2 = R_A − R_B + d do not depend on r1 and
 /// P, Q3 grow by 2 per unit r1, so A′ = Q1·Q2·(P + Q3)/(16A) (SPEC 3.3).
 fn curvature_and_slope(ra: f64, rb: f64, d: f64, r1: f64) -> (f64, f64) {
