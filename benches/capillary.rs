@@ -1,4 +1,4 @@
-//! One full capillary update (neighbours, caps, isolation, toroidal bridges, lattice integration, SPEC 3) on
+//! One full capillary update (neighbours, caps, isolation, toroidal bridges, lattice integration, model.md §3) on
 //! a 1956-sphere part of the dense reference packing, P = 4001, at 20, 50 and 100 kPa.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};

@@ -1,4 +1,4 @@
-//! Exact-mode integration (SPEC 3.6b) on the 10,000-sphere reference packing, one thread.
+//! Exact-mode integration (model.md §3.8) on the 10,000-sphere reference packing, one thread.
 //!
 //! - `model_caps_10k/{exact,lattice4001}/<s>`: the caps of the capillary model (hemisphere caps,
 //!   isolated bridges toroidal, ruptured ones dropped) integrated over every particle exactly and by the
@@ -28,7 +28,7 @@ use unsatdem::geometry::{Packing, pairs_within, read_packing};
 const GAMMA: f64 = 0.0728;
 const SUCTIONS: [f64; 3] = [20e3, 50e3, 100e3];
 
-/// Angle at A of the triangle with sides a = |AM|, b = |BM|, d = |AB| (SPEC 3.1): atan2 of the
+/// Angle at A of the triangle with sides a = |AM|, b = |BM|, d = |AB| (model.md §3.1): atan2 of the
 /// height (Kahan's Heron) over the cosine, never acos.
 fn angle_at_a(a: f64, b: f64, d: f64) -> f64 {
     let mut s = [a, b, d];
@@ -186,7 +186,7 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
     sorted[k]
 }
 
-/// |F_lattice − F_exact| over particles with caps, in units of the SPEC 8 force scale
+/// |F_lattice − F_exact| over particles with caps, in units of the model.md §8 force scale
 /// s·π·R² + 2π·γ·R, and relative to |F_exact| where that is at least a tenth of the scale.
 fn error_table(p: &Packing) {
     println!("| s (kPa) | P | |ΔF|/scale: median / 90 % / max | |ΔF|/|F|: median / 90 % / max |");

@@ -1,4 +1,4 @@
-//! Criterion benches of the DEM hot paths (SPEC 9): the contact kernel (the pair pass of a step), a whole
+//! Criterion benches of the DEM hot paths (model.md §9): the contact kernel (the pair pass of a step), a whole
 //! step, and the neighbour rebuild, on 10,648 spheres in a dense jittered lattice with the reference
 //! workload's stiffness, friction, damping and time step. The side-by-side figures against the peers come
 //! from `unsatdem bench` (see BENCHMARKS.md); these benches track the pieces from commit to commit.

@@ -1,4 +1,4 @@
-//! Pore-morphology benchmarks (SPEC 9): whole drainage curves over the 18 suctions of the PoreSpy reference
+//! Pore-morphology benchmarks (model.md §9): whole drainage curves over the 18 suctions of the PoreSpy reference
 //! on its dense packing (open faces, no access and six inlet faces) at 1 and 0.5 µm, and the exact
 //! distance transform alone. The side-by-side comparison with PoreSpy is `scripts/porespy_bench.py`; the
 //! 10,000-sphere curve is timed with the `pm` command (see BENCHMARKS.md).

@@ -1,11 +1,24 @@
 //! unsatdem: a discrete element model of unsaturated granular soil.
 //!
-//! Data flows one way: scenario → sample → protocol stages that drive the DEM world → analysis → output.
-//! [`capillary`] and [`pore`] are pure models over spheres; [`dem`] owns the particle state and takes
-//! capillary forces as external loads; [`lab`] holds the protocols; [`analysis`] reads state; [`output`]
-//! writes files.
+//! Data flows one way: scenario → sample → protocol stages that drive the DEM world → analysis → output,
+//! with campaigns above runs. The modules form layers, and a module imports only from the layers below it
+//! (`tests/layering.rs` checks every `crate::` path against this order):
+//!
+//! | layer | modules |
+//! |---|---|
+//! | ground | [`units`], [`atomic`], [`geometry`] |
+//! | models | [`capillary`], [`pore`] (pure: spheres, a suction and options in; forces, saturation out) |
+//! | dem | [`snapshot`], [`dem`] (the particle state; capillary forces are external loads) |
+//! | analysis | [`analysis`] (reads state, never mutates it) |
+//! | lab | [`scenario`], [`lab`] (the protocols and runs) |
+//! | output | [`output`] (tables, checkpoints, VTK, plots, reports) |
+//! | campaign | [`campaign`] (test matrices over runs) |
+//!
+//! The command-line interface sits above all of them in the binary. ARCHITECTURE.md says where things go.
 
 pub mod analysis;
+pub mod atomic;
+pub mod campaign;
 pub mod capillary;
 pub mod dem;
 pub mod geometry;

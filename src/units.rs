@@ -1,4 +1,4 @@
-//! Quantities with units at the edges (SPEC 1): a value is a bare number in SI or a string such as
+//! Quantities with units at the edges (model.md §1): a value is a bare number in SI or a string such as
 //! `"100 kPa"`, `"50kPa"`, `"11.7 um"`, `"2710 kg/m3"`. Parsing is strict: an unknown unit is an error.
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};

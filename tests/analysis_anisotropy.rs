@@ -1,4 +1,4 @@
-//! Moment estimators of the angular distribution (SPEC 6) on orientations drawn from E(θ, β) with
+//! Moment estimators of the angular distribution (model.md §6) on orientations drawn from E(θ, β) with
 //! known coefficients (fixed seed), and the 1 µN force histograms.
 
 use glam::DVec3;
@@ -13,7 +13,7 @@ struct Coeffs {
     b22: f64,
 }
 
-/// 4π·E(θ, β) of SPEC 6.
+/// 4π·E(θ, β) of model.md §6.
 fn e4pi(c: &Coeffs, theta: f64, beta: f64) -> f64 {
     1.0 + c.a20 / 4.0 * (3.0 * (2.0 * theta).cos() + 1.0)
         + 3.0 * theta.sin().powi(2) * (c.a22 * (2.0 * beta).cos() + c.b22 * (2.0 * beta).sin())
@@ -79,7 +79,7 @@ fn isotropic_orientations_give_small_coefficients() {
     let dirs = sample(&iso, 100_000, 1, 11);
     let ad = AngularDistribution::estimate(&dirs, None, 1, 18);
     assert!(ad.a20.abs() < 0.03 && ad.a22.abs() < 0.03 && ad.b22.abs() < 0.03);
-    // SPEC 6: standard error of a20 ≈ sqrt(5/N) for an isotropic set.
+    // model.md §6: standard error of a20 ≈ sqrt(5/N) for an isotropic set.
     let se = (5.0 / 1e5_f64).sqrt();
     assert!((ad.se_a20 / se - 1.0).abs() < 0.05, "se {}", ad.se_a20);
     for d in &ad.theta_density {

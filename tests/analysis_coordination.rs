@@ -1,4 +1,4 @@
-//! Coordination numbers (SPEC 6) on hand-built networks and on the reference packing, and the
+//! Coordination numbers (model.md §6) on hand-built networks and on the reference packing, and the
 //! fabric tensor.
 
 use glam::DVec3;
@@ -138,7 +138,7 @@ fn reference_packing_coordination_numbers() {
         "reference packing: Z = {:.4}, Z_w = {:.4}, Z_m = {:.4} (inter-particle only {:.4}), rattlers = {:.4}",
         c.z, c.z_w, c.z_m, c.z_m_inter, c.rattler_fraction
     );
-    // SPEC 6 quotes 4.11, 4.30 and ≈ 5.2 to the digits given.
+    // model.md §6 quotes 4.11, 4.30 and ≈ 5.2 to the digits given.
     assert!((c.z - 4.11).abs() < 0.005, "Z = {}", c.z);
     assert!((c.z_w - 4.30).abs() < 0.005, "Z_w = {}", c.z_w);
     assert!((c.z_m - 5.2).abs() < 0.05, "Z_m = {}", c.z_m);

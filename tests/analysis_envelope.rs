@@ -1,4 +1,4 @@
-//! Strength envelopes (SPEC 6): exact recovery on collinear points, φ′, peak and residual states.
+//! Strength envelopes (model.md §6): exact recovery on collinear points, φ′, peak and residual states.
 
 use unsatdem::analysis::{fit_envelope, peak_and_residual};
 
@@ -14,7 +14,7 @@ fn collinear_points_give_exact_m_and_c() {
     assert!((l.m - m).abs() < 1e-12 * m);
     assert!((l.c - c).abs() < 1e-9 * c);
     assert!((l.r2.unwrap() - 1.0).abs() < 1e-12);
-    // SPEC 6: φ′ = asin(3M/(6 + M)).
+    // model.md §6: φ′ = asin(3M/(6 + M)).
     let phi = (3.0 * m / (6.0 + m)).asin().to_degrees();
     assert!((l.phi_deg.unwrap() - phi).abs() < 1e-9);
     // Through the origin the same points give a slope above M (the intercept is absorbed) and R² < 1.

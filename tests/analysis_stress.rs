@@ -1,5 +1,5 @@
-//! SPEC 6 stress tensors: a hand computation, and the balance wall = contact (+ capillary) on states
-//! in exact equilibrium by construction (SPEC 8: within 2 %; here exact up to round-off).
+//! model.md §6 stress tensors: a hand computation, and the balance wall = contact (+ capillary) on states
+//! in exact equilibrium by construction (model.md §8: within 2 %; here exact up to round-off).
 
 mod analysis_support;
 
@@ -85,7 +85,7 @@ fn dry_lattice_wall_stress_equals_contact_stress() {
     let wall = st.wall.tensor;
     for k in 0..3 {
         let (w, c) = (wall.get(k, k), st.contact.tensor.get(k, k));
-        // SPEC 8: within 2 %; the construction is exact, so round-off only.
+        // model.md §8: within 2 %; the construction is exact, so round-off only.
         assert!(
             (w - c).abs() <= 1e-12 * w,
             "axis {k}: wall {w} vs contact {c}"
@@ -97,7 +97,7 @@ fn dry_lattice_wall_stress_equals_contact_stress() {
         &st.contact.tensor.transpose(),
         1e-14
     ));
-    // The inter-particle sum alone falls short along every axis (SPEC 6): (n−1)·d/L of the wall stress.
+    // The inter-particle sum alone falls short along every axis (model.md §6): (n−1)·d/L of the wall stress.
     for (a_, (n, d)) in [(5usize, 39.9e-6), (6, 39.8e-6), (7, 39.95e-6)]
         .into_iter()
         .enumerate()
@@ -180,7 +180,7 @@ fn sheared_cube_is_symmetric_and_balanced() {
 
 /// A random state: particles anywhere in the box, random contact and wall forces (wall forces
 /// normal, pushing outwards), capillary forces that balance each particle. Force balance gives
-/// (1/V)·Σ_w f ⊗ (c − x0) = σ^c + σ^cap exactly (SPEC 6), with no symmetry assumed.
+/// (1/V)·Σ_w f ⊗ (c − x0) = σ^c + σ^cap exactly (model.md §6), with no symmetry assumed.
 fn random_state(seed: u64, n: usize) -> Snapshot {
     use rand::{Rng, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);

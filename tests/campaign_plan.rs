@@ -1,4 +1,4 @@
-//! Campaign files and their job trees (issue 8, SPEC 5.5–5.6): the paper's Table 4 and the quick preset
+//! Campaign files and their job trees (issue 8, model.md §5.5–5.6): the paper's Table 4 and the quick preset
 //! expand to the right jobs with shared work done once; extra axes split the tree where they act; job
 //! identities follow the scenario and its parents; bad campaign files are refused before any job starts,
 //! naming the key.
@@ -7,7 +7,7 @@ mod campaign_support;
 
 use campaign_support::*;
 use std::path::Path;
-use unsatdem::lab::campaign::{CampaignSpec, JobKind, Plan, estimate, job_cost};
+use unsatdem::campaign::{CampaignSpec, JobKind, Plan, estimate, job_cost};
 use unsatdem::scenario::{Scenario, Stage};
 
 fn plan(text: &str) -> Plan {
@@ -19,7 +19,7 @@ fn preset(name: &str) -> Plan {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("campaigns")
         .join(name);
-    unsatdem::lab::campaign::load_plan(&path).unwrap().1
+    unsatdem::campaign::load_plan(&path).unwrap().1
 }
 
 fn count(p: &Plan, k: JobKind) -> usize {
@@ -93,7 +93,7 @@ fn paper_preset_is_table_4() {
     }
     assert_eq!(tests, want);
     assert!(p.index("triaxial-loose-400kPa-s60kPa").is_some());
-    // SPEC 5.6: ≈ 6e11 particle-steps; the shear alone is 60 × 9977 × 1e6.
+    // model.md §5.6: ≈ 6e11 particle-steps; the shear alone is 60 × 9977 × 1e6.
     let e = estimate(&p, None, 2);
     let shear = 60.0 * 9977.0 * 1e6;
     assert!(

@@ -1,4 +1,4 @@
-//! A tiny campaign end to end (issue 8, SPEC 5.6): its summary has one row per test with the values of the
+//! A tiny campaign end to end (issue 8, model.md §5.6): its summary has one row per test with the values of the
 //! job folders; a rerun does nothing; a campaign killed mid-job completes on rerun with results bitwise
 //! equal to an uninterrupted one; jobs whose scenario changed are refused without --force.
 
@@ -9,7 +9,7 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 use unsatdem::analysis::fit_envelope;
-use unsatdem::lab::campaign::COLUMNS;
+use unsatdem::campaign::COLUMNS;
 
 /// The uninterrupted tiny campaign, run once for all tests of this file.
 fn baseline() -> &'static Path {
@@ -42,7 +42,7 @@ fn summary_has_one_row_per_test_with_the_job_values() {
         assert_eq!(num(&row[col("sigma3")]), Some(20e3));
         assert_eq!(num(&row[col("suction")]), Some(suction));
         assert_eq!(row[col("status")], "finished");
-        // Every value is the job's own summary (SPEC 6 quantities of its triaxial stage).
+        // Every value is the job's own summary (model.md §6 quantities of its triaxial stage).
         let summary = json(&dir.join("jobs").join(job).join("summary.json"));
         let stage = &summary["stages"][0];
         assert_eq!(stage["kind"], "triaxial");
@@ -76,7 +76,7 @@ fn summary_has_one_row_per_test_with_the_job_values() {
     let peak = |r: &Vec<String>| num(&r[col("peak_q")]).unwrap();
     assert!(peak(&rows[1]) > peak(&rows[0]));
 
-    // campaign.json: the SPEC 6 envelope fits of those rows, Z against suction per σ3, χ against Sr.
+    // campaign.json: the model.md §6 envelope fits of those rows, Z against suction per σ3, χ against Sr.
     let doc = json(&dir.join("campaign.json"));
     assert_eq!(doc["jobs_finished"], 4);
     let env = doc["envelopes"].as_array().unwrap();

@@ -86,7 +86,7 @@ fn axes(n: usize) -> Vec<DVec3> {
         .collect()
 }
 
-/// SPEC 3.6: F = πR²s·sin²θ + 2πγR·sin²θ along the axis; area 2πR²(1 − cos θ), line 2πR sin θ.
+/// model.md §3.6: F = πR²s·sin²θ + 2πγR·sin²θ along the axis; area 2πR²(1 − cos θ), line 2πR sin θ.
 #[test]
 fn single_cap_closed_forms() {
     let thetas = [

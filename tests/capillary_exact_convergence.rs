@@ -1,4 +1,4 @@
-//! SPEC 8 / issue 4: the lattice mode approaches the exact mode as P grows. The 22-sphere reference
+//! model.md §8 / issue 4: the lattice mode approaches the exact mode as P grows. The 22-sphere reference
 //! cluster at 20, 50 and 100 kPa: the model's interfaces (hemisphere, isolation, toroidal, ruptured
 //! bridges dropped), integrated by the model's lattice at P = 1001, 4001, 16001, 64001 and exactly on
 //! the same caps; the rms over particles of the force difference must fall with P.
@@ -37,7 +37,7 @@ fn lattice_converges_to_exact_on_cluster22() {
                     assert_eq!(exact[p].force, DVec3::ZERO);
                     continue;
                 }
-                // SPEC 8 force scale.
+                // model.md §8 force scale.
                 let scale = suction * PI * radii[p] * radii[p] + 2.0 * PI * GAMMA * radii[p];
                 sum += ((lat[p].force - exact[p].force).length() / scale).powi(2);
                 n += 1;

@@ -1,6 +1,6 @@
-//! The model with `integration = "exact"` (SPEC 3.6b): same interfaces as the lattice mode, each
-//! particle integrated by `exact::interface`; equal spheres get opposite forces (SPEC 8), and the
-//! result does not depend on the thread count (SPEC 2.6).
+//! The model with `integration = "exact"` (model.md §3.8): same interfaces as the lattice mode, each
+//! particle integrated by `exact::interface`; equal spheres get opposite forces (model.md §8), and the
+//! result does not depend on the thread count (model.md §2.6).
 
 mod capillary_exact_support;
 

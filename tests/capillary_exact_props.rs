@@ -1,5 +1,5 @@
 //! Property tests of the exact mode over random cap sets (issue 4): bounds on the area, agreement
-//! with a Fibonacci point count (SPEC 3.4) within lattice error, invariance under a rotation of the
+//! with a Fibonacci point count (model.md §3.4) within lattice error, invariance under a rotation of the
 //! whole configuration and under reordering, monotonicity, covered spheres with zero force, and
 //! degenerate sets (shared directions, coincident rims, common points) against the references.
 
@@ -150,7 +150,7 @@ proptest! {
         prop_assert!((u.area - w.area).abs() <= tol * aa);
         prop_assert_eq!(u.covered, v.covered);
         // Point reflection u → −u (the partner particle of equal spheres sees its caps this way):
-        // vector results change sign, scalars stay (SPEC 8: opposite to 1e-12 in exact mode).
+        // vector results change sign, scalars stay (model.md §8: opposite to 1e-12 in exact mode).
         let mirrored: Vec<Cap> = caps.iter().map(|c| Cap { axis: -c.axis, theta: c.theta }).collect();
         let m = integrate(&mirrored, r);
         prop_assert!((u.vector_area + m.vector_area).length() <= 1e-12 * fa);

@@ -192,7 +192,7 @@ fn cluster22_against_reference_lattice() {
             "cluster22 at {suction} Pa: rms lattice − exact force / scale: P=1001 {:.2e}, P=4001 {:.2e}",
             rms[0], rms[1]
         );
-        // SPEC 8: the lattice approaches the exact mode as P grows.
+        // model.md §8: the lattice approaches the exact mode as P grows.
         assert!(rms[1] < rms[0], "s={suction}: rms {rms:?}");
     }
 }

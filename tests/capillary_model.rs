@@ -222,7 +222,7 @@ fn torque_mode_only_changes_what_the_dem_applies() {
     );
 }
 
-/// Bitwise the same result on one and on three threads (SPEC 2.6), at low and moderate suction.
+/// Bitwise the same result on one and on three threads (model.md §2.6), at low and moderate suction.
 #[test]
 fn result_is_independent_of_the_thread_count() {
     let (c, r) = packing("packing2k.csv");

@@ -1,4 +1,4 @@
-//! Property tests of the capillary geometry and of the lattice integration (SPEC 3.1–3.6, 8).
+//! Property tests of the capillary geometry and of the lattice integration (model.md §3.1–3.6, 8).
 
 use glam::DVec3;
 use proptest::prelude::*;
@@ -31,7 +31,7 @@ fn any_perp(n: DVec3) -> DVec3 {
     (t - t.dot(n) * n).normalize()
 }
 
-/// SPEC 3.5–3.6 taken literally, point by point over `fibonacci_lattice` with atan2 angles.
+/// model.md §3.5–3.6 taken literally, point by point over `fibonacci_lattice` with atan2 angles.
 fn brute_force(
     caps: &[Cap],
     radius: f64,
@@ -101,7 +101,7 @@ fn line_rule() -> impl Strategy<Value = LineCap> {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
 
-    /// The binned classification and the sums equal SPEC 3.5–3.6 done point by point.
+    /// The binned classification and the sums equal model.md §3.5–3.6 done point by point.
     #[test]
     fn binned_lattice_equals_brute_force(caps in caps_strategy(12), rule in line_rule(), r in 3e-6..2e-5f64, s in 1e3..5e5f64) {
         let p = 1001;
@@ -133,7 +133,7 @@ proptest! {
         prop_assert_eq!(x, z);
     }
 
-    /// SPEC 3.1: the meniscus circle tangent to A at A's cap rim is also tangent to B at B's cap rim, i.e. both
+    /// model.md §3.1: the meniscus circle tangent to A at A's cap rim is also tangent to B at B's cap rim, i.e. both
     /// rims lie at distance r from one centre M (the printed A.2/A.3 put B's angle on A and fail this).
     #[test]
     fn hemisphere_rims_are_at_the_tangent_points(ra in 2e-6..3e-5f64, rb in 2e-6..3e-5f64, g in -0.1..1.9f64, s in 2e3..1e6f64, th in 0.0..PI, ph in 0.0..2.0*PI) {
@@ -153,7 +153,7 @@ proptest! {
         prop_assert!(((m - rim_b).length() - r).abs() <= 1e-12 * scale);
     }
 
-    /// SPEC 3.3: the toroidal root satisfies s = γ(1/r1 − 1/r2) with r2 = h(r1) − r1, and it is the larger root:
+    /// model.md §3.3: the toroidal root satisfies s = γ(1/r1 − 1/r2) with r2 = h(r1) − r1, and it is the larger root:
     /// κ(r1) − s/γ stays negative on (r1, r1_hi).
     #[test]
     fn toroidal_root_satisfies_young_laplace_and_is_the_larger(ra in 2e-6..3e-5f64, rb in 2e-6..3e-5f64, g in -0.05..0.3f64, s in 1e3..3e6f64) {
@@ -178,7 +178,7 @@ proptest! {
         prop_assert!(geo.theta_a < h.theta_a && geo.theta_b < h.theta_b);
     }
 
-    /// SPEC 3.1: hemisphere cap angles decrease as the suction rises (r = 2γ/s shrinks).
+    /// model.md §3.1: hemisphere cap angles decrease as the suction rises (r = 2γ/s shrinks).
     #[test]
     fn hemisphere_angles_fall_with_suction(ra in 2e-6..3e-5f64, rb in 2e-6..3e-5f64, gap in -1e-7..3e-6f64, s1 in 2e3..1e6f64, f in 1.01..10.0f64) {
         let d = ra + rb + gap;
@@ -188,7 +188,7 @@ proptest! {
         prop_assert!(b.theta_a < a.theta_a && b.theta_b < a.theta_b);
     }
 
-    /// SPEC 3.6: a fully wetted sphere (six caps wider than the 54.7° that leaves no gap, any orientation)
+    /// model.md §3.6: a fully wetted sphere (six caps wider than the 54.7° that leaves no gap, any orientation)
     /// has N_line = 0, N_in = P and |F| ≤ 1e-4·s·π·R² (6e-6 expected at P = 4001, reference D9).
     #[test]
     fn fully_wetted_sphere_has_no_net_force(a in 0.0..1.0f64, b in 0.0..1.0f64, spin in 0.0..2.0*PI, theta in 1.0..1.6f64, s in 1e3..1e6f64, r in 3e-6..2e-5f64) {
@@ -204,12 +204,12 @@ proptest! {
         prop_assert!((pi.area - 4.0 * PI * r * r).abs() <= 1e-12 * r * r);
     }
 
-    /// SPEC 3.6/8: two equal spheres get identical cap geometry (θ_A = θ_B, r1, r2 to 1e-12) in both models,
+    /// model.md §3.6/8: two equal spheres get identical cap geometry (θ_A = θ_B, r1, r2 to 1e-12) in both models,
     /// and lattice forces opposite within 10 % at P = 4001. The global-frame lattice is not symmetric under
     /// u → −u, so |F_A + F_B| depends on the pair's orientation: measured over 2000 random orientations of
     /// touching spheres at 10 kPa, rms 4.4 % and max 15.7 %. The 10 % is therefore checked as the rms over 16
     /// orientations of each random pair (caps of 30° or more, where single-cap lattice errors are a few %),
-    /// and for SPEC's own case in `equal_touching_spheres_at_10_kpa`.
+    /// and for the specification's own case (docs/model.md §8) in `equal_touching_spheres_at_10_kpa`.
     #[test]
     fn equal_spheres_have_equal_caps_and_opposite_forces(r in 4e-6..2e-5f64, g in -0.03..0.1f64, s in 1e4..2e5f64, a in 0.0..1.0f64, b in 0.0..1.0f64) {
         let model = unsatdem::capillary::CapillaryModel::new(Default::default()).unwrap();
@@ -242,8 +242,8 @@ proptest! {
     }
 }
 
-/// SPEC 3.6's own number: two equal touching spheres (R = 10 µm) at 10 kPa along x, P = 4001: the lattice
-/// forces differ from opposite by 5.6 % of |F_A|, within the 10 % of SPEC 8.
+/// model.md §3.6's own number: two equal touching spheres (R = 10 µm) at 10 kPa along x, P = 4001: the lattice
+/// forces differ from opposite by 5.6 % of |F_A|, within the 10 % of model.md §8.
 #[test]
 fn equal_touching_spheres_at_10_kpa() {
     let model = unsatdem::capillary::CapillaryModel::new(Default::default()).unwrap();

@@ -251,7 +251,7 @@ fn pair_geometry_matches() {
                     worst = worst.max(e);
                     assert!(e <= 1e-12, "{what}: {col} {e:e}");
                 }
-                // The exact isolated-cap force of SPEC 3.6 with the toroidal angle.
+                // The exact isolated-cap force of model.md §3.6 with the toroidal angle.
                 let pi = std::f64::consts::PI;
                 for (rr, th, p, t) in [
                     (ra, ta, "tor_FA_pressure", "tor_FA_tension"),

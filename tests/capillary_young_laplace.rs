@@ -16,7 +16,7 @@ use unsatdem::capillary::{
 const GAMMA: f64 = 0.0728;
 const R: f64 = 1e-5;
 
-/// The exact force of an isolated cap of half-angle θ (SPEC 3.6).
+/// The exact force of an isolated cap of half-angle θ (model.md §3.6).
 fn cap_force(theta: f64, s: f64) -> f64 {
     (PI * R * R * s + 2.0 * PI * GAMMA * R) * theta.sin().powi(2)
 }

@@ -1,5 +1,5 @@
 //! The `run`, `resume` and `check` commands: bitwise reproducibility across thread counts and restarts,
-//! and refusal of bad scenarios before anything is written (SPEC 2.6, 7).
+//! and refusal of bad scenarios before anything is written (model.md §2.6, 7).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -1,4 +1,4 @@
-//! Physics checks of the DEM engine (SPEC 2, 8): collisions, energy, friction, objectivity, walls.
+//! Physics checks of the DEM engine (model.md §2, 8): collisions, energy, friction, objectivity, walls.
 
 use glam::DVec3;
 use unsatdem::dem::{ContactLaw, Particles, RadiusScaled, WallLaw, Walls, World, timestep_scale};

@@ -1,14 +1,14 @@
 //! PM wetted area against the capillary model's wetted area on the same packing (issue 5; the paper reports
 //! R² = 0.99 on 22 particles): the 22-sphere cluster, open faces, h = 0.5 µm, 10–100 kPa.
 //!
-//! Where every bridge of the capillary model keeps the hemisphere geometry (SPEC 3.1; here 10–30 kPa), an
+//! Where every bridge of the capillary model keeps the hemisphere geometry (model.md §3.1; here 10–30 kPa), an
 //! isolated bridge wets each sphere up to the tangent points of the circle of radius r tangent to both
 //! spheres — the same caps as the PM's liquid ring. There the PM area differs from the capillary one by
 //! the PM's film error (the film meets the sphere tangentially and is thinner than h/2 within
 //! s* = √(h/(1/R + 1/r)) of the rim, see `pore_analytic`): per particle |PM − cap| ≤ ε·cap with
 //! ε = max over spheres of 2πρ_rim·s*/(2πR·x_t). Hence the identity-line R² over those points must be at
 //! least 1 − ε²·Σ cap² / Σ (PM − mean PM)². Above 30 kPa the capillary model replaces isolated bridges by
-//! the smaller toroidal ones or drops them (SPEC 3.3), a different model of the same liquid: reported only.
+//! the smaller toroidal ones or drops them (model.md §3.3), a different model of the same liquid: reported only.
 
 use glam::DVec3;
 use std::path::PathBuf;

@@ -1,5 +1,5 @@
 //! The separable transforms against brute force on random grids, and their independence of the thread
-//! count (SPEC 4: exact Euclidean distance to the nearest solid voxel centre).
+//! count (model.md §4: exact Euclidean distance to the nearest solid voxel centre).
 
 use glam::DVec3;
 use proptest::prelude::*;

@@ -1,4 +1,4 @@
-//! Properties every drainage curve must have (SPEC 4, SPEC 8): 0 ≤ Sr ≤ 1; Sr = 1 when r exceeds every
+//! Properties every drainage curve must have (model.md §4, model.md §8): 0 ≤ Sr ≤ 1; Sr = 1 when r exceeds every
 //! pore; Sr = 0 without access limitation when r is below half a voxel; Sr non-increasing in s; the
 //! result independent of the thread count; refusal of a grid over the memory limit with a voxel size that
 //! fits.

@@ -1,4 +1,4 @@
-//! Van Genuchten fit (SPEC 4): Sr = [1 + (α·s)^n]^−m, m = 1 − 1/n, by Levenberg–Marquardt; air-entry value
+//! Van Genuchten fit (model.md §4): Sr = [1 + (α·s)^n]^−m, m = 1 − 1/n, by Levenberg–Marquardt; air-entry value
 //! and residual suction from the tangent to Sr(ln s) at its inflection.
 
 use unsatdem::pore::{FitError, fit_van_genuchten, vg_saturation};

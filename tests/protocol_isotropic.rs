@@ -1,4 +1,4 @@
-//! Isotropic compression (SPEC 5.2, 8): the target stress on every pair, the wall stress against the
+//! Isotropic compression (model.md §5.2, 8): the target stress on every pair, the wall stress against the
 //! average contact stress, and the effect of the preparation friction on density.
 
 use glam::DMat3;
@@ -18,7 +18,7 @@ fn prepare(friction_prep: f64) -> Run {
     run
 }
 
-/// Christoffersen average stress (1/V)·Σ f ⊗ ℓ, compression positive (SPEC 6).
+/// Christoffersen average stress (1/V)·Σ f ⊗ ℓ, compression positive (model.md §6).
 fn contact_stress(s: &Snapshot, with_walls: bool) -> DMat3 {
     let mut m = DMat3::ZERO;
     for c in &s.contacts {
@@ -56,7 +56,7 @@ fn isotropic_compression_reaches_target_and_matches_contact_stress() {
         (p_full / wall_mean - 1.0).abs() < 0.02,
         "contact {p_full} vs wall {wall_mean}"
     );
-    // Without the wall contacts the average falls short by about 2·R_mean/L (SPEC 6).
+    // Without the wall contacts the average falls short by about 2·R_mean/L (model.md §6).
     assert!(
         p_inter / wall_mean < 0.95,
         "inter-particle only: {p_inter} vs {wall_mean}"
@@ -85,7 +85,7 @@ fn consolidated(pressure_kpa: f64) -> Run {
 fn stable_at_the_refusal_bound_on_a_dense_packing_at_400_kpa() {
     let mut run = consolidated(400.0);
     let w = &mut run.world;
-    // SPEC 2.4: c = 0.5 is the largest accepted factor.
+    // model.md §2.4: c = 0.5 is the largest accepted factor.
     let scale =
         unsatdem::dem::timestep_scale(&w.law, 2710.0e6, w.particles.r_min(), w.particles.r_max());
     w.dt = unsatdem::dem::MAX_TIMESTEP_FACTOR * scale;

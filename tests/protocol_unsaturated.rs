@@ -1,4 +1,4 @@
-//! Unsaturated protocols on small samples (SPEC 3.7, 5.3–5.5, issue checks): the s = 0 path is the dry one,
+//! Unsaturated protocols on small samples (model.md §3.7, 5.3–5.5, issue checks): the s = 0 path is the dry one,
 //! suction strengthens, χ agrees with χ_cap at equilibrium, drying lowers Sr and the fully wetted count.
 
 use std::sync::OnceLock;
@@ -19,7 +19,7 @@ pressure = "10 kPa"
 ufr_tolerance = 5e-3
 "#;
 
-/// One dense sample, prepared once and branched by every test (SPEC 5.5).
+/// One dense sample, prepared once and branched by every test (model.md §5.5).
 fn prepared() -> &'static Run {
     static RUN: OnceLock<Run> = OnceLock::new();
     RUN.get_or_init(|| {
@@ -110,7 +110,7 @@ fn suction_raises_the_peak_and_chi_matches_chi_cap() {
         peak(&wet),
         peak(&dry)
     );
-    // The start of shear follows equilibrium at a capillary update (SPEC 3.7): χ from the contact stress and
+    // The start of shear follows equilibrium at a capillary update (model.md §3.7): χ from the contact stress and
     // χ_cap from the capillary stress agree there.
     let first = wet
         .series

@@ -1,4 +1,4 @@
-//! Scenario parsing and refusal (SPEC 7): units at the edges, defaults, unknown fields and impossible values.
+//! Scenario parsing and refusal (model.md §7): units at the edges, defaults, unknown fields and impossible values.
 
 use unsatdem::scenario::{Scenario, ScenarioError, Stage};
 

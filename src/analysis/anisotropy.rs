@@ -1,4 +1,4 @@
-//! Angular distribution of orientations by the moment estimators of SPEC 6:
+//! Angular distribution of orientations by the moment estimators of model.md §6:
 //! E(θ, β) = 1/(4π)·[1 + (a20/4)·(3·cos 2θ + 1) + 3·sin²θ·(a22·cos 2β + b22·sin 2β)],
 //! θ from the loading axis, axial data (n and −n counted alike).
 
@@ -56,7 +56,7 @@ impl AngularDistribution {
             let (theta, beta) = angles(*d / len, axis);
             let c = theta.cos();
             let s2t = theta.sin().powi(2);
-            // SPEC 6: a20 = 5⟨P2(cos θ)⟩, a22 = 5/4⟨sin²θ cos 2β⟩, b22 = 5/4⟨sin²θ sin 2β⟩.
+            // model.md §6: a20 = 5⟨P2(cos θ)⟩, a22 = 5/4⟨sin²θ cos 2β⟩, b22 = 5/4⟨sin²θ sin 2β⟩.
             let g = [
                 5.0 * 0.5 * (3.0 * c * c - 1.0),
                 1.25 * s2t * (2.0 * beta).cos(),
@@ -112,7 +112,7 @@ impl AngularDistribution {
         }
     }
 
-    /// E(θ, β) of SPEC 6 with the estimated coefficients.
+    /// E(θ, β) of model.md §6 with the estimated coefficients.
     pub fn density(&self, theta: f64, beta: f64) -> f64 {
         let s2 = theta.sin().powi(2);
         (1.0 + self.a20 / 4.0 * (3.0 * (2.0 * theta).cos() + 1.0)

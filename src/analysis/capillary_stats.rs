@@ -1,4 +1,4 @@
-//! Counts over the interfaces and bridges of the last capillary update (SPEC 3, 5.3).
+//! Counts over the interfaces and bridges of the last capillary update (model.md §3, 5.3).
 
 use crate::capillary::{BridgeModel, CapillaryResult};
 use serde::{Deserialize, Serialize};
@@ -10,7 +10,7 @@ pub struct CapillaryCounts {
     pub n_toroidal: usize,
     pub n_ruptured: usize,
     pub n_hemisphere_fallback: usize,
-    /// Particles with n_caps > 0 whose caps cover the sphere (SPEC 3.6).
+    /// Particles with n_caps > 0 whose caps cover the sphere (model.md §3.6).
     pub n_fully_wetted: usize,
     /// Particles without caps.
     pub n_dry: usize,

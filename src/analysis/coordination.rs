@@ -1,4 +1,4 @@
-//! Coordination numbers of SPEC 6: Z (inter-particle contacts), Z_w (walls counted) and the mechanical
+//! Coordination numbers of model.md §6: Z (inter-particle contacts), Z_w (walls counted) and the mechanical
 //! Z_m after removing rattlers.
 
 use crate::snapshot::Snapshot;
@@ -16,7 +16,7 @@ pub struct Coordination {
     pub z_w: f64,
     /// Mechanical coordination number (2·N_c′ + N_w′)/N_p′ over the particles left after repeatedly
     /// removing those with fewer than 2 contacts (walls count, in the removal and in the number).
-    /// Counting the walls is what reproduces SPEC 6's reference value (≈ 5.2 on the reference
+    /// Counting the walls is what reproduces model.md §6's reference value (≈ 5.2 on the reference
     /// packing; the inter-particle-only form below gives 4.94 there).
     pub z_m: f64,
     /// 2·N_c′/N_p′ over the same particles (wall contacts left out of the number).

@@ -1,4 +1,4 @@
-//! Strength envelopes (SPEC 6): peak and residual states of triaxial tests and least-squares lines
+//! Strength envelopes (model.md §6): peak and residual states of triaxial tests and least-squares lines
 //! q = M·p and q = M·p + c through them.
 
 use serde::{Deserialize, Serialize};
@@ -31,7 +31,7 @@ fn line(points: &[(f64, f64)], m: f64, c: f64) -> LineFit {
     let mean_q = points.iter().map(|p| p.1).sum::<f64>() / n;
     let ss_tot: f64 = points.iter().map(|p| (p.1 - mean_q).powi(2)).sum();
     let ss_res: f64 = points.iter().map(|p| (p.1 - m * p.0 - c).powi(2)).sum();
-    // SPEC 6: φ′ = asin(3M/(6 + M)) (triaxial compression).
+    // model.md §6: φ′ = asin(3M/(6 + M)) (triaxial compression).
     let sin_phi = 3.0 * m / (6.0 + m);
     LineFit {
         m,
@@ -67,7 +67,7 @@ pub fn fit(points: &[(f64, f64)]) -> EnvelopeFit {
     }
 }
 
-/// Peak and residual state of one triaxial test (SPEC 6).
+/// Peak and residual state of one triaxial test (model.md §6).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StrengthPoint {
     /// Maximum q over the test (Pa) and the axial strain and p at that row.
@@ -80,7 +80,7 @@ pub struct StrengthPoint {
     pub residual_rows: usize,
 }
 
-/// Width of the residual window in axial strain (SPEC 6: the last 2 %).
+/// Width of the residual window in axial strain (model.md §6: the last 2 %).
 pub const RESIDUAL_WINDOW: f64 = 0.02;
 
 /// Peak and residual from rows (axial strain, q, p), in test order. None when empty or non-finite.

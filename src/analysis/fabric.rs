@@ -1,4 +1,4 @@
-//! Fabric tensor of the contact normals (SPEC 6).
+//! Fabric tensor of the contact normals (model.md §6).
 
 use super::Tensor3;
 use crate::snapshot::Snapshot;

@@ -1,4 +1,4 @@
-//! Force-magnitude statistics with fixed-width bins (SPEC 6: 1 µN bins).
+//! Force-magnitude statistics with fixed-width bins (model.md §6: 1 µN bins).
 
 use serde::{Deserialize, Serialize};
 

@@ -1,4 +1,4 @@
-//! Micro-mechanical analysis (SPEC 6). Reads a [`crate::snapshot::Snapshot`], never mutates state.
+//! Micro-mechanical analysis (model.md §6). Reads a [`crate::snapshot::Snapshot`], never mutates state.
 //!
 //! [`analyse`] gathers every per-snapshot quantity into one serialisable [`Analysis`]; the pieces are
 //! public for callers that need only one of them. Strength envelopes ([`envelope`]) work over a set of
@@ -31,7 +31,7 @@ use serde::{Deserialize, Serialize};
 /// Settings of [`analyse`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AnalysisOptions {
-    /// Bin width of the force histograms (N); SPEC 6: 1 µN.
+    /// Bin width of the force histograms (N); model.md §6: 1 µN.
     pub force_bin_width: f64,
     /// θ bins of the rose diagrams over [0°, 180°].
     pub theta_bins: usize,
@@ -49,7 +49,7 @@ impl Default for AnalysisOptions {
     }
 }
 
-/// Angular distributions (SPEC 6), θ from the loading axis.
+/// Angular distributions (model.md §6), θ from the loading axis.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Anisotropy {
     /// Inter-particle contact normals (δ > 0), number-weighted.
@@ -59,7 +59,7 @@ pub struct Anisotropy {
     /// The same, weighted by |f|.
     pub contact_forces_weighted: AngularDistribution,
     /// Directions of the held capillary forces, number-weighted, over particles with a non-zero force
-    /// that are not fully wetted (a fully wetted particle's force is lattice noise, SPEC 3.6).
+    /// that are not fully wetted (a fully wetted particle's force is lattice noise, model.md §3.6).
     pub capillary_forces: AngularDistribution,
 }
 
@@ -84,7 +84,7 @@ pub struct Analysis {
     pub capillary: Option<CapillaryCounts>,
 }
 
-/// Analyse one snapshot (SPEC 6).
+/// Analyse one snapshot (model.md §6).
 pub fn analyse(snap: &Snapshot, opts: &AnalysisOptions) -> Analysis {
     let axis = opts.loading_axis.unwrap_or(snap.loading_axis) % 3;
     let active: Vec<_> = snap.contacts.iter().filter(|c| c.overlap > 0.0).collect();

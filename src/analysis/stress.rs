@@ -1,4 +1,4 @@
-//! Stress tensors of SPEC 6: average contact stress (Christoffersen, wall contacts included), capillary
+//! Stress tensors of model.md §6: average contact stress (Christoffersen, wall contacts included), capillary
 //! stress, pair-mean wall stress, their balance and the effective stress parameters χ and χ_cap.
 
 use super::Tensor3;
@@ -29,7 +29,7 @@ impl StressSummary {
     }
 }
 
-/// The stress carried by the held capillary forces (SPEC 6).
+/// The stress carried by the held capillary forces (model.md §6).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CapillaryStress {
     /// σ^cap_ij = (1/V)·Σ_p F^cap_p,i·(x_p − x_0)_j (Pa, compression positive, tensile < 0).
@@ -45,7 +45,7 @@ pub struct CapillaryStress {
     pub net_moment: DVec3,
 }
 
-/// The boundary stress from the walls (SPEC 2.3, 6).
+/// The boundary stress from the walls (model.md §2.3, 6).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WallStress {
     /// diag(pair means of the wall stresses) (Pa).
@@ -58,7 +58,7 @@ pub struct WallStress {
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StressAnalysis {
-    /// Average contact stress, inter-particle and wall contacts (SPEC 6, paper eq. 16).
+    /// Average contact stress, inter-particle and wall contacts (model.md §6, paper eq. 16).
     pub contact: StressSummary,
     /// Inter-particle contacts only (falls short of the wall stress by ≈ 2·R̄/L).
     pub inter_particle: StressSummary,
@@ -74,7 +74,7 @@ pub struct StressAnalysis {
     pub chi_cap: Option<f64>,
 }
 
-/// Christoffersen sums (SPEC 6): returns (all contacts, inter-particle only), each Σ f ⊗ ℓ / V.
+/// Christoffersen sums (model.md §6): returns (all contacts, inter-particle only), each Σ f ⊗ ℓ / V.
 pub fn contact_stress(snap: &Snapshot) -> (Tensor3, Tensor3) {
     let v = snap.bounds.volume();
     let mut inter = Tensor3::ZERO;
@@ -109,7 +109,7 @@ pub fn wall_contact_stress(snap: &Snapshot) -> Tensor3 {
     }
 }
 
-/// σ^cap (SPEC 6) from the held capillary forces, lever arms from the sample centre.
+/// σ^cap (model.md §6) from the held capillary forces, lever arms from the sample centre.
 pub fn capillary_stress(snap: &Snapshot) -> CapillaryStress {
     let v = snap.bounds.volume();
     let x0 = snap.bounds.centre();
@@ -153,7 +153,7 @@ fn face_areas(snap: &Snapshot) -> [f64; 3] {
     [s.y * s.z, s.x * s.z, s.x * s.y]
 }
 
-/// Pair-mean wall stress tensor and per-pair imbalance (SPEC 2.3).
+/// Pair-mean wall stress tensor and per-pair imbalance (model.md §2.3).
 pub fn wall_stress(snap: &Snapshot) -> WallStress {
     let m = pair_means(&snap.wall_stress);
     let ws = &snap.wall_stress;
@@ -174,7 +174,7 @@ pub fn analyse_stress(snap: &Snapshot) -> StressAnalysis {
     let scale = wall.tensor.max_abs();
     let s = snap.suction;
     let contact = StressSummary::of(all);
-    // SPEC 6, paper eq. 18: χ from the contact stress; χ_cap from the capillary stress.
+    // model.md §6, paper eq. 18: χ from the contact stress; χ_cap from the capillary stress.
     let (chi, chi_cap) = if s > 0.0 {
         (
             Some((contact.mean - wall.mean) / s),

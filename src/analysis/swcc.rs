@@ -1,9 +1,9 @@
-//! Summary of the water-retention curve (SPEC 4). The fit itself comes from the pore-morphology module;
+//! Summary of the water-retention curve (model.md §4). The fit itself comes from the pore-morphology module;
 //! this holds its numbers for the report and plots.
 
 use serde::{Deserialize, Serialize};
 
-/// van Genuchten fit Sr = [1 + (α·s)^n]^−m with the tangent-construction suctions (SPEC 4).
+/// van Genuchten fit Sr = [1 + (α·s)^n]^−m with the tangent-construction suctions (model.md §4).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SwccSummary {
     /// α (1/Pa).

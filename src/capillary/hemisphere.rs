@@ -1,4 +1,4 @@
-//! Hemisphere approximation of a liquid bridge (SPEC 3.1): a meniscus circle of radius r = 2γ/s tangent to
+//! Hemisphere approximation of a liquid bridge (model.md §3.1): a meniscus circle of radius r = 2γ/s tangent to
 //! both spheres; the caps are the triangle angles at the two centres.
 
 use super::triangle::triangle_angles;
@@ -13,17 +13,17 @@ pub struct BridgeGeometry {
     pub r2: f64,
 }
 
-/// Meniscus radius r = 2γ/s of the hemisphere approximation (SPEC 3.1, from s = γ(1/r + 1/r)).
+/// Meniscus radius r = 2γ/s of the hemisphere approximation (model.md §3.1, from s = γ(1/r + 1/r)).
 pub fn meniscus_radius(suction: f64, gamma: f64) -> f64 {
     2.0 * gamma / suction
 }
 
-/// Whether spheres of radii `ra`, `rb` at centre distance `d` carry a bridge: gap d − R_A − R_B < 2r (SPEC 3.1).
+/// Whether spheres of radii `ra`, `rb` at centre distance `d` carry a bridge: gap d − R_A − R_B < 2r (model.md §3.1).
 pub fn has_bridge(ra: f64, rb: f64, d: f64, r: f64) -> bool {
     d - ra - rb < 2.0 * r
 }
 
-/// Hemisphere caps of the pair (SPEC 3.1): θ_A is the angle at A of the triangle (R_A + r, R_B + r, d) and
+/// Hemisphere caps of the pair (model.md §3.1): θ_A is the angle at A of the triangle (R_A + r, R_B + r, d) and
 /// θ_B the angle at B (the printed eqs. A.2/A.3 swap them). `None` when the gap is not below 2r.
 /// The caller guarantees d > |R_A − R_B| (no sphere inside the other).
 pub fn hemisphere_caps(ra: f64, rb: f64, d: f64, r: f64) -> Option<BridgeGeometry> {

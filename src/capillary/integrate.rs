@@ -1,4 +1,4 @@
-//! Lattice integration of one particle's caps (SPEC 3.5–3.6): classify the Fibonacci points as inside, on
+//! Lattice integration of one particle's caps (model.md §3.5–3.6): classify the Fibonacci points as inside, on
 //! the contact line or dry, and sum the pressure force, the surface-tension force and the lattice torque.
 //!
 //! The work is one pass per cap over the lattice points it can reach (`Lattice::spans_within`), one pass
@@ -47,12 +47,12 @@ impl LatticeScratch {
     }
 }
 
-/// Half the lattice spacing in angle, l/(2R) = √(π/P) (SPEC 3.4: A = 4πR²/P, l = √A).
+/// Half the lattice spacing in angle, l/(2R) = √(π/P) (model.md §3.4: A = 4πR²/P, l = √A).
 pub fn half_spacing_angle(p: usize) -> f64 {
     (PI / p as f64).sqrt()
 }
 
-/// The lattice integration of one particle's caps (SPEC 3.5–3.6); see `lattice_interface_in`.
+/// The lattice integration of one particle's caps (model.md §3.5–3.6); see `lattice_interface_in`.
 pub fn lattice_interface(
     lattice: &Lattice,
     caps: &[Cap],
@@ -96,7 +96,7 @@ impl<'a> Job<'a> {
 }
 
 /// The wetted interface of a particle of radius `radius` with caps `caps` (cap axes are unit vectors),
-/// at suction `suction` (Pa) and surface tension `gamma` (N/m), integrated on `lattice` (SPEC 3.5–3.6).
+/// at suction `suction` (Pa) and surface tension `gamma` (N/m), integrated on `lattice` (model.md §3.5–3.6).
 /// `scratch` must come from `LatticeScratch::new` on the same lattice.
 pub fn lattice_interface_in(
     scratch: &mut LatticeScratch,
@@ -167,7 +167,7 @@ pub fn lattice_interface_with(
     integrate(scratch, lattice, job, kernels)
 }
 
-/// α = atan2(|u × n|, u·n), accurate at every angle (SPEC 3.5).
+/// α = atan2(|u × n|, u·n), accurate at every angle (model.md §3.5).
 fn angle(u: DVec3, n: DVec3) -> f64 {
     u.cross(n).length().atan2(u.dot(n))
 }
@@ -235,7 +235,7 @@ fn integrate(
         }
     }
 
-    // Weighted sum Σ w·u, w = 1 inside and ½ on the line (SPEC 3.6), and the counts, in LANES interleaved
+    // Weighted sum Σ w·u, w = 1 inside and ½ on the line (model.md §3.6), and the counts, in LANES interleaved
     // partial sums (a fixed order). The states are cleared on the way; the line points are listed,
     // ascending, for the tangent pass.
     let mut sums = PointSums::default();
@@ -272,7 +272,7 @@ fn integrate(
     // Inside implies reached, so the line count is reached − inside.
     let n_line = sums.reached.iter().sum::<u64>() - n_in;
 
-    // Tangents of the line points (SPEC 3.6: τ = normalize(n_k − (u·n_k)·u), into the cap; not eq. B.3)
+    // Tangents of the line points (model.md §3.6: τ = normalize(n_k − (u·n_k)·u), into the cap; not eq. B.3)
     // and u × τ, summed in LANES interleaved partial sums.
     scratch.axes.fill(&scratch.caps);
     let mut t = TangentSums::default();
@@ -308,21 +308,21 @@ fn integrate(
         |a: &[[f64; LANES]; 3]| DVec3::new(lane_sum(&a[0]), lane_sum(&a[1]), lane_sum(&a[2]));
     let (sum_tau, sum_ut) = (lanes3(&t.tau), lanes3(&t.u_tau));
 
-    // SPEC 3.4: each point carries A = 4πR²/P and a line element l = √A.
+    // model.md §3.4: each point carries A = 4πR²/P and a line element l = √A.
     let area_pt = 4.0 * PI * job.radius * job.radius / p as f64;
     let l = area_pt.sqrt();
-    // SPEC 3.6: F_s = s·A·(Σ_inside u + ½·Σ_line u) (the printed eq. 8 has the opposite sign).
+    // model.md §3.6: F_s = s·A·(Σ_inside u + ½·Σ_line u) (the printed eq. 8 has the opposite sign).
     let pressure = job.suction * area_pt * sum_w;
-    // SPEC 3.6: F_γ = γ·l·Σ_line τ.
+    // model.md §3.6: F_γ = γ·l·Σ_line τ.
     let tension = job.gamma * l * sum_tau;
-    // SPEC 3.6: T = Σ_line (R·u) × (γ·l·τ), a diagnostic (the exact torque is zero).
+    // model.md §3.6: T = Σ_line (R·u) × (γ·l·τ), a diagnostic (the exact torque is zero).
     let torque = job.gamma * l * job.radius * sum_ut;
     ParticleInterface {
         force: pressure + tension,
         pressure,
         tension,
         torque,
-        // SPEC 3.6 diagnostics: wetted area A·(N_in + ½·N_line), contact-line length l·N_line.
+        // model.md §3.6 diagnostics: wetted area A·(N_in + ½·N_line), contact-line length l·N_line.
         area: area_pt * (n_in as f64 + 0.5 * n_line as f64),
         line_length: l * n_line as f64,
         n_caps: caps.len() as u32,
@@ -333,7 +333,7 @@ fn integrate(
 }
 
 /// The key that `line_cap` maximises over the caps reaching a contact-line point at angle α from a cap of
-/// angle θ (SPEC 3.5); `first` is decided by cap order before any key is needed.
+/// angle θ (model.md §3.5); `first` is decided by cap order before any key is needed.
 #[inline(always)]
 fn line_key(rule: LineCap, theta: f64, alpha: f64) -> f64 {
     match rule {
@@ -351,7 +351,7 @@ pub(crate) const SIN_GAP: f64 = 1e-10;
 /// at 1e-3 its error is still below 1e-12, far under SIN_GAP.
 pub(crate) const MIN_SIN: f64 = 1e-3;
 
-/// `choose_line_cap` (SPEC 3.5) for a point reached by exactly two caps, `a` < `b`. On the contact line
+/// `choose_line_cap` (model.md §3.5) for a point reached by exactly two caps, `a` < `b`. On the contact line
 /// e_k = α_k − θ_k lies within ±δ (half a lattice spacing), where sin is monotonic, so
 /// sin e_k = sin α_k·cos θ_k − cos α_k·sin θ_k orders the keys as e_k does: no arccos is needed unless the
 /// two are within SIN_GAP, or a point is so near an axis that sin α is inaccurate.
@@ -378,7 +378,7 @@ fn choose_of_two(caps: &[CapTest], u: DVec3, rule: LineCap, a: usize, b: usize) 
     if key(&caps[b]) > key(&caps[a]) { b } else { a }
 }
 
-/// The cap whose τ a contact-line point in several rim bands takes (SPEC 3.5). Every cap reaching the
+/// The cap whose τ a contact-line point in several rim bands takes (model.md §3.5). Every cap reaching the
 /// point has it in its rim band, since the point is inside none. Keys are first compared with a fast
 /// arccos; the exact atan2 angle decides when the two best are closer than its error bound.
 fn choose_line_cap(caps: &[CapTest], u: DVec3, rule: LineCap, last: usize) -> usize {

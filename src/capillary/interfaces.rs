@@ -1,4 +1,4 @@
-//! The liquid–solid interfaces of a packing at one suction (SPEC 3.1–3.3): bridges for every pair with gap
+//! The liquid–solid interfaces of a packing at one suction (model.md §3.1–3.3): bridges for every pair with gap
 //! below 2r, hemisphere caps, the isolation test, toroidal recomputation of pendular bridges, and the final
 //! per-particle cap lists.
 
@@ -53,7 +53,7 @@ impl Interfaces {
     }
 }
 
-/// Whether two caps on one sphere are disjoint: α > θ_a + θ_b, α the angle between their axes (SPEC 3.2).
+/// Whether two caps on one sphere are disjoint: α > θ_a + θ_b, α the angle between their axes (model.md §3.2).
 /// Cosines decide where they are far from the threshold; the atan2 angle decides near it.
 pub fn caps_disjoint(a: &Cap, b: &Cap) -> bool {
     let (sa, ca) = a.theta.sin_cos();
@@ -131,7 +131,7 @@ struct PairGeom {
 /// Rows per parallel task: fixed, so the work split never depends on the thread count.
 const ROWS_PER_TASK: usize = 256;
 
-/// The interfaces of a packing at suction `suction` (Pa, ≥ 0) with surface tension `gamma` (SPEC 3.1–3.3).
+/// The interfaces of a packing at suction `suction` (Pa, ≥ 0) with surface tension `gamma` (model.md §3.1–3.3).
 /// s = 0 (saturated) gives no bridges and no caps.
 pub fn interfaces(
     centres: &[DVec3],
@@ -193,7 +193,7 @@ fn from_candidates_valid(
     );
     let r = meniscus_radius(suction, gamma);
 
-    // Hemisphere bridges and caps (SPEC 3.1), row by row.
+    // Hemisphere bridges and caps (model.md §3.1), row by row.
     let chunks: Vec<Result<Vec<PairGeom>, CapillaryError>> = (0..n.div_ceil(ROWS_PER_TASK))
         .into_par_iter()
         .map(|t| {
@@ -282,7 +282,7 @@ fn from_candidates_valid(
         bridge_caps.push((ki, kj));
     }
 
-    // Isolation of each hemisphere cap among the other caps of its particle (SPEC 3.2).
+    // Isolation of each hemisphere cap among the other caps of its particle (model.md §3.2).
     let trig: Vec<(f64, f64)> = caps
         .par_iter()
         .with_min_len(1024)
@@ -302,7 +302,7 @@ fn from_candidates_valid(
         })
         .collect();
 
-    // Pendular bridges recomputed with the toroidal approximation (SPEC 3.3).
+    // Pendular bridges recomputed with the toroidal approximation (model.md §3.3).
     let bridges: Vec<Bridge> = pairs
         .par_iter()
         .zip(bridge_caps.par_iter())

@@ -36,7 +36,7 @@ pub(crate) const CHUNK: usize = 16;
 const ONE: u64 = 0x3FF0_0000_0000_0000; // 1.0f64
 const HALF: u64 = 0x3FE0_0000_0000_0000; // 0.5f64
 
-/// Classification thresholds of one cap in cosines (SPEC 3.5): inside ⇔ u·n > `cos_in`, within reach
+/// Classification thresholds of one cap in cosines (model.md §3.5): inside ⇔ u·n > `cos_in`, within reach
 /// (inside or on the line) ⇔ u·n ≥ `cos_out`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct CapTest {
@@ -48,7 +48,7 @@ pub(crate) struct CapTest {
     pub cos_out: f64,
 }
 
-/// Lane sums of the weighted point sum Σ w·u (w = 1 inside, ½ on the line, SPEC 3.6) and the counts.
+/// Lane sums of the weighted point sum Σ w·u (w = 1 inside, ½ on the line, model.md §3.6) and the counts.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct PointSums {
     pub x: [f64; LANES],
@@ -90,7 +90,7 @@ impl LineList {
     }
 }
 
-/// Lane sums of the tangent pass (SPEC 3.6): Σ τ and Σ u × τ over the contact-line points, line point i in
+/// Lane sums of the tangent pass (model.md §3.6): Σ τ and Σ u × τ over the contact-line points, line point i in
 /// lane i mod LANES.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct TangentSums {
@@ -238,7 +238,7 @@ pub(crate) fn sin_of(c: f64) -> f64 {
 }
 
 /// The terms of one contact-line point u with the axis n of the cap it takes its tangent from
-/// (SPEC 3.6): τ = (n − (u·n)·u)/|u × n| and u × τ = (u × n)/|u × n|, each component as
+/// (model.md §3.6): τ = (n − (u·n)·u)/|u × n| and u × τ = (u × n)/|u × n|, each component as
 /// `(τ, u × τ)`; zero where u lies on the axis.
 #[inline(always)]
 fn tangent_terms(u: [f64; 3], n: [f64; 3]) -> [(f64, f64); 3] {
@@ -255,7 +255,7 @@ fn tangent_terms(u: [f64; 3], n: [f64; 3]) -> [(f64, f64); 3] {
 }
 
 /// Decides the cap of each of the first `nl` line points that several caps reach: its state becomes the
-/// index `choose(u, state)` returns (SPEC 3.5), so that every state's last-cap bits name the cap.
+/// index `choose(u, state)` returns (model.md §3.5), so that every state's last-cap bits name the cap.
 pub(crate) fn resolve_multi(lines: &mut LineList, nl: usize, choose: impl Fn(DVec3, u64) -> usize) {
     for i in 0..nl {
         let w = lines.w[i];

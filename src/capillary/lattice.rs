@@ -1,11 +1,11 @@
-//! The Fibonacci lattice on the unit sphere (SPEC 3.4), and the same points binned for cap queries: latitude
+//! The Fibonacci lattice on the unit sphere (model.md §3.4), and the same points binned for cap queries: latitude
 //! bands of equal height (hence equal area), each sorted by longitude and cut into equal longitude sectors,
 //! so that a cap visits only the points it can reach and finds them without searching.
 
 use glam::DVec3;
 use std::f64::consts::{PI, TAU};
 
-/// The P = 2N + 1 Fibonacci lattice points, i = −N … N in row order (SPEC 3.4):
+/// The P = 2N + 1 Fibonacci lattice points, i = −N … N in row order (model.md §3.4):
 /// lat_i = asin(2i/(2N+1)), lon_i = 2π·i/Φ, u_i = (cos lon·cos lat, sin lon·cos lat, sin lat).
 /// `p` must be odd.
 pub fn fibonacci_lattice(p: usize) -> Vec<DVec3> {

@@ -1,6 +1,6 @@
-//! The capillary model (SPEC 3): liquid–solid interfaces (caps) from the hemisphere approximation, isolated
+//! The capillary model (model.md §3): liquid–solid interfaces (caps) from the hemisphere approximation, isolated
 //! caps recomputed with the toroidal approximation, and the capillary force on every particle from a
-//! Fibonacci lattice (SPEC 3.4–3.6) or by exact integration over the union of caps (SPEC 3.6b).
+//! Fibonacci lattice (model.md §3.4–3.6) or by exact integration over the union of caps (model.md §3.8).
 //!
 //! Pure: it takes sphere centres, radii, a suction and options, and never imports the DEM. The stages are
 //! public functions, so that the DEM coupling and the analysis can reuse them:

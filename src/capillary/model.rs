@@ -1,4 +1,4 @@
-//! One capillary update of a packing (SPEC 3): interfaces, then per-particle integration, in parallel over
+//! One capillary update of a packing (model.md §3): interfaces, then per-particle integration, in parallel over
 //! particles with no shared accumulation (bitwise the same for any thread count).
 
 use super::error::CapillaryError;
@@ -9,7 +9,7 @@ use super::{CapillaryOptions, CapillaryResult, Integration, ParticleInterface};
 use glam::DVec3;
 use rayon::prelude::*;
 
-/// Smallest lattice accepted (SPEC 3.7 table).
+/// Smallest lattice accepted (model.md §3.7 table).
 pub const MIN_LATTICE: usize = 101;
 /// Largest lattice accepted (point indices are 32-bit).
 pub const MAX_LATTICE: usize = (u32::MAX / 2) as usize;
@@ -21,7 +21,7 @@ pub struct CapillaryModel {
     lattice: Lattice,
 }
 
-/// Check the options of SPEC 3.7: lattice odd and ≥ 101, γ positive and finite.
+/// Check the options of model.md §3.7: lattice odd and ≥ 101, γ positive and finite.
 pub fn validate_options(opts: &CapillaryOptions) -> Result<(), CapillaryError> {
     let g = opts.surface_tension;
     if !(g.is_finite() && g > 0.0) {
@@ -85,7 +85,7 @@ impl CapillaryModel {
         })
     }
 
-    /// Per-particle integration of given interfaces (SPEC 3.5–3.6 / 3.6b), in input order.
+    /// Per-particle integration of given interfaces (model.md §3.5–3.6 / 3.6b), in input order.
     pub fn integrate(
         &self,
         ifs: &Interfaces,

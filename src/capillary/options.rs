@@ -1,6 +1,6 @@
 use serde::{Deserialize, Serialize};
 
-/// How the per-particle integrals over the wetted interface are evaluated (SPEC 3.6 / 3.6b).
+/// How the per-particle integrals over the wetted interface are evaluated (model.md §3.6 / 3.6b).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Integration {
@@ -11,7 +11,7 @@ pub enum Integration {
     Exact,
 }
 
-/// What to do with an isolated bridge that has no toroidal root (SPEC 3.3).
+/// What to do with an isolated bridge that has no toroidal root (model.md §3.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum NoToroidalRoot {
@@ -22,7 +22,7 @@ pub enum NoToroidalRoot {
     Hemisphere,
 }
 
-/// Which cap's tangent a contact-line point takes when it lies in the rim band of several caps (SPEC 3.5).
+/// Which cap's tangent a contact-line point takes when it lies in the rim band of several caps (model.md §3.5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum LineCap {
@@ -35,7 +35,7 @@ pub enum LineCap {
     First,
 }
 
-/// Whether the lattice's capillary torque is applied to the particles (SPEC 3.6).
+/// Whether the lattice's capillary torque is applied to the particles (model.md §3.6).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TorqueMode {
@@ -46,7 +46,7 @@ pub enum TorqueMode {
     Lattice,
 }
 
-/// Options of the capillary model (SPEC 3.7 table, section `[capillary]`), SI units.
+/// Options of the capillary model (model.md §3.7 table, section `[capillary]`), SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CapillaryOptions {

@@ -1,7 +1,7 @@
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-/// The wetted interface of one particle and the capillary force on it (SPEC 3.6). SI units.
+/// The wetted interface of one particle and the capillary force on it (model.md §3.6). SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ParticleInterface {
     /// Total capillary force F_c = F_s + F_γ (N).
@@ -25,7 +25,7 @@ pub struct ParticleInterface {
     pub fully_wetted: bool,
 }
 
-/// How a bridge's caps were computed (SPEC 3.2–3.3).
+/// How a bridge's caps were computed (model.md §3.2–3.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BridgeModel {
@@ -50,14 +50,14 @@ impl BridgeModel {
     }
 }
 
-/// One liquid bridge between particles `i < j` (SPEC 3.1).
+/// One liquid bridge between particles `i < j` (model.md §3.1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Bridge {
     pub i: u32,
     pub j: u32,
     /// Surface gap d − R_i − R_j (m), negative for overlapping particles.
     pub gap: f64,
-    /// Both hemisphere caps isolated (SPEC 3.2).
+    /// Both hemisphere caps isolated (model.md §3.2).
     pub isolated: bool,
     pub model: BridgeModel,
     /// Cap half-angles on i and on j (rad): the toroidal ones for a toroidal bridge, otherwise the

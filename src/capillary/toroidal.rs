@@ -1,10 +1,10 @@
-//! Toroidal (Fisher) approximation of a pendular bridge (SPEC 3.3): a meridian circle of radius r1 tangent to
+//! Toroidal (Fisher) approximation of a pendular bridge (model.md §3.3): a meridian circle of radius r1 tangent to
 //! both spheres, neck radius r2 = h(r1) − r1, and Young–Laplace s = γ·(1/r1 − 1/r2) (the printed eq. 2 has "+").
 
 use super::hemisphere::BridgeGeometry;
 use super::triangle::{kahan_area, meniscus_height, triangle_angles};
 
-/// Everything about the toroidal roots of one pair at one suction (SPEC 3.3), radii in metres.
+/// Everything about the toroidal roots of one pair at one suction (model.md §3.3), radii in metres.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ToroidalRoots {
     /// The interval (r1_lo, r1_hi) where h(r1) > 2·r1, i.e. s > 0 (the paper's A.7/A.8); r1_lo ≤ 0 for
@@ -19,7 +19,7 @@ pub struct ToroidalRoots {
     pub unstable: Option<f64>,
 }
 
-/// κ(r1) = 1/r1 − 1/(h(r1) − r1): Young–Laplace curvature, so that s = γ·κ at a root (SPEC 3.3).
+/// κ(r1) = 1/r1 − 1/(h(r1) − r1): Young–Laplace curvature, so that s = γ·κ at a root (model.md §3.3).
 pub fn toroidal_curvature(ra: f64, rb: f64, d: f64, r1: f64) -> f64 {
     1.0 / r1 - 1.0 / (meniscus_height(ra, rb, d, r1) - r1)
 }
@@ -27,7 +27,7 @@ pub fn toroidal_curvature(ra: f64, rb: f64, d: f64, r1: f64) -> f64 {
 /// κ(r1) (the operations of `toroidal_curvature`, with the area kept for the slope) and
 /// dκ/dr1 = −1/r1² + (h′ − 1)/(h − r1)², with h = 2A/d and Heron's 16A² = P·Q1·Q2·Q3 over the
 /// triangle (R_A + r1, R_B + r1, d), where Q1 = R_B − R_A + d and Q2 = R_A − R_B + d do not depend on r1 and
-/// P, Q3 grow by 2 per unit r1, so A′ = Q1·Q2·(P + Q3)/(16A) (SPEC 3.3).
+/// P, Q3 grow by 2 per unit r1, so A′ = Q1·Q2·(P + Q3)/(16A) (model.md §3.3).
 fn curvature_and_slope(ra: f64, rb: f64, d: f64, r1: f64) -> (f64, f64) {
     let area = kahan_area(ra + r1, rb + r1, d);
     let h = 2.0 * area / d;
@@ -41,7 +41,7 @@ fn curvature_and_slope(ra: f64, rb: f64, d: f64, r1: f64) -> (f64, f64) {
 
 /// Root of f = κ − k between `lo` (f > 0) and `hi` (f < 0), exactly one root between them, by Newton's
 /// method from `x`, a step that would leave the bracket or not halve |f| being a bisection instead; to full
-/// precision: it stops when a step or the bracket is at most 4ε·|root| (SPEC 3.3).
+/// precision: it stops when a step or the bracket is at most 4ε·|root| (model.md §3.3).
 fn newton_root(ra: f64, rb: f64, d: f64, k: f64, (mut lo, mut hi): (f64, f64), mut x: f64) -> f64 {
     // The last two steps' lengths.
     let (mut dx, mut dx_before) = ((hi - lo).abs(), (hi - lo).abs());
@@ -77,7 +77,7 @@ fn newton_root(ra: f64, rb: f64, d: f64, k: f64, (mut lo, mut hi): (f64, f64), m
 }
 
 /// Root of `f` bracketed by a and b (f(a), f(b) of opposite signs) by Brent's method, to full precision:
-/// it stops when the bracket is at most 4ε·|root| wide (SPEC 3.3).
+/// it stops when the bracket is at most 4ε·|root| wide (model.md §3.3).
 fn brent(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 {
     let (mut c, mut fc) = (a, fa);
     let (mut d, mut e) = (b - a, b - a);
@@ -267,7 +267,7 @@ fn stable_root(ra: f64, rb: f64, d: f64, k: f64, (r1_lo, r1_hi): (f64, f64)) -> 
     Some(newton_root(ra, rb, d, k, (x, r1_hi), x))
 }
 
-/// The roots of s = γ·κ(r1) for spheres `ra`, `rb` at centre distance `d` (SPEC 3.3), with the rupture
+/// The roots of s = γ·κ(r1) for spheres `ra`, `rb` at centre distance `d` (model.md §3.3), with the rupture
 /// suction. `None` when no positive-suction toroidal bridge exists at any suction.
 pub fn toroidal_roots(ra: f64, rb: f64, d: f64, suction: f64, gamma: f64) -> Option<ToroidalRoots> {
     let bounds = r1_bounds(ra, rb, d)?;
@@ -300,7 +300,7 @@ pub fn toroidal_roots(ra: f64, rb: f64, d: f64, suction: f64, gamma: f64) -> Opt
 }
 
 /// The stable toroidal bridge (larger root) and its caps: the angles at A and B of the triangle
-/// (R_A + r1, R_B + r1, d) (SPEC 3.3). `None` when no root exists (the bridge has ruptured).
+/// (R_A + r1, R_B + r1, d) (model.md §3.3). `None` when no root exists (the bridge has ruptured).
 pub fn toroidal_bridge(
     ra: f64,
     rb: f64,

@@ -1,5 +1,5 @@
 //! `unsatdem bench --capillary`: the time of one full capillary update (neighbours, caps, isolation,
-//! toroidal bridges, lattice classification and forces; SPEC 9) on a packing, per suction and thread count.
+//! toroidal bridges, lattice classification and forces; model.md §9) on a packing, per suction and thread count.
 
 use super::bench_cmd::process_cpu_seconds;
 use anyhow::Context;

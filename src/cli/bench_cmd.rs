@@ -1,4 +1,4 @@
-//! `unsatdem bench`: the reference DEM workload of SPEC 9 — a dense packing of 10,000 spheres in six walls,
+//! `unsatdem bench`: the reference DEM workload of model.md §9 — a dense packing of 10,000 spheres in six walls,
 //! linear frictional contacts, the top wall moving down — timed on 1 and 2 threads, with peak memory.
 
 use super::alloc;
@@ -13,7 +13,7 @@ use unsatdem::lab::setup::{initial_world, world_from};
 use unsatdem::lab::{NoFiles, Run};
 use unsatdem::scenario::Scenario;
 
-/// The peers' side of SPEC 9: what LIGGGHTS and LAMMPS were timed with (`reference/peers`).
+/// The peers' side of model.md §9: what LIGGGHTS and LAMMPS were timed with (`reference/peers`).
 pub mod peers {
     pub const KN: f64 = 1725.0;
     pub const KT: f64 = 1150.0;
@@ -153,7 +153,7 @@ fn build_world(p: &Packing, bounds: Aabb, peers: bool) -> Result<World> {
         w.contacts.skin = peers::SKIN;
         w.damping = 0.0;
     }
-    // SPEC 9: six walls, the top (z) wall moving down slowly, the others fixed.
+    // model.md §9: six walls, the top (z) wall moving down slowly, the others fixed.
     w.walls.control = [
         WallControl::Fixed,
         WallControl::Fixed,

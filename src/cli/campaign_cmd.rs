@@ -1,5 +1,5 @@
 //! `unsatdem campaign FILE --out DIR [--jobs N] [--force] [--estimate]`, `unsatdem campaign FILE
-//! --export slurm DIR`, `unsatdem campaign --collect DIR` (SPEC 5.6; docs/campaign.md).
+//! --export slurm DIR`, `unsatdem campaign --collect DIR` (model.md §5.6; docs/campaign.md).
 
 use super::refuse;
 use anyhow::{Context, Result, bail};
@@ -7,11 +7,11 @@ use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
-use unsatdem::lab::Run;
-use unsatdem::lab::campaign::{
+use unsatdem::campaign::{
     self as campaign, Action, CampaignError, Collected, Estimate, Job, Observer, Options, Outcome,
     Plan,
 };
+use unsatdem::lab::Run;
 use unsatdem::lab::stage::StageState;
 
 #[derive(clap::Args)]
@@ -133,7 +133,7 @@ pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
     let est = estimate(&plan, per_job, slots)?;
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let text = std::fs::read(&file).with_context(|| format!("reading {}", file.display()))?;
-    unsatdem::output::write_atomic(&out.join("campaign.toml"), &text)?;
+    unsatdem::atomic::write_atomic(&out.join("campaign.toml"), &text)?;
     campaign::PlanFile::new(&plan, Some(est.clone()))
         .write(&out)
         .map_err(lift)?;

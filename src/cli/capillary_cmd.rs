@@ -1,4 +1,4 @@
-//! `unsatdem capillary`: the capillary interfaces and forces of a packing at one suction (SPEC 3), written as
+//! `unsatdem capillary`: the capillary interfaces and forces of a packing at one suction (model.md §3), written as
 //! a per-particle table and optionally a per-bridge table, full precision.
 
 use super::refuse;
@@ -145,10 +145,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .compute(&packing.centres, &packing.radii, suction)
         .map_err(refuse)?;
 
-    unsatdem::output::write_atomic(&a.out, forces_csv(&res).as_bytes())
+    unsatdem::atomic::write_atomic(&a.out, forces_csv(&res).as_bytes())
         .with_context(|| format!("writing {}", a.out.display()))?;
     if let Some(b) = &a.bridges {
-        unsatdem::output::write_atomic(b, bridges_csv(&res).as_bytes())
+        unsatdem::atomic::write_atomic(b, bridges_csv(&res).as_bytes())
             .with_context(|| format!("writing {}", b.display()))?;
     }
     print!("{}", summary(&res, suction, &opts));
@@ -196,7 +196,7 @@ pub fn bridges_csv(res: &CapillaryResult) -> String {
 }
 
 /// A few lines for the terminal: counts, mean caps, and the net capillary force (which need not vanish,
-/// SPEC 3.6).
+/// model.md §3.6).
 fn summary(res: &CapillaryResult, suction: f64, opts: &CapillaryOptions) -> String {
     let n = res.particles.len();
     let count = |m: BridgeModel| res.bridges.iter().filter(|b| b.model == m).count();

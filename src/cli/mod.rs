@@ -48,15 +48,15 @@ enum Command {
     Resume(run_cmd::ResumeArgs),
     /// Validate a scenario file and print it fully resolved.
     Check(run_cmd::CheckArgs),
-    /// Time the reference DEM workload (SPEC 9) on 1 and 2 threads.
+    /// Time the reference DEM workload (model.md §9) on 1 and 2 threads.
     Bench(bench_cmd::Args),
-    /// Capillary forces of a packing at one suction (SPEC 3).
+    /// Capillary forces of a packing at one suction (model.md §3).
     Capillary(capillary_cmd::Args),
-    /// Pore-morphology drainage curve (water retention) of a packing (SPEC 4).
+    /// Pore-morphology drainage curve (water retention) of a packing (model.md §4).
     Pm(pm_cmd::Args),
-    /// Run a campaign: a matrix of tests over shared preparations, parallel and resumable (SPEC 5.6).
+    /// Run a campaign: a matrix of tests over shared preparations, parallel and resumable (model.md §5.6).
     Campaign(campaign_cmd::Args),
-    /// Write DIR/report.html (figures, tables, scenario) from a run or campaign folder (SPEC 7).
+    /// Write DIR/report.html (figures, tables, scenario) from a run or campaign folder (model.md §7).
     Report(report_cmd::Args),
 }
 

@@ -1,4 +1,4 @@
-//! `unsatdem pm`: the pore-morphology drainage curve of a packing (SPEC 4), written as a CSV table and a
+//! `unsatdem pm`: the pore-morphology drainage curve of a packing (model.md §4), written as a CSV table and a
 //! JSON summary with the van Genuchten fit; optional VTK images of the phases.
 
 use super::refuse;
@@ -6,8 +6,8 @@ use anyhow::{Context, Result};
 use glam::DVec3;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use unsatdem::atomic::write_atomic;
 use unsatdem::geometry::{Aabb, read_packing};
-use unsatdem::output::write_atomic;
 use unsatdem::pore::{
     Access, FACES, Opening, PhaseImage, PmCurve, PmError, PmOptions, Walls, drainage_curve,
     memory_estimate,
@@ -71,7 +71,7 @@ fn bad(option: &str, value: &str, reason: impl std::fmt::Display) -> anyhow::Err
     refuse(format!("{option} {value}: {reason}"))
 }
 
-/// A quantity in SI: a bare number (taken as SI, SPEC 1) or a number with a unit of `T`.
+/// A quantity in SI: a bare number (taken as SI, model.md §1) or a number with a unit of `T`.
 fn quantity<T: std::str::FromStr>(option: &str, text: &str, si: impl Fn(T) -> f64) -> Result<f64>
 where
     T::Err: std::fmt::Display,

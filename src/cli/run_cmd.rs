@@ -10,7 +10,7 @@ use unsatdem::output::run_dir::{CHECKPOINT, RunDir};
 use unsatdem::scenario::Scenario;
 
 /// The embedded default of `unsatdem demo`: a preparation, then a desaturation test and a triaxial test
-/// that both branch from it (SPEC 5.5), run in that order into sub-folders of the output folder.
+/// that both branch from it (model.md §5.5), run in that order into sub-folders of the output folder.
 pub const DEMO: [(&str, &str); 3] = [
     ("prepare", include_str!("../../scenarios/demo/prepare.toml")),
     (

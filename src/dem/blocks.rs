@@ -1,4 +1,4 @@
-//! The parallel layout of a step (SPEC 2.6). The particles are cut into one block of whole gather chunks
+//! The parallel layout of a step (model.md §2.6). The particles are cut into one block of whole gather chunks
 //! per thread, of about equal work. Each thread runs the pair pass of its block's rows, then the gather of
 //! its block. A row's pairs reach only particles at or above it, so a block's gather waits only for the
 //! pair passes of the blocks before it, and only for its chunks that have pairs with them (integrated

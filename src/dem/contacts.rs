@@ -1,4 +1,4 @@
-//! Verlet pair list with the tangential history of each contact (SPEC 2.2, 2.5). Pairs are stored by row
+//! Verlet pair list with the tangential history of each contact (model.md §2.2, 2.5). Pairs are stored by row
 //! (i ascending, then j ascending). The history is keyed by the pair (i, j): it survives rebuilds and
 //! checkpoints and is dropped when the contact opens.
 

@@ -1,4 +1,4 @@
-//! The gather of a step (SPEC 2.3, 2.4, 2.6), one chunk of `CHUNK` particles at a time: each particle sums
+//! The gather of a step (model.md §2.3, 2.4, 2.6), one chunk of `CHUNK` particles at a time: each particle sums
 //! its contact forces in a fixed order (by partner index), adds wall and held external forces, applies
 //! local damping and is integrated (leapfrog); the chunk's monitors are summed locally.
 
@@ -100,7 +100,7 @@ pub(crate) fn gather_chunk(
         let x = xs[k];
         let kw = g.wall_law.stiffness(r);
         for a in 0..3 {
-            // SPEC 2.3: frictionless sphere–wall spring, normal force only.
+            // model.md §2.3: frictionless sphere–wall spring, normal force only.
             let d_lo = r - (x[a] - lo[a]);
             if d_lo > 0.0 {
                 let fw = kw * d_lo;
@@ -121,10 +121,10 @@ pub(crate) fn gather_chunk(
         force += f.ext_force[k];
         torque += f.ext_torque[k];
         let (v, w) = (vs[k], ws[k]);
-        // SPEC 2.4: local damping −α·|F_i|·sign(v_i) per component, v the half-step velocity.
+        // model.md §2.4: local damping −α·|F_i|·sign(v_i) per component, v the half-step velocity.
         let fd = force - damping(g.alpha, force, v);
         let td = torque - damping(g.alpha, torque, w);
-        // SPEC 2.4: leapfrog, v^{n+1/2} = v^{n−1/2} + Δt·F/m, x^{n+1} = x^n + Δt·v^{n+1/2} (ω alike with I).
+        // model.md §2.4: leapfrog, v^{n+1/2} = v^{n−1/2} + Δt·F/m, x^{n+1} = x^n + Δt·v^{n+1/2} (ω alike with I).
         let v = v + g.dt * f.inv_mass[k] * fd;
         let w = w + g.dt * f.inv_inertia[k] * td;
         let x = x + g.dt * v;

@@ -1,4 +1,4 @@
-//! Contact force laws (SPEC 2.2). A law gives the stiffnesses, damping and friction of a pair; the kernel in
+//! Contact force laws (model.md §2.2). A law gives the stiffnesses, damping and friction of a pair; the kernel in
 //! `pair_force.rs` is generic over it, so a new law plugs in here without touching the step loop.
 
 use super::lanes::Real;
@@ -16,7 +16,7 @@ pub trait PairLaw: Sync {
     fn is_viscous(&self) -> bool;
 }
 
-/// Linear springs scaled by the pair radius, K_n = k_r·R*, R* = 2·R_A·R_B/(R_A + R_B) (SPEC 2.2).
+/// Linear springs scaled by the pair radius, K_n = k_r·R*, R* = 2·R_A·R_B/(R_A + R_B) (model.md §2.2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RadiusScaled {
     /// k_r = K_n/R (Pa).
@@ -31,13 +31,13 @@ pub struct RadiusScaled {
 impl PairLaw for RadiusScaled {
     #[inline(always)]
     fn stiffness<T: Real>(&self, ra: T, rb: T) -> (T, T) {
-        // SPEC 2.2: K_n = k_r·R*, R* = 2·R_A·R_B/(R_A + R_B); K_s = (K_s/K_n)·K_n.
+        // model.md §2.2: K_n = k_r·R*, R* = 2·R_A·R_B/(R_A + R_B); K_s = (K_s/K_n)·K_n.
         let kn = T::splat(self.kn_over_r * 2.0) * ra * rb / (ra + rb);
         (kn, T::splat(self.ks_over_kn) * kn)
     }
     #[inline(always)]
     fn damping<T: Real>(&self, m_eff: T, kn: T) -> (T, T) {
-        // SPEC 2.2 option: c_n = 2ζ·sqrt(m*·K_n).
+        // model.md §2.2 option: c_n = 2ζ·sqrt(m*·K_n).
         (
             T::splat(2.0 * self.normal_damping_ratio) * (m_eff * kn).sqrt(),
             T::splat(0.0),

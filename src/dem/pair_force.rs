@@ -1,4 +1,4 @@
-//! The contact kernel (SPEC 2.2): linear normal spring, incremental tangential spring carried objectively
+//! The contact kernel (model.md §2.2): linear normal spring, incremental tangential spring carried objectively
 //! from step to step, Coulomb limit. Sign convention: `shear` and every force computed here act on particle
 //! j of the pair (i < j); particle i receives the opposite force. The kernel is generic over the number
 //! type, so one contact (`f64`) and two contacts side by side (`F2`) run the same arithmetic.
@@ -64,11 +64,11 @@ pub fn contact<T: Real, L: PairLaw>(law: &L, dt: f64, c: &ContactIn<T>) -> Conta
     let overlap = c.ra + c.rb - dist;
     let (kn, ks) = law.stiffness(c.ra, c.rb);
     let half = T::splat(0.5);
-    // SPEC 2.2: carry the history into the current tangent plane, then turn it with the pair's twist.
+    // model.md §2.2: carry the history into the current tangent plane, then turn it with the pair's twist.
     let shear = rotate_between(c.shear, c.normal, n);
     let twist = half * (c.wa + c.wb).dot(n) * T::splat(dt);
     let mut shear = rotate_about(shear, n, twist);
-    // SPEC 2.2: velocity of j's contact point relative to i's,
+    // model.md §2.2: velocity of j's contact point relative to i's,
     // v_j − v_i + ω_j × (−(R_j − δ/2)·n) − ω_i × ((R_i − δ/2)·n) = v_j − v_i + n × (arm_i·ω_i + arm_j·ω_j).
     let arm_a = c.ra - half * overlap;
     let arm_b = c.rb - half * overlap;

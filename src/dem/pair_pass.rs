@@ -1,4 +1,4 @@
-//! The pair pass of a step (SPEC 2.2, 2.6) over the rows of one block (see `blocks`): each of the rows'
+//! The pair pass of a step (model.md §2.2, 2.6) over the rows of one block (see `blocks`): each of the rows'
 //! Verlet pairs once. A cheap test sorts the pairs into open ones (history dropped) and contacts; the
 //! contacts go through the kernel four at a time (AVX) or two at a time (SSE2), one per SIMD lane, and each
 //! row sums its own contact forces in pair order. A contact's result does not depend on its lane, width or
@@ -63,7 +63,7 @@ pub(crate) struct TaskOut<'a, 'o> {
     pub monitor: bool,
 }
 
-/// The pair pass over rows `rows`, whose pairs are `t.pairs` (SPEC 2.2); `inp` starts at particle
+/// The pair pass over rows `rows`, whose pairs are `t.pairs` (model.md §2.2); `inp` starts at particle
 /// `rows.start`.
 ///
 /// # Safety
@@ -125,8 +125,8 @@ fn task<L: PairLaw, const WIDE: bool>(
                 if touching {
                     e[1] = pj | TOUCHED;
                 } else {
-                    // A liquid bridge is not a contact; the history of an open contact is dropped (SPEC
-                    // 2.2). Only what changed is written: most open pairs stay open for many steps.
+                    // A liquid bridge is not a contact; the history of an open contact is dropped (model.md
+                    // §2.2). Only what changed is written: most open pairs stay open for many steps.
                     e[1] = pj & !TOUCHED;
                     let st = &mut t.pairs[k];
                     st.shear = DVec3::ZERO;

@@ -1,4 +1,4 @@
-//! Particle state as structure of arrays (SPEC 2.1): each quantity one contiguous array, indexed by particle.
+//! Particle state as structure of arrays (model.md §2.1): each quantity one contiguous array, indexed by particle.
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -18,7 +18,7 @@ pub struct Particles {
     pub inv_mass: Vec<f64>,
     /// 1 / (2/5·m·R²).
     pub inv_inertia: Vec<f64>,
-    /// Held external force (capillary, SPEC 3.7) and torque; constant between updates.
+    /// Held external force (capillary, model.md §3.7) and torque; constant between updates.
     pub ext_force: Vec<DVec3>,
     pub ext_torque: Vec<DVec3>,
 }
@@ -28,7 +28,7 @@ impl Particles {
     pub fn new(pos: Vec<DVec3>, radius: Vec<f64>, density: f64) -> Self {
         let n = pos.len();
         assert_eq!(radius.len(), n);
-        // SPEC 2.1: m = ρ·4/3·π·R³, I = 2/5·m·R².
+        // model.md §2.1: m = ρ·4/3·π·R³, I = 2/5·m·R².
         let mass: Vec<f64> = radius
             .iter()
             .map(|r| density * 4.0 / 3.0 * PI * r * r * r)

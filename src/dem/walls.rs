@@ -1,4 +1,4 @@
-//! Six rigid, frictionless, axis-aligned walls and their control (SPEC 2.3). Wall `2·a` is the lower wall
+//! Six rigid, frictionless, axis-aligned walls and their control (model.md §2.3). Wall `2·a` is the lower wall
 //! of axis a, wall `2·a + 1` the upper one. Stresses are positive in compression.
 
 use glam::DVec3;
@@ -54,7 +54,7 @@ pub struct Walls {
     /// Upper wall positions.
     pub hi: DVec3,
     pub control: [WallControl; 3],
-    /// Servo β (SPEC 2.3).
+    /// Servo β (model.md §2.3).
     pub servo_gain: f64,
     /// Largest wall displacement per step (m).
     pub max_step: f64,
@@ -118,7 +118,7 @@ impl Walls {
         0.5 * (self.stress(2 * axis) + self.stress(2 * axis + 1))
     }
 
-    /// (σ₊ − σ₋)/σ̄ of a pair (SPEC 2.3): how unevenly the two walls carry the load.
+    /// (σ₊ − σ₋)/σ̄ of a pair (model.md §2.3): how unevenly the two walls carry the load.
     pub fn pair_imbalance(&self, axis: usize) -> f64 {
         let mean = self.pair_stress(axis);
         if mean == 0.0 {
@@ -128,7 +128,7 @@ impl Walls {
         }
     }
 
-    /// Move every wall for one step from the loads just measured (SPEC 2.3).
+    /// Move every wall for one step from the loads just measured (model.md §2.3).
     pub fn advance(&mut self, dt: f64) {
         for axis in 0..3 {
             let v = match self.control[axis] {
@@ -143,7 +143,7 @@ impl Walls {
                     } else {
                         self.default_stiffness
                     };
-                    // SPEC 2.3: v = g·(σ_target − σ̄_pair), g = β·A/(k_w·N_w·dt), N_w ≥ 1.
+                    // model.md §2.3: v = g·(σ_target − σ̄_pair), g = β·A/(k_w·N_w·dt), N_w ≥ 1.
                     let g = self.servo_gain * self.area(axis) / (k_w * n_w.max(1) as f64 * dt);
                     let v = g * (target - self.pair_stress(axis));
                     let vmax = self.max_step / dt;

@@ -1,4 +1,4 @@
-//! The DEM world and its time step (SPEC 2.4, 2.6): a pair pass computes every contact once; a gather pass
+//! The DEM world and its time step (model.md §2.4, 2.6): a pair pass computes every contact once; a gather pass
 //! lets each particle sum its contact forces in a fixed order (by partner index), adds wall and held
 //! external forces, applies local damping and integrates (leapfrog). Both run in parallel over blocks of
 //! particles (see `blocks`). Global sums use fixed-size chunks combined in index order, so the result never
@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 /// Particles per gather task: fixed, so that every global sum has the same association order.
 pub const CHUNK: usize = 256;
 
-/// Refusal bound of the time-step factor c (SPEC 2.4).
+/// Refusal bound of the time-step factor c (model.md §2.4).
 pub const MAX_TIMESTEP_FACTOR: f64 = 0.5;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error, Serialize, Deserialize)]
@@ -28,7 +28,7 @@ pub enum DemError {
     },
 }
 
-/// Sphere–wall spring K = `kn_over_r`·2R + `kn` (SPEC 2.3: k_r·2R, the limit R_B → ∞ of R*).
+/// Sphere–wall spring K = `kn_over_r`·2R + `kn` (model.md §2.3: k_r·2R, the limit R_B → ∞ of R*).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WallLaw {
     pub kn_over_r: f64,
@@ -42,7 +42,7 @@ impl WallLaw {
     }
 }
 
-/// Monitors of the last step (SPEC 2.4).
+/// Monitors of the last step (model.md §2.4).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StepStats {
     /// Σ_p |F_p| of the net force before damping.
@@ -58,7 +58,7 @@ pub struct StepStats {
 }
 
 impl StepStats {
-    /// Unbalanced force ratio UFR = mean_p |F_p| / mean_c |f_c| (SPEC 2.4); infinite without contacts.
+    /// Unbalanced force ratio UFR = mean_p |F_p| / mean_c |f_c| (model.md §2.4); infinite without contacts.
     pub fn ufr(&self, n_particles: usize) -> f64 {
         if self.contacts == 0 || self.sum_contact_force == 0.0 {
             return f64::INFINITY;
@@ -76,7 +76,7 @@ pub struct World {
     pub wall_law: WallLaw,
     /// Time step (s).
     pub dt: f64,
-    /// Local damping α (SPEC 2.4).
+    /// Local damping α (model.md §2.4).
     pub damping: f64,
     pub step: u64,
     pub time: f64,
@@ -95,7 +95,7 @@ pub struct World {
     team: Team,
 }
 
-/// Critical-step scale sqrt(m(R_min)/K_n,max) (SPEC 2.4); dt = c times this.
+/// Critical-step scale sqrt(m(R_min)/K_n,max) (model.md §2.4); dt = c times this.
 pub fn timestep_scale(law: &ContactLaw, density: f64, r_min: f64, r_max: f64) -> f64 {
     let m_min = density * 4.0 / 3.0 * std::f64::consts::PI * r_min.powi(3);
     (m_min / law.kn_max(r_max)).sqrt()

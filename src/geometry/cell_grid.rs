@@ -1,4 +1,4 @@
-//! Uniform cell grid (linked-cell method) and the half pair list it produces (SPEC 2.5). The result of a
+//! Uniform cell grid (linked-cell method) and the half pair list it produces (model.md §2.5). The result of a
 //! search depends only on the input, never on the thread count: each row is built on its own and sorted.
 
 use glam::DVec3;

@@ -176,7 +176,7 @@ pub fn packing_csv_string(p: &Packing, comment: &str) -> String {
 
 /// Write a packing atomically.
 pub fn write_packing(path: &Path, p: &Packing, comment: &str) -> std::io::Result<()> {
-    crate::output::write_atomic(path, packing_csv_string(p, comment).as_bytes())
+    crate::atomic::write_atomic(path, packing_csv_string(p, comment).as_bytes())
 }
 
 #[cfg(test)]

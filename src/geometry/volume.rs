@@ -1,4 +1,4 @@
-//! Volume of a sphere inside an axis-aligned box (for the void ratio of an interior box, SPEC 5.2):
+//! Volume of a sphere inside an axis-aligned box (for the void ratio of an interior box, model.md §5.2):
 //! the area of a disk inside a rectangle in closed form, integrated over z by Gauss–Legendre quadrature
 //! on pieces between the heights where the area is not smooth.
 

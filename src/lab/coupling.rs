@@ -1,4 +1,4 @@
-//! Capillary forces acting in the DEM (SPEC 3.7): the capillary model is evaluated on the current positions,
+//! Capillary forces acting in the DEM (model.md §3.7): the capillary model is evaluated on the current positions,
 //! its per-particle forces (and, with `torque = "lattice"`, torques) are held as external loads until the
 //! next update — every `update_interval` steps, or adaptively when bridge gaps have changed. s = 0 is the
 //! saturated state: no update ever runs and the step loop is exactly the dry one.
@@ -35,7 +35,7 @@ struct Watched {
     gap: f64,
 }
 
-/// What one update changed (SPEC 3.7 equilibrium test (iii)).
+/// What one update changed (model.md §3.7 equilibrium test (iii)).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct UpdateChange {
     pub step: u64,
@@ -121,7 +121,7 @@ impl Coupling {
         self.suction > 0.0
     }
 
-    /// Meniscus radius r = 2γ/s (SPEC 3.1).
+    /// Meniscus radius r = 2γ/s (model.md §3.1).
     pub fn meniscus_radius(&self) -> f64 {
         2.0 * self.options.surface_tension / self.suction
     }
@@ -187,7 +187,7 @@ impl Coupling {
         Ok(due)
     }
 
-    /// The adaptive criterion (SPEC 3.7): a watched pair's gap changed by more than f·min(r, R_min), or
+    /// The adaptive criterion (model.md §3.7): a watched pair's gap changed by more than f·min(r, R_min), or
     /// the non-affine motion since the update could have brought an unwatched pair within 2r.
     fn gaps_changed(&self, world: &World) -> bool {
         let p = &world.particles;
@@ -215,7 +215,7 @@ impl Coupling {
         })
     }
 
-    /// Evaluate the capillary model on the current positions and hold its forces (SPEC 3.7).
+    /// Evaluate the capillary model on the current positions and hold its forces (model.md §3.7).
     pub fn update_now(&mut self, world: &mut World) -> Result<(), CouplingError> {
         let started = std::time::Instant::now();
         let step = world.step;

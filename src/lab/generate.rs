@@ -1,4 +1,4 @@
-//! Sample generation (SPEC 5.1): diameters from a particle-size distribution given by mass, placed at random
+//! Sample generation (model.md §5.1): diameters from a particle-size distribution given by mass, placed at random
 //! without overlap in a cube at low density. Random numbers come from ChaCha8 (pinned `rand_chacha`),
 //! turned into floats here so that a seed gives the same sample across releases of `rand`.
 

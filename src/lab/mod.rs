@@ -1,7 +1,6 @@
-//! Laboratory protocols (SPEC 5): sample generation, isotropic compression, desaturation, triaxial tests
+//! Laboratory protocols (model.md §5): sample generation, isotropic compression, desaturation, triaxial tests
 //! and campaigns, as small state machines over the DEM world.
 
-pub mod campaign;
 pub mod coupling;
 pub mod generate;
 pub mod record;

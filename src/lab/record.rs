@@ -1,4 +1,4 @@
-//! What a run records beyond the cheap monitors: the snapshot with its capillary interfaces, the SPEC 6
+//! What a run records beyond the cheap monitors: the snapshot with its capillary interfaces, the model.md §6
 //! analysis of it, the degree of saturation from the pore-morphology method, and the rows built from them.
 
 use super::run::{Run, RunError};
@@ -11,7 +11,7 @@ use crate::snapshot::Snapshot;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 
-/// One equilibrated suction step of a desaturation test (`desaturation.csv`, SPEC 5.3).
+/// One equilibrated suction step of a desaturation test (`desaturation.csv`, model.md §5.3).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct DesatRow {
     pub step: u64,
@@ -82,7 +82,7 @@ pub fn desaturation_csv(rows: &[DesatRow]) -> String {
     s
 }
 
-/// Degree of saturation from the pore-morphology method at one suction (SPEC 4).
+/// Degree of saturation from the pore-morphology method at one suction (model.md §4).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Saturation {
     pub sr: f64,
@@ -120,7 +120,7 @@ impl Run {
         Ok((snap, a))
     }
 
-    /// Sr by the pore-morphology method on the current packing and walls (SPEC 4), if enabled.
+    /// Sr by the pore-morphology method on the current packing and walls (model.md §4), if enabled.
     pub fn saturation(&self) -> Result<Option<Saturation>, RunError> {
         let s = self.coupling.suction;
         if !self.scenario.pm.enabled {

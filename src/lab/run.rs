@@ -136,7 +136,7 @@ pub struct Run {
     /// Σ 4/3·π·R³.
     pub solid_volume: f64,
     pub finished: bool,
-    /// Capillary forces held by the DEM (SPEC 3.7).
+    /// Capillary forces held by the DEM (model.md §3.7).
     pub coupling: Coupling,
     /// Equilibrated desaturation steps.
     pub desat_rows: Vec<DesatRow>,
@@ -156,7 +156,7 @@ impl Run {
         Self::start(scenario, world, coupling)
     }
 
-    /// A new run of `scenario` that starts from the final state of `previous` (SPEC 5.5 `sample.from`):
+    /// A new run of `scenario` that starts from the final state of `previous` (model.md §5.5 `sample.from`):
     /// the complete mechanical state, contact histories and held capillary forces included, so that the
     /// branched test is the same as the chained run.
     pub fn branch(scenario: Scenario, previous: Run) -> Self {

@@ -17,12 +17,12 @@ pub enum SetupError {
     NoBox,
 }
 
-/// Scaled density ρ·scaling (SPEC 2.1).
+/// Scaled density ρ·scaling (model.md §2.1).
 pub fn scaled_density(s: &Scenario) -> f64 {
     s.material.solid_density.0 * s.material.density_scaling
 }
 
-/// The time step of a scenario for spheres with radii in [r_min, r_max] (SPEC 2.4).
+/// The time step of a scenario for spheres with radii in [r_min, r_max] (model.md §2.4).
 pub fn timestep(s: &Scenario, r_min: f64, r_max: f64) -> f64 {
     match s.dem.timestep {
         Some(dt) => dt.0,
@@ -32,7 +32,7 @@ pub fn timestep(s: &Scenario, r_min: f64, r_max: f64) -> f64 {
     }
 }
 
-/// Sphere–wall stiffness law matching the contact law (SPEC 2.3).
+/// Sphere–wall stiffness law matching the contact law (model.md §2.3).
 pub fn wall_law(s: &Scenario) -> WallLaw {
     match s.material.contact_law {
         LawKind::RadiusScaled => WallLaw {

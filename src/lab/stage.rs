@@ -1,4 +1,4 @@
-//! The stage machines: what each stage sets up, when it is done, and what it records (SPEC 5).
+//! The stage machines: what each stage sets up, when it is done, and what it records (model.md §5).
 
 use super::record::DesatRow;
 use super::run::{Run, RunError, RunIo};
@@ -34,7 +34,7 @@ pub enum StageState {
     TriaxialShear(Shear),
 }
 
-/// Bisection of the preparation friction for a target void ratio (SPEC 5.2 `target_void_ratio`): every
+/// Bisection of the preparation friction for a target void ratio (model.md §5.2 `target_void_ratio`): every
 /// trial prepares the same initial cloud with another μ_prep, in log μ between `MU_RANGE`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Bisection {
@@ -52,7 +52,7 @@ pub const VOID_RATIO_TOLERANCE: f64 = 0.005;
 /// Most trials of a bisection.
 pub const MAX_TRIALS: usize = 10;
 
-/// The shearing phase of a triaxial test (SPEC 5.4).
+/// The shearing phase of a triaxial test (model.md §5.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Shear {
     pub start_step: u64,
@@ -75,7 +75,7 @@ pub struct Shear {
     pub seconds0: f64,
 }
 
-/// What a finished stage reports (SPEC 5.2–5.4). Every field is always serialised: the struct is part of
+/// What a finished stage reports (model.md §5.2–5.4). Every field is always serialised: the struct is part of
 /// the binary checkpoint, whose format has no field names.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct StageSummary {
@@ -106,7 +106,7 @@ pub struct StageSummary {
     pub peak_q: Option<f64>,
     pub peak_axial_strain: Option<f64>,
     pub residual_q: Option<f64>,
-    /// Mean contact stress p^c at the peak and over the residual window (SPEC 6).
+    /// Mean contact stress p^c at the peak and over the residual window (model.md §6).
     pub p_peak: Option<f64>,
     pub p_residual: Option<f64>,
     /// χ and Sr at the start of shear and over the residual window (end of the test for Sr).
@@ -126,7 +126,7 @@ pub struct StageSummary {
     pub shear_steps: Option<u64>,
 }
 
-/// The triaxial suction path to `target` from `current` (SPEC 5.4): the desaturation steps in between,
+/// The triaxial suction path to `target` from `current` (model.md §5.4): the desaturation steps in between,
 /// then the target; or straight to it.
 pub fn suction_path(current: f64, target: f64, how: SuctionPath) -> Vec<f64> {
     let mut path: Vec<f64> = match how {
@@ -253,7 +253,7 @@ impl Run {
         Ok(())
     }
 
-    /// Every stress-controlled pair within `tol` of its target (SPEC 5.2).
+    /// Every stress-controlled pair within `tol` of its target (model.md §5.2).
     pub(crate) fn stresses_within(&self, tol: f64) -> bool {
         (0..3).all(|a| match self.world.walls.control[a] {
             WallControl::Stress { target } => {
@@ -287,7 +287,7 @@ impl Run {
         })
     }
 
-    /// SPEC 3.7 / 5.2: quasi-static at the stress targets; under suction only when judged at a capillary
+    /// model.md §3.7 / 5.2: quasi-static at the stress targets; under suction only when judged at a capillary
     /// update that changed Σ|F_c| by < 1 % and ε_v by < 1e-5.
     fn equilibrated(&self, stop: &Equilibrium, at_update: bool) -> bool {
         let mechanical =
@@ -342,7 +342,7 @@ impl Run {
                 self.not_converged(start_step, &stop, "isotropic compression")?;
                 if phase == 1 {
                     if check && self.stresses_within(stop.stress_tolerance) {
-                        // SPEC 5.2 stage 2: the final friction, until quasi-static.
+                        // model.md §5.2 stage 2: the final friction, until quasi-static.
                         let mu = match self.current() {
                             Stage::Prepare(p) => self.friction_or_material(p.friction),
                             _ => self.scenario.material.friction,
@@ -484,7 +484,7 @@ impl Run {
     }
 
     /// One step of a suction level (desaturation or triaxial path): a series row when due, then whether the
-    /// level is equilibrated (SPEC 3.7), judged at checks and capillary updates.
+    /// level is equilibrated (model.md §3.7), judged at checks and capillary updates.
     fn level_equilibrated(
         &mut self,
         level_start: u64,
@@ -599,7 +599,7 @@ impl Run {
         1.0 - self.world.walls.size()[sh.axis] / sh.length0
     }
 
-    /// Inertial number I = ε̇·d̄·sqrt(ρ_scaled/p) (SPEC 2.4), p the mean net wall stress.
+    /// Inertial number I = ε̇·d̄·sqrt(ρ_scaled/p) (model.md §2.4), p the mean net wall stress.
     fn inertial_number(&self, sh: &Shear) -> f64 {
         let w = &self.world;
         let d_mean = 2.0 * w.particles.radius.iter().sum::<f64>() / w.len() as f64;
@@ -660,7 +660,7 @@ impl Run {
         Ok(done)
     }
 
-    /// The series row of the current step from the cheap monitors (SPEC 5.2, 2.4).
+    /// The series row of the current step from the cheap monitors (model.md §5.2, 2.4).
     pub(crate) fn series_row(&self) -> SeriesRow {
         let w = &self.world;
         let n = w.len() as f64;
@@ -677,7 +677,7 @@ impl Run {
             volumetric_strain: self.volumetric_strain(),
             void_ratio: self.void_ratio(),
             porosity: self.porosity(),
-            // SPEC 6: Z = 2·N_c/N_p, Z_w = (2·N_c + N_w)/N_p.
+            // model.md §6: Z = 2·N_c/N_p, Z_w = (2·N_c + N_w)/N_p.
             z: 2.0 * stats.contacts as f64 / n,
             z_w: (2.0 * stats.contacts as f64 + stats.wall_contacts as f64) / n,
             ufr: self.ufr(),
@@ -686,7 +686,7 @@ impl Run {
         }
     }
 
-    /// Void ratio and porosity of the box 2·D_max inside the walls (SPEC 5.2).
+    /// Void ratio and porosity of the box 2·D_max inside the walls (model.md §5.2).
     pub fn interior_void_ratio(&self) -> Option<(f64, f64)> {
         let w = &self.world;
         let inner = Aabb::new(w.walls.lo, w.walls.hi).shrunk(4.0 * w.particles.r_max());

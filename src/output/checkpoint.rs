@@ -61,7 +61,7 @@ pub fn encode<T: Serialize>(state: &T) -> Vec<u8> {
 
 /// Write a checkpoint atomically.
 pub fn write_checkpoint<T: Serialize>(path: &Path, state: &T) -> Result<(), CheckpointError> {
-    crate::output::write_atomic(path, &encode(state)).map_err(|source| CheckpointError::Io {
+    crate::atomic::write_atomic(path, &encode(state)).map_err(|source| CheckpointError::Io {
         path: path.display().to_string(),
         source,
     })

@@ -1,6 +1,5 @@
-//! Everything the program writes: atomic files, tables, summaries, checkpoints, VTK, plots and reports.
+//! Everything the program writes: tables, summaries, checkpoints, VTK, plots and reports.
 
-mod atomic;
 pub mod checkpoint;
 pub mod plots;
 pub mod report;
@@ -8,5 +7,3 @@ pub mod run_dir;
 pub mod snapshot_files;
 pub mod tables;
 pub mod vtk;
-
-pub use atomic::{AtomicFile, write_atomic};

@@ -3,8 +3,8 @@
 
 use super::checkpoint::{CheckpointError, read_checkpoint, write_checkpoint};
 use super::snapshot_files::write_snapshot;
-use super::write_atomic;
 use crate::analysis::Analysis;
+use crate::atomic::write_atomic;
 use crate::geometry::{Aabb, Packing, write_packing};
 use crate::lab::record::desaturation_csv;
 use crate::lab::run::{Run, RunError, RunIo};
@@ -122,7 +122,7 @@ impl RunIo for RunDir {
     }
 }
 
-/// Van Genuchten fit of the desaturation's resolved Sr points with s > 0 (SPEC 4), if there are enough.
+/// Van Genuchten fit of the desaturation's resolved Sr points with s > 0 (model.md §4), if there are enough.
 fn swcc_fit(run: &Run) -> Value {
     let points: Vec<(f64, f64)> = run
         .desat_rows
@@ -144,7 +144,7 @@ fn swcc_fit(run: &Run) -> Value {
     }
 }
 
-/// The run summary (SPEC 7): program, resolved scenario, box, stages, final state and timings.
+/// The run summary (model.md §7): program, resolved scenario, box, stages, final state and timings.
 pub fn summary_json(run: &Run) -> Value {
     let w = &run.world;
     let last = run.summaries.last();

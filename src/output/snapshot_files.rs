@@ -3,11 +3,11 @@
 //! are added to the collections `DIR/particles.pvd`, `DIR/contacts.pvd` (and `DIR/caps.pvd`).
 
 use crate::analysis::Analysis;
+use crate::atomic::write_atomic;
 use crate::output::tables::{write_bridges_csv, write_contacts_csv, write_wall_contacts_csv};
 use crate::output::vtk::{
     CapMesh, append_pvd, write_caps_vtp, write_contacts_vtp, write_particles_vtp,
 };
-use crate::output::write_atomic;
 use crate::snapshot::Snapshot;
 use std::io;
 use std::path::{Path, PathBuf};

@@ -1,7 +1,7 @@
-//! Per-contact and per-bridge CSV tables at snapshots (SPEC 7). SI units; floats in shortest
+//! Per-contact and per-bridge CSV tables at snapshots (model.md §7). SI units; floats in shortest
 //! round-trip form.
 
-use crate::output::AtomicFile;
+use crate::atomic::AtomicFile;
 use crate::snapshot::Snapshot;
 use std::io::{self, Write};
 use std::path::Path;

@@ -1,6 +1,6 @@
-//! Surface samples for the liquid–solid interface area (SPEC 4).
+//! Surface samples for the liquid–solid interface area (model.md §4).
 //!
-//! Each sphere carries a Fibonacci lattice (SPEC 3.4) of P points u; a point counts for the sphere's
+//! Each sphere carries a Fibonacci lattice (model.md §3.4) of P points u; a point counts for the sphere's
 //! surface when its surface position q = x + R·u lies in the box and in no other sphere (analytic test).
 //! Its phase is the phase of the pore voxel nearest to p = x + (R + h/2)·u, just outside the solid; a
 //! wetted fraction times 4πR² is the sphere's interface area. At Sr = 1 this is the area of the union of
@@ -74,10 +74,10 @@ pub fn lattice_size(r: f64, spacing: f64) -> u32 {
     p | 1
 }
 
-/// The unit vector of point `i` (0 ≤ i < P) of the P-point Fibonacci lattice (SPEC 3.4, index i − N).
+/// The unit vector of point `i` (0 ≤ i < P) of the P-point Fibonacci lattice (model.md §3.4, index i − N).
 #[inline]
 pub fn fibonacci_point(i: u32, p: u32) -> DVec3 {
-    // SPEC 3.4: lat = asin(2i/P), lon = 2π·i/Φ, i = −N … N.
+    // model.md §3.4: lat = asin(2i/P), lon = 2π·i/Φ, i = −N … N.
     let n = (p / 2) as i64;
     let ii = i as i64 - n;
     let sin_lat = 2.0 * ii as f64 / p as f64;

@@ -122,7 +122,7 @@ fn validate(
     Ok(())
 }
 
-/// Meniscus radius r = 2γ/s (SPEC 4), infinite at s = 0.
+/// Meniscus radius r = 2γ/s (model.md §4), infinite at s = 0.
 fn meniscus_radius(s: f64, gamma: f64) -> f64 {
     if s > 0.0 {
         2.0 * gamma / s

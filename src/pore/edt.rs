@@ -1,4 +1,4 @@
-//! Separable exact transforms on the voxel grid (SPEC 4), built from the one-dimensional lower envelope of
+//! Separable exact transforms on the voxel grid (model.md §4), built from the one-dimensional lower envelope of
 //! [`super::envelope`], one pass per axis (Felzenszwalb & Huttenlocher; linear time):
 //!
 //! - [`edt_sq`]: squared Euclidean distance from every voxel centre to the nearest solid voxel centre

@@ -1,4 +1,4 @@
-//! The voxel grid laid over the sample box (SPEC 4): `n_a = round(L_a/h)` voxels per axis, centred on the
+//! The voxel grid laid over the sample box (model.md §4): `n_a = round(L_a/h)` voxels per axis, centred on the
 //! box, voxel (i, j, k) with centre `origin + (i + ½, j + ½, k + ½)·h`. Storage is C order with z fastest:
 //! index = (i·ny + j)·nz + k, so x-slabs are contiguous.
 

@@ -1,4 +1,4 @@
-//! The pore-morphology method (SPEC 4): voxelised pore space, exact Euclidean distance transform,
+//! The pore-morphology method (model.md §4): voxelised pore space, exact Euclidean distance transform,
 //! morphological drainage per suction, degree of saturation, interface area and the van Genuchten fit.
 //!
 //! Pure: it takes spheres, a box, a voxel size and suctions, and never imports the DEM.
@@ -83,7 +83,7 @@ pub enum Access {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Opening {
-    /// SPEC 4's definition, each suction on its own: the union of the balls of radius r centred on the
+    /// model.md §4's definition, each suction on its own: the union of the balls of radius r centred on the
     /// pore voxels with D ≥ r (the textbook Hilpert–Miller opening).
     #[default]
     Balls,
@@ -131,7 +131,7 @@ impl PmOptions {
         }
     }
 
-    /// The default voxel size for a packing: R_min/6 (SPEC 4).
+    /// The default voxel size for a packing: R_min/6 (model.md §4).
     pub fn default_voxel(packing: &Packing) -> f64 {
         packing.radii.iter().copied().fold(f64::INFINITY, f64::min) / 6.0
     }
@@ -148,7 +148,7 @@ pub struct PmStep {
     pub sr: f64,
     /// Liquid voxels / pore voxels, also where not resolved.
     pub sr_voxel: f64,
-    /// r < 2h: the grid does not resolve this suction (SPEC 4).
+    /// r < 2h: the grid does not resolve this suction (model.md §4).
     pub extrapolated: bool,
     pub liquid_voxels: u64,
     /// Liquid–solid interface area on the spheres by surface sampling (m²).

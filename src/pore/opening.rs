@@ -1,4 +1,4 @@
-//! One suction step of the morphological opening (SPEC 4, Hilpert & Miller): seeds = pore voxels with
+//! One suction step of the morphological opening (model.md §4, Hilpert & Miller): seeds = pore voxels with
 //! D ≥ r; with access limitation keep only the seed clusters 6-connected to a pore voxel on an inlet
 //! face; gas = pore voxels closer than r to a kept seed (|u − v|² < r², exact); liquid = pore − gas.
 //! Each step is computed from scratch, so its result does not depend on the other suctions of a curve.

@@ -1,4 +1,4 @@
-//! The drainage curve without access limitation from one local-thickness map (SPEC 4, option
+//! The drainage curve without access limitation from one local-thickness map (model.md §4, option
 //! [`super::Opening::Thickness`]).
 //!
 //! The local thickness of a pore voxel u is the largest D(v) over the inscribed balls B(v, D(v)) that

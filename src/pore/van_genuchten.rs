@@ -1,4 +1,4 @@
-//! The van Genuchten retention curve Sr = [1 + (α·s)^n]^−m, m = 1 − 1/n (SPEC 4), fitted by least
+//! The van Genuchten retention curve Sr = [1 + (α·s)^n]^−m, m = 1 − 1/n (model.md §4), fitted by least
 //! squares (Levenberg–Marquardt) in the parameters ln α and ln(n − 1), which keep α > 0 and n > 1.
 //! Air-entry value and residual suction come from the tangent to Sr(ln s) at its inflection.
 
@@ -32,7 +32,7 @@ pub enum FitError {
     NotFinite(f64, f64),
 }
 
-/// Sr(s) of the van Genuchten curve (SPEC 4), m = 1 − 1/n.
+/// Sr(s) of the van Genuchten curve (model.md §4), m = 1 − 1/n.
 pub fn vg_saturation(s: f64, alpha: f64, n: f64) -> f64 {
     if s <= 0.0 {
         return 1.0;
@@ -108,7 +108,7 @@ pub fn fit_van_genuchten(points: &[(f64, f64)]) -> Result<VgFit, FitError> {
     let alpha = a.exp();
     let m = 1.0 - 1.0 / n;
     let r2 = 1.0 - sse(&pts, a, b) / sst;
-    // SPEC 4: inflection of Sr(ln s) at (α s_i)^n = 1/m; tangent there to Sr = 1 and Sr = 0.
+    // model.md §4: inflection of Sr(ln s) at (α s_i)^n = 1/m; tangent there to Sr = 1 and Sr = 0.
     let inflection = m.powf(-1.0 / n) / alpha;
     let sr_i = (1.0 + 1.0 / m).powf(-m);
     let slope = -n * (1.0 + 1.0 / m).powf(-m - 1.0);

@@ -1,4 +1,4 @@
-//! Voxelisation (SPEC 4): a voxel is solid iff its centre lies in a sphere, |c − x_s|² ≤ R_s².
+//! Voxelisation (model.md §4): a voxel is solid iff its centre lies in a sphere, |c − x_s|² ≤ R_s².
 //!
 //! The result is the phase/level map used everywhere in the module: one byte per voxel, [`SOLID`] for
 //! solid voxels, otherwise the index of the first suction step at which the voxel is gas, or [`LIQUID`]
@@ -78,7 +78,7 @@ fn mark_sphere(grid: &Grid, chunk: &mut [u8], planes: std::ops::Range<usize>, c:
             let row = base_i + j * grid.dims[2];
             for k in k_lo..k_hi {
                 let dz = grid.centre(2, k) - c.z;
-                // SPEC 4: solid iff the voxel centre lies in the sphere (boundary included).
+                // model.md §4: solid iff the voxel centre lies in the sphere (boundary included).
                 if dxy2 + dz * dz <= r2 {
                     chunk[row + k] = SOLID;
                 }

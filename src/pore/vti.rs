@@ -2,7 +2,7 @@
 //! 0 solid, 1 liquid, 2 gas; raw appended binary, little endian, UInt64 block header.
 
 use super::grid::Grid;
-use crate::output::AtomicFile;
+use crate::atomic::AtomicFile;
 use std::io::{self, Write};
 use std::path::Path;
 

@@ -35,7 +35,7 @@ impl Default for Scenario {
     }
 }
 
-/// The particles (SPEC 5.1).
+/// The particles (model.md §5.1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Sample {
@@ -58,7 +58,7 @@ impl Default for Sample {
     fn default() -> Self {
         Self {
             n: 1000,
-            // SPEC 5.1 default: linear in mass from 0 % at D_min to 100 % at D_max (a silt).
+            // model.md §5.1 default: linear in mass from 0 % at D_min to 100 % at D_max (a silt).
             psd: vec![(Length(11.7e-6), 0.0), (Length(34.5e-6), 100.0)],
             seed: 1,
             initial_porosity: 0.9,
@@ -72,14 +72,14 @@ impl Default for Sample {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LawKind {
-    /// K_n = k_r·R* (SPEC 2.2).
+    /// K_n = k_r·R* (model.md §2.2).
     #[default]
     RadiusScaled,
     /// One K_n and K_t for every pair, with mass-proportional viscous damping (as LAMMPS/LIGGGHTS).
     Global,
 }
 
-/// Solid and contact properties (SPEC 2.1–2.4).
+/// Solid and contact properties (model.md §2.1–2.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Material {
@@ -143,7 +143,7 @@ impl Axis {
     }
 }
 
-/// Integration and neighbour search (SPEC 2.3–2.5).
+/// Integration and neighbour search (model.md §2.3–2.5).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Dem {
@@ -181,7 +181,7 @@ impl Default for Dem {
     }
 }
 
-/// When capillary forces are recomputed (SPEC 3.7).
+/// When capillary forces are recomputed (model.md §3.7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum UpdateMode {
@@ -190,7 +190,7 @@ pub enum UpdateMode {
     Adaptive,
 }
 
-/// The `[capillary]` section (SPEC 3.7 table).
+/// The `[capillary]` section (model.md §3.7 table).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Capillary {
@@ -224,7 +224,7 @@ impl Default for Capillary {
     }
 }
 
-/// Box faces of the pore-morphology grid (SPEC 4).
+/// Box faces of the pore-morphology grid (model.md §4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum PmWalls {
@@ -233,7 +233,7 @@ pub enum PmWalls {
     Open,
 }
 
-/// The `[pm]` section: the pore-morphology method used for Sr at suction steps (SPEC 4).
+/// The `[pm]` section: the pore-morphology method used for Sr at suction steps (model.md §4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Pm {
@@ -283,7 +283,7 @@ impl Default for Output {
     }
 }
 
-/// One stage of the protocol (SPEC 5.5). Read by hand (see `Deserialize` below) so that an error inside a
+/// One stage of the protocol (model.md §5.5). Read by hand (see `Deserialize` below) so that an error inside a
 /// stage names its field.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
@@ -353,7 +353,7 @@ impl Stage {
     }
 }
 
-/// Stop criteria shared by equilibrium stages (SPEC 5.2, 3.7).
+/// Stop criteria shared by equilibrium stages (model.md §5.2, 3.7).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Equilibrium {
     pub stress_tolerance: f64,
@@ -376,7 +376,7 @@ macro_rules! stop_criteria {
 }
 stop_criteria!(Prepare, Consolidate, Desaturation, Triaxial);
 
-/// Isotropic compression from the random cloud (SPEC 5.2).
+/// Isotropic compression from the random cloud (model.md §5.2).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Prepare {
@@ -455,7 +455,7 @@ pub fn paper_suctions() -> Vec<Pressure> {
     .collect()
 }
 
-/// Desaturation (drying) test at constant net stress (SPEC 5.3).
+/// Desaturation (drying) test at constant net stress (model.md §5.3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Desaturation {
@@ -491,7 +491,7 @@ impl Default for Desaturation {
     }
 }
 
-/// How the suction reaches its test value before shearing (SPEC 5.4).
+/// How the suction reaches its test value before shearing (model.md §5.4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SuctionPath {
@@ -502,7 +502,7 @@ pub enum SuctionPath {
     Jump,
 }
 
-/// Suction-controlled drained triaxial compression (SPEC 5.4).
+/// Suction-controlled drained triaxial compression (model.md §5.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Triaxial {

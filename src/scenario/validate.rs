@@ -37,7 +37,7 @@ fn in_range(field: &str, v: f64, lo: f64, hi: f64, what: &str) -> Check {
     }
 }
 
-/// sqrt(m(R_min)/K_n,max) for the scenario's material and PSD (SPEC 2.4).
+/// sqrt(m(R_min)/K_n,max) for the scenario's material and PSD (model.md §2.4).
 pub fn timestep_bound_scale(s: &Scenario) -> f64 {
     let r_min = s.sample.psd.first().map_or(0.0, |p| p.0.0) / 2.0;
     let r_max = s.sample.psd.last().map_or(0.0, |p| p.0.0) / 2.0;
@@ -93,7 +93,7 @@ fn equilibrium(prefix: &str, tol: f64, ufr: f64, max_steps: u64) -> Check {
 }
 
 impl Scenario {
-    /// Refuse impossible values (SPEC 7), naming the field.
+    /// Refuse impossible values (model.md §7), naming the field.
     pub fn validate(&self) -> Check {
         let s = &self.sample;
         if s.n == 0 && s.from.is_none() && s.packing.is_none() {
@@ -185,7 +185,7 @@ impl Scenario {
             return Err(ScenarioError::invalid(
                 "dem.timestep_factor",
                 d.timestep_factor,
-                format!("above the stability bound {MAX_TIMESTEP_FACTOR} (SPEC 2.4)"),
+                format!("above the stability bound {MAX_TIMESTEP_FACTOR} (model.md §2.4)"),
             ));
         }
         if let Some(dt) = d.timestep {

@@ -1,4 +1,4 @@
-//! Hand-built states in exact static equilibrium, for the stress checks of SPEC 6 / 8.
+//! Hand-built states in exact static equilibrium, for the stress checks of model.md §6 / 8.
 #![allow(dead_code)]
 
 use glam::DVec3;
@@ -64,7 +64,7 @@ pub fn cubic_lattice(n: [usize; 3], r: f64, d: [f64; 3], pull: [f64; 3], suction
     let mut positions = vec![DVec3::ZERO; total];
     let f_contact: [f64; 3] = std::array::from_fn(|a| K * (2.0 * r - d[a]));
     let f_wall: [f64; 3] = std::array::from_fn(|a| f_contact[a] - pull[a]);
-    // Wall springs are K_n = k_r·2R (SPEC 2.3): twice the pair stiffness for equal spheres.
+    // Wall springs are K_n = k_r·2R (model.md §2.3): twice the pair stiffness for equal spheres.
     let wall_overlap: [f64; 3] = std::array::from_fn(|a| f_wall[a] / (2.0 * K));
     let lo = DVec3::ZERO;
     let size: [f64; 3] =

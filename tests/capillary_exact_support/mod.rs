@@ -162,7 +162,7 @@ fn union_length(iv: &mut [(f64, f64)]) -> f64 {
     total + (cur.1 - cur.0)
 }
 
-/// SPEC 3.4 Fibonacci lattice with P = 2N + 1 points.
+/// model.md §3.4 Fibonacci lattice with P = 2N + 1 points.
 pub fn fibonacci(p: usize) -> Vec<DVec3> {
     assert!(p % 2 == 1);
     let n = (p as i64 - 1) / 2;

@@ -55,7 +55,7 @@ pub(super) struct RimSums {
 
 impl RimSums {
     pub fn new(cap: &CapGeom, pole: DVec3) -> Self {
-        // Half-angles of β = angle(p, n) from chords, then the ratio of cosines (SPEC 3.6b area).
+        // Half-angles of β = angle(p, n) from chords, then the ratio of cosines (model.md §3.8 area).
         let sb = 0.5 * (pole - cap.n).length();
         let cb = 0.5 * (pole + cap.n).length();
         // cos((θ+β)/2) over cos((θ−β)/2); the denominator is positive (|θ − β| < π).
@@ -152,7 +152,7 @@ pub(super) fn full_rim(
 
 /// Fixed candidate directions for −p (the pole form's singular point), spread over the sphere.
 pub(super) fn pole_candidates() -> Vec<DVec3> {
-    // SPEC 3.4 golden-angle spiral with 2N + 1 = 33 points, in a scrambled but fixed order so that
+    // model.md §3.4 golden-angle spiral with 2N + 1 = 33 points, in a scrambled but fixed order so that
     // consecutive candidates are far apart.
     const N: i32 = 16;
     let p = f64::from(2 * N + 1);

@@ -1,4 +1,4 @@
-//! Exact integration of the wetted interface (SPEC 3.6b): the capillary integrals of a union of caps
+//! Exact integration of the wetted interface (model.md §3.8): the capillary integrals of a union of caps
 //! on one sphere from closed forms over the boundary of the union, without a lattice.
 //!
 //! The boundary of the union is made of the arcs of each rim that lie outside every other cap. Each
@@ -27,7 +27,7 @@ use pairs::{CapGeom, PairSines, THETA_MIN};
 /// The continuum integrals over the wetted region (the union of caps) of one sphere, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct UnionIntegrals {
-    /// ∫_union n dA = ½∮ r × dr (m²); the pressure force is s times this (SPEC 3.6).
+    /// ∫_union n dA = ½∮ r × dr (m²); the pressure force is s times this (model.md §3.6).
     pub vector_area: DVec3,
     /// ∮ τ dl along the contact line, τ tangent to the sphere, normal to the line, pointing into the
     /// wetted region (m); the tension force is γ times this.
@@ -131,12 +131,12 @@ impl Workspace {
             .iter()
             .zip(&self.active)
             .any(|(cap, &a)| a && q.dot(cap.n) > cap.c);
-        // SPEC 3.6b area: the pole form winds by 4π around −p = q when q lies in the union.
+        // model.md §3.8 area: the pole form winds by 4π around −p = q when q lies in the union.
         if q_wetted {
             area += 4.0 * PI;
         }
         let r2 = radius * radius;
-        // SPEC 3.6b: ∫n dA = ½∮ r × dr = ½R²·M and ∮ τ dl = ∮ u × dr = R·M.
+        // model.md §3.8: ∫n dA = ½∮ r × dr = ½R²·M and ∮ τ dl = ∮ u × dr = R·M.
         UnionIntegrals {
             vector_area: 0.5 * r2 * moment,
             tension: radius * moment,
@@ -266,20 +266,20 @@ thread_local! {
 }
 
 /// The integrals over the union of `caps` on a sphere of radius `radius`: vector area, tension
-/// integral, contact-line length, area, and whether the sphere is covered (SPEC 3.6b). No caps gives
+/// integral, contact-line length, area, and whether the sphere is covered (model.md §3.8). No caps gives
 /// all zeros. Uses a per-thread [`Workspace`].
 pub fn integrate(caps: &[Cap], radius: f64) -> UnionIntegrals {
     WORKSPACE.with(|w| w.borrow_mut().integrate(caps, radius))
 }
 
-/// The capillary interface of one particle in exact mode: F = s·∫n dA + γ·∮τ dl (SPEC 3.6: suction
+/// The capillary interface of one particle in exact mode: F = s·∫n dA + γ·∮τ dl (model.md §3.6: suction
 /// pulls towards the liquid), torque exactly zero, no lattice counts.
 pub fn interface(caps: &[Cap], radius: f64, suction: f64, gamma: f64) -> ParticleInterface {
     if caps.is_empty() {
         return ParticleInterface::default();
     }
     let u = integrate(caps, radius);
-    // SPEC 3.6: F_s = s·∫n dA (towards the liquid), F_γ = γ·∮ τ dl.
+    // model.md §3.6: F_s = s·∫n dA (towards the liquid), F_γ = γ·∮ τ dl.
     let pressure = suction * u.vector_area;
     let tension = gamma * u.tension;
     ParticleInterface {

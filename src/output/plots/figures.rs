@@ -1,4 +1,4 @@
-//! The paper's kinds of figures (SPEC 7) built from plain data in SI units (Pa, fractions, N); display
+//! The paper's kinds of figures (model.md §7) built from plain data in SI units (Pa, fractions, N); display
 //! units are kPa, %, µN. Strains are positive in compression.
 
 use super::chart::{BarsChart, Chart, RoseChart, Series, Style, XyChart};

@@ -1,4 +1,4 @@
-//! Plots (SPEC 7) as PNG and SVG. A [`Chart`] is plain data (series of points with labels and axis
+//! Plots (model.md §7) as PNG and SVG. A [`Chart`] is plain data (series of points with labels and axis
 //! titles with units); [`figures`] builds the paper's kinds of figures from plain numbers in SI units;
 //! [`render_png`] and [`render_svg`] draw any chart. Text uses an embedded DejaVu Sans, so rendering
 //! needs no system font.

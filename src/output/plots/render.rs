@@ -2,7 +2,7 @@
 
 use super::chart::Chart;
 use super::{draw_bars, draw_rose, draw_xy, font};
-use crate::output::write_atomic;
+use crate::atomic::write_atomic;
 use plotters::prelude::*;
 use std::path::Path;
 

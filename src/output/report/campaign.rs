@@ -165,47 +165,48 @@ pub fn campaign_figures(dir: &Path, t: &Table) -> Result<(Vec<ReportFigure>, Str
     figs.extend(curves_of_jobs(dir, t, &groups)?);
     let (desat_figs, desat_html) = desaturation_jobs(dir)?;
     figs.extend(desat_figs);
-    // campaign.csv's columns from sigma3 to sr_residual.
-    let cols: [&str; 13] = crate::lab::campaign::COLUMNS[2..15].try_into().unwrap();
-    let scale = [
-        1e-3, 1e-3, 1.0, 1e-3, 100.0, 1e-3, 1e-3, 1e-3, 1.0, 1.0, 1.0, 1.0, 1.0,
-    ];
-    let data: Vec<_> = cols
+    let data: Vec<_> = TEST_TABLE
         .iter()
-        .map(|c| t.num(c))
+        .map(|(column, _, _)| t.num(column))
         .collect::<Result<Vec<_>, _>>()?;
     let jobs = t.text("job");
     let rows: Vec<Vec<String>> = (0..t.rows.len())
         .map(|k| {
             let mut r = vec![jobs[k].clone(), dens[k].clone()];
-            r.extend((0..cols.len()).map(|c| opt(data[c][k].map(|v| v * scale[c]))));
+            r.extend(
+                TEST_TABLE
+                    .iter()
+                    .zip(&data)
+                    .map(|((_, _, scale), values)| opt(values[k].map(|v| v * scale))),
+            );
             r
         })
         .collect();
+    let mut headings = vec!["job", "density"];
+    headings.extend(TEST_TABLE.iter().map(|(_, heading, _)| *heading));
     html.push_str("<h3>Tests</h3>\n");
-    html.push_str(&table(
-        &[
-            "job",
-            "density",
-            "σ3 (kPa)",
-            "s (kPa)",
-            "e0",
-            "peak q (kPa)",
-            "at εa (%)",
-            "residual q (kPa)",
-            "p^c peak (kPa)",
-            "p^c residual (kPa)",
-            "Z residual",
-            "χ start",
-            "Sr start",
-            "χ residual",
-            "Sr residual",
-        ],
-        &rows,
-    ));
+    html.push_str(&table(&headings, &rows));
     html.push_str(&desat_html);
     Ok((figs, html))
 }
+
+/// The report's table of tests: a campaign.csv column by name, its heading, and the factor from the
+/// column's SI unit to the heading's.
+const TEST_TABLE: [(&str, &str, f64); 13] = [
+    ("sigma3", "σ3 (kPa)", 1e-3),
+    ("suction", "s (kPa)", 1e-3),
+    ("e0", "e0", 1.0),
+    ("peak_q", "peak q (kPa)", 1e-3),
+    ("peak_axial_strain", "at εa (%)", 100.0),
+    ("residual_q", "residual q (kPa)", 1e-3),
+    ("p_peak", "p^c peak (kPa)", 1e-3),
+    ("p_residual", "p^c residual (kPa)", 1e-3),
+    ("z_residual", "Z residual", 1.0),
+    ("chi_start", "χ start", 1.0),
+    ("sr_start", "Sr start", 1.0),
+    ("chi_residual", "χ residual", 1.0),
+    ("sr_residual", "Sr residual", 1.0),
+];
 
 /// The desaturation tests of a campaign: every DIR/jobs/<job>/desaturation.csv, figures named after the job.
 fn desaturation_jobs(dir: &Path) -> Result<(Vec<ReportFigure>, String), ReportError> {

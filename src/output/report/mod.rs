@@ -9,8 +9,8 @@ mod run;
 
 pub use data::{SnapshotAnalysis, Summary, Table, read_snapshots, read_summary};
 
+use crate::atomic::write_atomic;
 use crate::output::plots::{self, Chart, PlotError};
-use crate::output::write_atomic;
 use html::{escape, num};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -132,7 +132,7 @@ pub fn build_report(dir: &Path) -> Result<Report, ReportError> {
     let snaps = read_snapshots(dir)?;
     let (snap_figs, snap_html) = run::snapshot_figures(&snaps);
     if !snap_html.is_empty() {
-        results.push_str("<h3>Snapshots (SPEC 6 analysis)</h3>\n");
+        results.push_str("<h3>Snapshots (model.md §6 analysis)</h3>\n");
         results.push_str(&snap_html);
     }
     let mut campaign_html = String::new();

@@ -1,5 +1,5 @@
 //! Wetted caps as triangulated surfaces (.vtp polys): for every bridge that wets (not ruptured), one
-//! spherical cap on each of its particles, axis towards the partner, half-angle θ (SPEC 3.1).
+//! spherical cap on each of its particles, axis towards the partner, half-angle θ (model.md §3.1).
 
 use super::xml::{Array, PolyData};
 use crate::capillary::BridgeModel;

@@ -1,4 +1,4 @@
-//! VTK XML output (SPEC 7) for ParaView: particles, the contact network and wetted caps as PolyData
+//! VTK XML output (model.md §7) for ParaView: particles, the contact network and wetted caps as PolyData
 //! (.vtp, inline base64 binary), and .pvd collections that join snapshots into a time series.
 
 mod caps;
@@ -13,7 +13,7 @@ pub use particles::{PARTICLE_ARRAYS, particles_polydata};
 pub use pvd::{PvdEntry, append_pvd, pvd_xml, read_pvd, write_pvd};
 pub use xml::{Array, Cells, PolyData, Values};
 
-use crate::output::write_atomic;
+use crate::atomic::write_atomic;
 use crate::snapshot::Snapshot;
 use std::io;
 use std::path::Path;

@@ -42,7 +42,7 @@ pub fn particles_polydata(snap: &Snapshot) -> PolyData {
     let (inter, wall) = contact_counts(snap);
     let interfaces = snap.capillary.as_ref().map(|r| &r.particles);
     let iface = |p: usize| interfaces.and_then(|v| v.get(p));
-    // Wetted fraction = wetted area / 4πR² (SPEC 7).
+    // Wetted fraction = wetted area / 4πR² (model.md §7).
     let wetted: Vec<f64> = (0..n)
         .map(|p| iface(p).map_or(0.0, |i| i.area / (4.0 * PI * snap.radii[p].powi(2))))
         .collect();

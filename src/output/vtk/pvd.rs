@@ -2,7 +2,7 @@
 //! Appending rewrites the whole collection atomically.
 
 use super::xml::escape;
-use crate::output::write_atomic;
+use crate::atomic::write_atomic;
 use std::io;
 use std::path::Path;
 

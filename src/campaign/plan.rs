@@ -1,4 +1,4 @@
-//! The job tree of a campaign (SPEC 5.5, 5.6): each density prepared once, consolidated once per pressure,
+//! The job tree of a campaign (model.md §5.5, 5.6): each density prepared once, consolidated once per pressure,
 //! then one job per test branching from its consolidation (`sample.from`). Every job's scenario is
 //! generated, validated with `Scenario::from_toml` and identified by a hash before any job starts.
 

@@ -1,4 +1,4 @@
-//! The campaign summary (SPEC 5.6, 6): `plan.json` (the job tree, written before any job runs),
+//! The campaign summary (model.md §5.6, 6): `plan.json` (the job tree, written before any job runs),
 //! `campaign.csv` (one row per triaxial test), `campaign.json` (job states, strength envelopes per density,
 //! Z against suction per σ3, χ against Sr, estimate against measurement) and `report.html`, built from the
 //! job folders wherever they ran.
@@ -9,7 +9,7 @@ use super::identity::{JobStatus, job_identity, read_record};
 use super::plan::{JobKind, Plan};
 use super::schedule::job_dir;
 use crate::analysis::{EnvelopeFit, fit_envelope};
-use crate::output::write_atomic;
+use crate::atomic::write_atomic;
 use crate::scenario::Scenario;
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
@@ -287,7 +287,7 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
     let csv_path = dir.join("campaign.csv");
     write_atomic(&csv_path, &bytes).map_err(CampaignError::io(&csv_path))?;
 
-    // SPEC 6 envelopes per density (and variant) at peak and residual states.
+    // model.md §6 envelopes per density (and variant) at peak and residual states.
     let mut groups: Vec<(String, String)> = Vec::new();
     for r in &rows {
         let g = (r.density.clone(), r.variant.clone());

@@ -1,6 +1,6 @@
 //! Running a plan on one machine: a scheduler over the job tree that starts each job when its parent has
 //! finished, at most `slots` at a time, each in its own rayon pool so that Σ threads ≤ cores. Jobs run
-//! in-process: the results do not depend on the thread count (SPEC 2.6), so the pool size is free to
+//! in-process: the results do not depend on the thread count (model.md §2.6), so the pool size is free to
 //! follow the load, and a failing job is an error value, not a lost process. A finished job is skipped
 //! on a rerun, an interrupted one resumes from its last checkpoint, a failed one is retried (from its
 //! checkpoint); a failure skips the jobs below it and nothing else.

@@ -1,10 +1,10 @@
-//! Job identity (SPEC 5.6): a hash of the program version, the resolved scenario and the parent job's
+//! Job identity (model.md §5.6): a hash of the program version, the resolved scenario and the parent job's
 //! identity (a branched job's result depends on its parent's state, which `sample.from` only names), and
 //! the record `job.json` that carries it in the job folder.
 
 use super::CampaignError;
 use super::plan::{Job, JobKind, Plan};
-use crate::output::write_atomic;
+use crate::atomic::write_atomic;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

@@ -18,7 +18,7 @@ pub const PREPARE_STEPS_PER_CBRT_N: f64 = 19_000.0;
 /// A consolidation from 10 kPa to a few hundred kPa (measured: 900 steps dense, 2,400 loose to 100 kPa at
 /// 1,500 particles), with a margin.
 pub const CONSOLIDATE_STEPS: f64 = 5_000.0;
-/// Capillary update intervals per suction level before it counts as equilibrated (SPEC 3.7: judged at an
+/// Capillary update intervals per suction level before it counts as equilibrated (model.md §3.7: judged at an
 /// update; measured: 2 at every level of a 1,500-particle dense path to 100 kPa), with a margin.
 pub const UPDATES_PER_SUCTION_LEVEL: f64 = 2.5;
 /// Steps between capillary updates assumed for `update = "adaptive"` (its interval depends on the motion).

@@ -9,7 +9,7 @@ use super::identity::{JobRecord, JobStatus, read_record, write_record};
 use super::plan::Plan;
 use super::schedule::{describe, job_dir};
 use super::summary::PlanFile;
-use crate::output::write_atomic;
+use crate::atomic::write_atomic;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 

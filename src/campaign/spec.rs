@@ -50,7 +50,7 @@ pub struct Matrix {
     pub axes: Vec<Axis>,
 }
 
-/// The desaturation test the campaign asks for (SPEC 5.3): one density, at a net stress.
+/// The desaturation test the campaign asks for (model.md §5.3): one density, at a net stress.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesatSpec {
     pub density: String,

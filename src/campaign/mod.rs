@@ -1,4 +1,4 @@
-//! Campaigns (SPEC 5.6): a matrix of laboratory tests — sample densities × confining stresses × suctions ×
+//! Campaigns (model.md §5.6): a matrix of laboratory tests — sample densities × confining stresses × suctions ×
 //! any other scenario field — run as a tree of one-stage jobs over shared work (each density prepared once,
 //! consolidated once per pressure, each test branching from its consolidation with `sample.from`), on one
 //! machine (`run_plan`, parallel and resumable) or as Slurm job arrays (`export_slurm`), and summarised
