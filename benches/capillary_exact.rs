@@ -6,7 +6,7 @@
 //! - `hemisphere_caps_10k/<s>`: exact integration of the hemisphere caps of every pair with gap < 2r
 //!   (no isolation test): the upper end of the work per update.
 //!
-//! Packing: `$UNSATDEM_PACKING`, else `../shared/reference/peers/packing10k.csv` (skipped if absent).
+//! Packing: `$UNSATDEM_PACKING`, else `tests/data/analysis/packing10k.csv`, the reference packing (skipped if absent).
 //! Run: `cargo bench --bench capillary_exact`. Environment modes instead of criterion:
 //! - `UNSATDEM_BENCH_ONCE=1` (or a suction in Pa): one update of each kind, timed once (for callgrind);
 //! - `UNSATDEM_EXACT_ERRORS=1`: the lattice's force error against the exact mode (median, 90th
@@ -128,7 +128,12 @@ fn model_caps(p: &Packing, suction: f64) -> CapSets {
 fn packing_path() -> PathBuf {
     std::env::var_os("UNSATDEM_PACKING")
         .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("../shared/reference/peers/packing10k.csv"))
+        .unwrap_or_else(|| {
+            PathBuf::from(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/tests/data/analysis/packing10k.csv"
+            ))
+        })
 }
 
 /// CPU time of the calling thread (s), from the scheduler's statistics: unlike wall time it does not

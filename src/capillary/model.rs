@@ -85,7 +85,7 @@ impl CapillaryModel {
         })
     }
 
-    /// Per-particle integration of given interfaces (model.md §3.5–3.6 / 3.6b), in input order.
+    /// Per-particle integration of given interfaces (model.md §3.5–3.6 / 3.8), in input order.
     pub fn integrate(
         &self,
         ifs: &Interfaces,

@@ -1,6 +1,6 @@
 use serde::{Deserialize, Serialize};
 
-/// How the per-particle integrals over the wetted interface are evaluated (model.md §3.6 / 3.6b).
+/// How the per-particle integrals over the wetted interface are evaluated (model.md §3.6 / 3.8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Integration {
