@@ -1,7 +1,7 @@
-//! Citations of the model document stay true: every section number cited after `model.md` (as `§N` or `§N.M`)
-//! in the sources, tests, benches, docs, README, scenarios and campaigns (ranges `§3.5–3.6` and lists
-//! `§3.1 / 3.3` number by number) names a numbered heading of docs/model.md, and nothing there cites a
-//! document outside the repository.
+//! Citations of the model document stay true: every section number cited after `model.md` (as `§N` or
+//! `§N.M`) in the sources, tests, benches, docs, README, ARCHITECTURE, scenarios and campaigns (ranges
+//! `§3.5–3.6` and lists `§3.1 / 3.3` number by number) names a numbered heading of docs/model.md, and
+//! nothing there cites a document outside the repository.
 
 use std::collections::BTreeSet;
 use std::fs;
@@ -31,7 +31,7 @@ fn scanned_files() -> Vec<PathBuf> {
         }
     }
     let root = root();
-    let mut files = vec![root.join("README.md")];
+    let mut files = vec![root.join("README.md"), root.join("ARCHITECTURE.md")];
     for dir in ["src", "tests", "benches", "docs", "scenarios", "campaigns"] {
         walk(&root.join(dir), &mut files);
     }
