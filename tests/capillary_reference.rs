@@ -1,4 +1,4 @@
-//! Agreement with the independent reference implementation (`tests/data/capillary/`, reference README §5):
+//! Agreement with the independent reference implementation (`tests/data/capillary/`, origins in its README):
 //! identical point counts and bridge models, forces and torques to 1e-10 of their scales, angles and r1 to
 //! 1e-12 relative. Every row of results_particles.csv and results_bridges.csv is compared.
 

@@ -1,6 +1,6 @@
 //! Single isolated caps against the exact force F = π·R²·s·sin²θ + 2π·γ·R·sin²θ along the cap axis (model.md §3.6),
 //! at P = 4001 over 300 random axes for each θ in 30°…150° (model.md §8: rms ≤ 1.5 %, max ≤ 5 %). The error is
-//! the signed relative error of the axial component, as in the reference's accuracy table (README §4).
+//! the signed relative error of the axial component, as in the accuracy table of the reference implementation.
 
 use glam::DVec3;
 use rand::{Rng, SeedableRng};

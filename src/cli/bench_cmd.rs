@@ -13,7 +13,7 @@ use unsatdem::lab::setup::{initial_world, world_from};
 use unsatdem::lab::{NoFiles, Run};
 use unsatdem::scenario::Scenario;
 
-/// The peers' side of model.md §9: what LIGGGHTS and LAMMPS were timed with (`reference/peers`).
+/// The peers' side of model.md §9: what LIGGGHTS and LAMMPS were timed with.
 pub mod peers {
     pub const KN: f64 = 1725.0;
     pub const KT: f64 = 1150.0;
