@@ -8,7 +8,8 @@
 //! |---|---|
 //! | ground | [`units`], [`atomic`], [`geometry`] |
 //! | models | [`capillary`], [`pore`] (pure: spheres, a suction and options in; forces, saturation out) |
-//! | dem | [`snapshot`], [`dem`] (the particle state; capillary forces are external loads) |
+//! | snapshot | [`snapshot`] (a read-only picture of the state at one step) |
+//! | dem | [`dem`] (the particle state; capillary forces are external loads) |
 //! | analysis | [`analysis`] (reads state, never mutates it) |
 //! | lab | [`scenario`], [`lab`] (the protocols and runs) |
 //! | output | [`output`] (tables, checkpoints, VTK, plots, reports) |
