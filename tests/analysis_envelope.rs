@@ -63,3 +63,20 @@ fn peak_and_residual_of_a_test() {
     assert!((s.residual_q - 40e3).abs() < 1e-6);
     assert!(peak_and_residual(&[]).is_none());
 }
+
+#[test]
+fn r2_through_the_origin_is_uncentred_and_with_intercept_centred() {
+    // Points (p, q) = (1, 1), (2, 3), (3, 2), worked by hand:
+    // through the origin: M = Σpq/Σp² = 13/14; residuals q − M·p = 1/14, 16/14, −11/14, so
+    //   SS_res = (1 + 256 + 121)/196 = 27/14 and Σq² = 14: R² = 1 − (27/14)/14 = 169/196
+    //   (the centred form would give 1 − (27/14)/2 = 1/28);
+    // with intercept: p̄ = q̄ = 2, Sxx = 2, Sxy = 1, so M = 1/2 and c = 1; residuals −1/2, 1, −1/2, so
+    //   SS_res = 3/2 and Σ(q − q̄)² = 2: R² = 1 − (3/2)/2 = 1/4.
+    let f = fit_envelope(&[(1.0, 1.0), (2.0, 3.0), (3.0, 2.0)]);
+    let o = f.through_origin.unwrap();
+    assert!((o.m - 13.0 / 14.0).abs() < 1e-15);
+    assert!((o.r2.unwrap() - 169.0 / 196.0).abs() < 1e-15);
+    let l = f.with_intercept.unwrap();
+    assert!((l.m - 0.5).abs() < 1e-15 && (l.c - 1.0).abs() < 1e-15);
+    assert!((l.r2.unwrap() - 0.25).abs() < 1e-15);
+}

@@ -10,8 +10,8 @@ pub struct LineFit {
     pub m: f64,
     /// Intercept c (Pa); 0 for the line through the origin.
     pub c: f64,
-    /// Coefficient of determination 1 − SS_res/SS_tot (SS_tot about the mean q); None when all q are
-    /// equal.
+    /// Coefficient of determination 1 − SS_res/SS_tot: about the mean q for the line with intercept, about
+    /// q = 0 (SS_tot = Σq²) for the line through the origin; None when SS_tot = 0.
     pub r2: Option<f64>,
     /// Friction angle φ′ = asin(3M/(6 + M)) in degrees; None where 3M/(6 + M) ∉ [−1, 1].
     pub phi_deg: Option<f64>,
@@ -26,10 +26,8 @@ pub struct EnvelopeFit {
     pub with_intercept: Option<LineFit>,
 }
 
-fn line(points: &[(f64, f64)], m: f64, c: f64) -> LineFit {
-    let n = points.len() as f64;
-    let mean_q = points.iter().map(|p| p.1).sum::<f64>() / n;
-    let ss_tot: f64 = points.iter().map(|p| (p.1 - mean_q).powi(2)).sum();
+/// The line q = M·p + c with its R² = 1 − SS_res/SS_tot, SS_tot the given total sum of squares.
+fn line(points: &[(f64, f64)], m: f64, c: f64, ss_tot: f64) -> LineFit {
     let ss_res: f64 = points.iter().map(|p| (p.1 - m * p.0 - c).powi(2)).sum();
     // model.md §6: φ′ = asin(3M/(6 + M)) (triaxial compression).
     let sin_phi = 3.0 * m / (6.0 + m);
@@ -46,16 +44,20 @@ pub fn fit(points: &[(f64, f64)]) -> EnvelopeFit {
     let n = points.len();
     let spp: f64 = points.iter().map(|p| p.0 * p.0).sum();
     let spq: f64 = points.iter().map(|p| p.0 * p.1).sum();
-    let through_origin = (spp > 0.0).then(|| line(points, spq / spp, 0.0));
+    // docs/analysis.md, "Over a set of tests": a regression through the origin has no mean to explain, so its
+    // R² is the uncentred one, 1 − Σ(q − M·p)²/Σq² (the centred form can go negative for a good fit).
+    let sqq: f64 = points.iter().map(|p| p.1 * p.1).sum();
+    let through_origin = (spp > 0.0).then(|| line(points, spq / spp, 0.0, sqq));
     let with_intercept = if n >= 2 {
         let nf = n as f64;
         let mp = points.iter().map(|p| p.0).sum::<f64>() / nf;
         let mq = points.iter().map(|p| p.1).sum::<f64>() / nf;
         let sxx: f64 = points.iter().map(|p| (p.0 - mp).powi(2)).sum();
         let sxy: f64 = points.iter().map(|p| (p.0 - mp) * (p.1 - mq)).sum();
+        let ss_tot: f64 = points.iter().map(|p| (p.1 - mq).powi(2)).sum();
         (sxx > 0.0).then(|| {
             let m = sxy / sxx;
-            line(points, m, mq - m * mp)
+            line(points, m, mq - m * mp, ss_tot)
         })
     } else {
         None
