@@ -9,7 +9,7 @@ use std::hint::black_box;
 use std::path::PathBuf;
 use unsatdem::geometry::{Aabb, Packing, read_packing};
 use unsatdem::pore::raw::{edt_sq, voxelize};
-use unsatdem::pore::{Access, Grid, PmOptions, Walls, drainage_curve};
+use unsatdem::pore::{Access, FaceBoundary, Grid, PmOptions, drainage_curve};
 
 const SUCTIONS: [f64; 18] = [
     1e3, 2e3, 5e3, 10e3, 15e3, 20e3, 25e3, 30e3, 33e3, 40e3, 50e3, 60e3, 70e3, 80e3, 90e3, 100e3,
@@ -34,7 +34,7 @@ fn curves(c: &mut Criterion) {
             (Access::Faces([true; 6]), "in6"),
         ] {
             let mut opts = PmOptions::new(h);
-            opts.walls = Walls::Open;
+            opts.walls = FaceBoundary::Open;
             opts.access = access;
             g.bench_function(format!("{tag}_{mode}"), |bch| {
                 bch.iter(|| black_box(drainage_curve(&p, &b, &SUCTIONS, 0.0728, &opts).unwrap()))

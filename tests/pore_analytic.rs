@@ -18,7 +18,7 @@
 
 use glam::DVec3;
 use unsatdem::geometry::{Aabb, Packing};
-use unsatdem::pore::{Opening, PmOptions, Walls, drainage_curve};
+use unsatdem::pore::{FaceBoundary, Opening, PmOptions, drainage_curve};
 
 const GAMMA: f64 = 0.0728;
 const PI: f64 = std::f64::consts::PI;
@@ -67,7 +67,7 @@ fn pendular_ring_converges_to_the_analytic_ring() {
         let mut errors = Vec::new();
         for h in [big_r / 20.0, big_r / 40.0, big_r / 80.0] {
             let mut opts = PmOptions::new(h);
-            opts.walls = Walls::Open;
+            opts.walls = FaceBoundary::Open;
             opts.opening = opening;
             let c = drainage_curve(&packing, &b, &[suction], GAMMA, &opts).unwrap();
             let s = &c.steps[0];

@@ -14,7 +14,7 @@ use glam::DVec3;
 use std::path::PathBuf;
 use unsatdem::capillary::{BridgeModel, CapillaryModel, CapillaryOptions};
 use unsatdem::geometry::{Aabb, read_packing};
-use unsatdem::pore::{PmOptions, Walls, drainage_curve};
+use unsatdem::pore::{FaceBoundary, PmOptions, drainage_curve};
 
 const GAMMA: f64 = 0.0728;
 
@@ -48,7 +48,7 @@ fn pm_wetted_area_against_the_capillary_model() {
     let h = 0.5e-6;
     let suctions: Vec<f64> = (1..=10).map(|i| i as f64 * 10e3).collect();
     let mut opts = PmOptions::new(h);
-    opts.walls = Walls::Open;
+    opts.walls = FaceBoundary::Open;
     let pm = drainage_curve(&p, &b, &suctions, GAMMA, &opts).unwrap();
     let model = CapillaryModel::new(CapillaryOptions::default()).unwrap();
     let (mut all_cap, mut all_pm) = (Vec::new(), Vec::new());

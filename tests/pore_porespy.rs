@@ -13,7 +13,7 @@ use glam::DVec3;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use unsatdem::geometry::{Aabb, read_packing};
-use unsatdem::pore::{Access, Opening, PmCurve, PmOptions, Walls, drainage_curve};
+use unsatdem::pore::{Access, FaceBoundary, Opening, PmCurve, PmOptions, drainage_curve};
 
 const GAMMA: f64 = 0.0728;
 
@@ -74,7 +74,7 @@ fn curve(packing: &str, h: f64, access: Access, opening: Opening, suctions: &[f6
     let file = m[packing]["file"].as_str().unwrap();
     let p = read_packing(&data(file)).unwrap();
     let mut opts = PmOptions::new(h);
-    opts.walls = Walls::Open;
+    opts.walls = FaceBoundary::Open;
     opts.access = access;
     opts.opening = opening;
     let t = std::time::Instant::now();

@@ -7,7 +7,7 @@ use glam::DVec3;
 use std::path::PathBuf;
 use unsatdem::geometry::{Aabb, Packing, read_packing};
 use unsatdem::pore::{
-    Access, Opening, PmCurve, PmError, PmOptions, Walls, drainage_curve, memory_estimate,
+    Access, FaceBoundary, Opening, PmCurve, PmError, PmOptions, drainage_curve, memory_estimate,
 };
 
 const GAMMA: f64 = 0.0728;
@@ -39,15 +39,15 @@ fn saturation_bounds_and_monotonicity() {
     let s = suctions();
     let h = 1e-6;
     let modes = [
-        (Walls::Open, Access::None, Opening::Balls),
-        (Walls::Open, Access::None, Opening::Thickness),
-        (Walls::Solid, Access::None, Opening::Balls),
+        (FaceBoundary::Open, Access::None, Opening::Balls),
+        (FaceBoundary::Open, Access::None, Opening::Thickness),
+        (FaceBoundary::Solid, Access::None, Opening::Balls),
         (
-            Walls::Solid,
+            FaceBoundary::Solid,
             Access::Faces([true, false, false, false, false, false]),
             Opening::Balls,
         ),
-        (Walls::Open, Access::Faces([true; 6]), Opening::Balls),
+        (FaceBoundary::Open, Access::Faces([true; 6]), Opening::Balls),
     ];
     for (walls, access, opening) in modes {
         let mut opts = PmOptions::new(h);

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use unsatdem::atomic::write_atomic;
 use unsatdem::geometry::{Aabb, read_packing};
 use unsatdem::pore::{
-    Access, FACES, Opening, PhaseImage, PmCurve, PmError, PmOptions, Walls, drainage_curve,
+    Access, FACES, FaceBoundary, Opening, PhaseImage, PmCurve, PmError, PmOptions, drainage_curve,
     memory_estimate,
 };
 use unsatdem::units::{Length, Pressure, SurfaceTension};
@@ -217,8 +217,8 @@ pub fn run(args: Args) -> Result<()> {
         return Err(bad("--gamma", &args.gamma, "must be positive"));
     }
     let walls = match args.walls.as_str() {
-        "solid" => Walls::Solid,
-        "open" => Walls::Open,
+        "solid" => FaceBoundary::Solid,
+        "open" => FaceBoundary::Open,
         w => return Err(bad("--walls", w, "expected `solid` or `open`")),
     };
     let opening = match args.opening.as_str() {

@@ -5,7 +5,7 @@ use super::run::{Run, RunError};
 use super::series::SeriesRow;
 use crate::analysis::{Analysis, AnalysisOptions, analyse};
 use crate::geometry::{Aabb, Packing};
-use crate::pore::{Access, PmOptions, Walls, drainage_curve};
+use crate::pore::{Access, FaceBoundary, PmOptions, drainage_curve};
 use crate::scenario::PmWalls;
 use crate::snapshot::Snapshot;
 use serde::{Deserialize, Serialize};
@@ -147,8 +147,8 @@ impl Run {
             .map_or_else(|| PmOptions::default_voxel(&packing), |v| v.0);
         let mut opts = PmOptions::new(voxel);
         opts.walls = match self.scenario.pm.walls {
-            PmWalls::Solid => Walls::Solid,
-            PmWalls::Open => Walls::Open,
+            PmWalls::Solid => FaceBoundary::Solid,
+            PmWalls::Open => FaceBoundary::Open,
         };
         opts.access = parse_access(&self.scenario.pm.access);
         let curve = drainage_curve(

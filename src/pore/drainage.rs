@@ -11,7 +11,7 @@ use super::thickness::paint_levels;
 use super::van_genuchten::{fit_van_genuchten, vg_saturation};
 use super::voxel::{SOLID, voxelize};
 use super::vti::{PHASE_GAS, PHASE_LIQUID, PHASE_SOLID, write_phase_vti};
-use super::{Access, Opening, PmCurve, PmError, PmOptions, PmStep, Walls, memory_estimate};
+use super::{Access, FaceBoundary, Opening, PmCurve, PmError, PmOptions, PmStep, memory_estimate};
 use crate::geometry::{Aabb, Packing};
 use rayon::prelude::*;
 use std::time::Instant;
@@ -160,7 +160,7 @@ pub fn drainage_curve(
         return Err(invalid("voxel", h, "more than 2³² voxels"));
     }
     // Gas enters through the inlet faces, so they are open even between solid walls.
-    let mut walls = [opts.walls == Walls::Solid; 6];
+    let mut walls = [opts.walls == FaceBoundary::Solid; 6];
     if let Access::Faces(f) = opts.access {
         for (w, inlet) in walls.iter_mut().zip(f) {
             *w &= !inlet;

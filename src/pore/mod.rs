@@ -59,7 +59,7 @@ pub const FACES: [&str; 6] = ["x-", "x+", "y-", "y+", "z-", "z+"];
 /// What lies outside the box faces for the distance transform.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Walls {
+pub enum FaceBoundary {
     /// A layer of solid voxels outside every face (a DEM sample between walls).
     #[default]
     Solid,
@@ -75,7 +75,7 @@ pub enum Access {
     #[default]
     None,
     /// Keep only seed clusters 6-connected to pore voxels on these faces [x−, x+, y−, y+, z−, z+].
-    /// Inlet faces are open for the distance transform whatever [`Walls`] says (gas enters there).
+    /// Inlet faces are open for the distance transform whatever [`FaceBoundary`] says (gas enters there).
     Faces([bool; 6]),
 }
 
@@ -106,7 +106,7 @@ pub struct PhaseImage {
 pub struct PmOptions {
     /// Voxel size h (m).
     pub voxel: f64,
-    pub walls: Walls,
+    pub walls: FaceBoundary,
     pub access: Access,
     pub opening: Opening,
     /// Spacing of the surface samples as a fraction of h (default 1).
@@ -122,7 +122,7 @@ impl PmOptions {
     pub fn new(voxel: f64) -> Self {
         Self {
             voxel,
-            walls: Walls::Solid,
+            walls: FaceBoundary::Solid,
             access: Access::None,
             opening: Opening::Balls,
             sample_spacing: 1.0,
