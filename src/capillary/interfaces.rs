@@ -192,8 +192,29 @@ fn from_candidates_valid(
         "candidate list has one row per particle"
     );
     let r = meniscus_radius(suction, gamma);
+    let pairs = hemisphere_pairs(centres, radii, candidates, r)?;
+    let rows = HemisphereCaps::new(&pairs, n);
+    let isolated = rows.isolated();
+    let bridges = pendular_bridges(
+        &pairs,
+        &rows.bridge_caps,
+        &isolated,
+        radii,
+        suction,
+        gamma,
+        no_root,
+    );
+    Ok(rows.into_interfaces(bridges))
+}
 
-    // Hemisphere bridges and caps (model.md §3.1), row by row.
+/// Hemisphere bridges and caps (model.md §3.1), row by row; an error for nested spheres.
+fn hemisphere_pairs(
+    centres: &[DVec3],
+    radii: &[f64],
+    candidates: &PairList,
+    r: f64,
+) -> Result<Vec<PairGeom>, CapillaryError> {
+    let n = centres.len();
     let chunks: Vec<Result<Vec<PairGeom>, CapillaryError>> = (0..n.div_ceil(ROWS_PER_TASK))
         .into_par_iter()
         .map(|t| {
@@ -233,77 +254,148 @@ fn from_candidates_valid(
     for c in chunks {
         pairs.extend(c?);
     }
+    Ok(pairs)
+}
 
-    // Hemisphere cap lists in compressed rows; filling in (i, j) order sorts each row by partner.
-    let mut start = vec![0u32; n + 1];
-    for g in &pairs {
-        start[g.i as usize + 1] += 1;
-        start[g.j as usize + 1] += 1;
-    }
-    for p in 0..n {
-        start[p + 1] += start[p];
-    }
-    let total = start[n] as usize;
-    let mut fill = start.clone();
-    let mut caps = vec![
-        Cap {
-            axis: DVec3::ZERO,
-            theta: 0.0
-        };
-        total
-    ];
-    let mut cap_bridge = vec![0u32; total];
-    let mut owner = vec![0u32; total];
-    // Index of the cap on i and of the cap on j, per bridge.
-    let mut bridge_caps = Vec::with_capacity(pairs.len());
-    for (b, g) in pairs.iter().enumerate() {
-        let mut put = |p: u32, cap: Cap| {
-            let k = fill[p as usize] as usize;
-            fill[p as usize] += 1;
-            caps[k] = cap;
-            cap_bridge[k] = b as u32;
-            owner[k] = p;
-            k
-        };
-        let ki = put(
-            g.i,
+/// The hemisphere caps of every particle in compressed rows, before isolation is known.
+struct HemisphereCaps {
+    /// Row starts: the caps of particle p are `start[p]..start[p + 1]`.
+    start: Vec<u32>,
+    caps: Vec<Cap>,
+    /// Index of the bridge (in the pair list) that made each cap.
+    cap_bridge: Vec<u32>,
+    /// Particle that carries each cap.
+    owner: Vec<u32>,
+    /// Index of the cap on i and of the cap on j, per bridge.
+    bridge_caps: Vec<(usize, usize)>,
+}
+
+impl HemisphereCaps {
+    /// Cap rows of `n` particles from the pairs; filling in (i, j) order sorts each row by partner.
+    fn new(pairs: &[PairGeom], n: usize) -> Self {
+        let mut start = vec![0u32; n + 1];
+        for g in pairs {
+            start[g.i as usize + 1] += 1;
+            start[g.j as usize + 1] += 1;
+        }
+        for p in 0..n {
+            start[p + 1] += start[p];
+        }
+        let total = start[n] as usize;
+        let mut fill = start.clone();
+        let mut caps = vec![
             Cap {
-                axis: g.n,
-                theta: g.hemi.theta_a,
-            },
-        );
-        let kj = put(
-            g.j,
-            Cap {
-                axis: -g.n,
-                theta: g.hemi.theta_b,
-            },
-        );
-        bridge_caps.push((ki, kj));
+                axis: DVec3::ZERO,
+                theta: 0.0
+            };
+            total
+        ];
+        let mut cap_bridge = vec![0u32; total];
+        let mut owner = vec![0u32; total];
+        let mut bridge_caps = Vec::with_capacity(pairs.len());
+        for (b, g) in pairs.iter().enumerate() {
+            let mut put = |p: u32, cap: Cap| {
+                let k = fill[p as usize] as usize;
+                fill[p as usize] += 1;
+                caps[k] = cap;
+                cap_bridge[k] = b as u32;
+                owner[k] = p;
+                k
+            };
+            let ki = put(
+                g.i,
+                Cap {
+                    axis: g.n,
+                    theta: g.hemi.theta_a,
+                },
+            );
+            let kj = put(
+                g.j,
+                Cap {
+                    axis: -g.n,
+                    theta: g.hemi.theta_b,
+                },
+            );
+            bridge_caps.push((ki, kj));
+        }
+        Self {
+            start,
+            caps,
+            cap_bridge,
+            owner,
+            bridge_caps,
+        }
     }
 
-    // Isolation of each hemisphere cap among the other caps of its particle (model.md §3.2).
-    let trig: Vec<(f64, f64)> = caps
-        .par_iter()
-        .with_min_len(1024)
-        .map(|c| {
-            let (s, c) = c.theta.sin_cos();
-            (c, s)
-        })
-        .collect();
-    let isolated: Vec<bool> = (0..total)
-        .into_par_iter()
-        .with_min_len(1024)
-        .map(|k| {
-            let p = owner[k] as usize;
-            let row = start[p] as usize..start[p + 1] as usize;
-            row.into_iter()
-                .all(|m| m == k || disjoint_with(&caps[k], trig[k], &caps[m], trig[m]))
-        })
-        .collect();
+    /// Whether each cap is isolated among the other caps of its particle (model.md §3.2).
+    fn isolated(&self) -> Vec<bool> {
+        let (start, caps, owner) = (&self.start, &self.caps, &self.owner);
+        let trig: Vec<(f64, f64)> = caps
+            .par_iter()
+            .with_min_len(1024)
+            .map(|c| {
+                let (s, c) = c.theta.sin_cos();
+                (c, s)
+            })
+            .collect();
+        (0..caps.len())
+            .into_par_iter()
+            .with_min_len(1024)
+            .map(|k| {
+                let p = owner[k] as usize;
+                let row = start[p] as usize..start[p + 1] as usize;
+                row.into_iter()
+                    .all(|m| m == k || disjoint_with(&caps[k], trig[k], &caps[m], trig[m]))
+            })
+            .collect()
+    }
 
-    // Pendular bridges recomputed with the toroidal approximation (model.md §3.3).
-    let bridges: Vec<Bridge> = pairs
+    /// Final caps: toroidal angles where recomputed, ruptured bridges wet nothing.
+    fn into_interfaces(self, bridges: Vec<Bridge>) -> Interfaces {
+        let (n, total) = (self.start.len() - 1, self.caps.len());
+        let mut out = Interfaces {
+            bridges,
+            cap_start: Vec::with_capacity(n + 1),
+            caps: Vec::with_capacity(total),
+            cap_bridge: Vec::with_capacity(total),
+        };
+        out.cap_start.push(0);
+        for p in 0..n {
+            for k in self.start[p] as usize..self.start[p + 1] as usize {
+                let b = self.cap_bridge[k];
+                let br = &out.bridges[b as usize];
+                if br.model == BridgeModel::Ruptured {
+                    continue;
+                }
+                let theta = if br.i as usize == p {
+                    br.theta_i
+                } else {
+                    br.theta_j
+                };
+                out.caps.push(Cap {
+                    axis: self.caps[k].axis,
+                    theta,
+                });
+                out.cap_bridge.push(b);
+            }
+            out.cap_start.push(out.caps.len() as u32);
+        }
+        out
+    }
+}
+
+/// Pendular bridges recomputed with the toroidal approximation (model.md §3.3); the others keep their
+/// hemisphere geometry.
+fn pendular_bridges(
+    pairs: &[PairGeom],
+    bridge_caps: &[(usize, usize)],
+    isolated: &[bool],
+    radii: &[f64],
+    suction: f64,
+    gamma: f64,
+    no_root: NoToroidalRoot,
+) -> Vec<Bridge> {
+    pairs
         .par_iter()
         .zip(bridge_caps.par_iter())
         .with_min_len(256)
@@ -332,35 +424,5 @@ fn from_candidates_valid(
                 r2: geo.r2,
             }
         })
-        .collect();
-
-    // Final caps: toroidal angles where recomputed, ruptured bridges wet nothing.
-    let mut out = Interfaces {
-        bridges,
-        cap_start: Vec::with_capacity(n + 1),
-        caps: Vec::with_capacity(total),
-        cap_bridge: Vec::with_capacity(total),
-    };
-    out.cap_start.push(0);
-    for p in 0..n {
-        for k in start[p] as usize..start[p + 1] as usize {
-            let b = cap_bridge[k];
-            let br = &out.bridges[b as usize];
-            if br.model == BridgeModel::Ruptured {
-                continue;
-            }
-            let theta = if br.i as usize == p {
-                br.theta_i
-            } else {
-                br.theta_j
-            };
-            out.caps.push(Cap {
-                axis: caps[k].axis,
-                theta,
-            });
-            out.cap_bridge.push(b);
-        }
-        out.cap_start.push(out.caps.len() as u32);
-    }
-    Ok(out)
+        .collect()
 }

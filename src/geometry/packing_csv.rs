@@ -64,18 +64,7 @@ pub fn read_packing_str(text: &str) -> Result<Packing, PackingError> {
         }
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
         let Some(c) = cols else {
-            let find = |names: &[&str]| fields.iter().position(|f| names.contains(f));
-            let get =
-                |names: &[&str], n: &'static str| find(names).ok_or(PackingError::MissingColumn(n));
-            if fields.iter().all(|f| f.parse::<f64>().is_ok()) {
-                return Err(PackingError::NoHeader);
-            }
-            cols = Some([
-                get(&["x"], "x")?,
-                get(&["y"], "y")?,
-                get(&["z"], "z")?,
-                get(&["radius", "r"], "radius")?,
-            ]);
+            cols = Some(header_columns(&fields)?);
             ncols = fields.len();
             continue;
         };
@@ -85,25 +74,7 @@ pub fn read_packing_str(text: &str) -> Result<Packing, PackingError> {
                 reason: format!("{} fields, header has {ncols}", fields.len()),
             });
         }
-        let mut v = [0.0; 4];
-        for (slot, &ci) in v.iter_mut().zip(&c) {
-            *slot = fields[ci].parse::<f64>().map_err(|_| PackingError::Line {
-                line: line_no,
-                reason: format!("`{}` is not a number", fields[ci]),
-            })?;
-            if !slot.is_finite() {
-                return Err(PackingError::Line {
-                    line: line_no,
-                    reason: format!("non-finite value `{}`", fields[ci]),
-                });
-            }
-        }
-        if v[3] <= 0.0 {
-            return Err(PackingError::Line {
-                line: line_no,
-                reason: format!("radius {} must be positive", v[3]),
-            });
-        }
+        let v = sphere_row(&fields, &c, line_no)?;
         centres.push(DVec3::new(v[0], v[1], v[2]));
         radii.push(v[3]);
         lines.push(line_no);
@@ -131,6 +102,49 @@ pub fn read_packing_str(text: &str) -> Result<Packing, PackingError> {
         radii,
         bounds,
     })
+}
+
+/// The columns of x, y, z and the radius in a header line; an error for a line of numbers (no header).
+fn header_columns(fields: &[&str]) -> Result<[usize; 4], PackingError> {
+    let find = |names: &[&str]| fields.iter().position(|f| names.contains(f));
+    let get = |names: &[&str], n: &'static str| find(names).ok_or(PackingError::MissingColumn(n));
+    if fields.iter().all(|f| f.parse::<f64>().is_ok()) {
+        return Err(PackingError::NoHeader);
+    }
+    Ok([
+        get(&["x"], "x")?,
+        get(&["y"], "y")?,
+        get(&["z"], "z")?,
+        get(&["radius", "r"], "radius")?,
+    ])
+}
+
+/// x, y, z and the radius of one sphere line (metres), from the columns `cols`: finite, radius positive.
+fn sphere_row(
+    fields: &[&str],
+    cols: &[usize; 4],
+    line_no: usize,
+) -> Result<[f64; 4], PackingError> {
+    let mut v = [0.0; 4];
+    for (slot, &ci) in v.iter_mut().zip(cols) {
+        *slot = fields[ci].parse::<f64>().map_err(|_| PackingError::Line {
+            line: line_no,
+            reason: format!("`{}` is not a number", fields[ci]),
+        })?;
+        if !slot.is_finite() {
+            return Err(PackingError::Line {
+                line: line_no,
+                reason: format!("non-finite value `{}`", fields[ci]),
+            });
+        }
+    }
+    if v[3] <= 0.0 {
+        return Err(PackingError::Line {
+            line: line_no,
+            reason: format!("radius {} must be positive", v[3]),
+        });
+    }
+    Ok(v)
 }
 
 fn parse_box(text: &str, line: usize) -> Result<Aabb, PackingError> {

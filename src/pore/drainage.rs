@@ -1,7 +1,7 @@
 //! [`drainage_curve`]: validation, set-up (voxels, distance map, surface samples), the drainage steps and
 //! the van Genuchten fit, assembled into a [`PmCurve`].
 
-use super::area::sample_surfaces;
+use super::area::{Samples, sample_surfaces};
 use super::bits::BitGrid;
 use super::edt::{MAX_DIM, edt_sq};
 use super::grid::Grid;
@@ -96,6 +96,11 @@ fn validate(
             ));
         }
     }
+    validate_packing(packing, bounds, h)
+}
+
+/// Check the spheres and the grid size of voxel size `h` over `bounds`.
+fn validate_packing(packing: &Packing, bounds: &Aabb, h: f64) -> Result<(), PmError> {
     for (i, (c, &r)) in packing.centres.iter().zip(&packing.radii).enumerate() {
         if !(c.is_finite() && r.is_finite() && r > 0.0) {
             return Err(invalid(
@@ -173,102 +178,32 @@ pub fn drainage_curve(
     let surface = SurfaceIndex::build(&map, &grid);
     let d2_max = d2.par_iter().copied().max().unwrap_or(0);
     let max_pore_radius = (d2_max as f64).sqrt() * h;
-
-    // Levels: the distinct suctions ascending (radii descending), with support points for the fit when
-    // some requested suction is beyond the resolution (r < 2h) and few requested ones are resolved.
-    let mut levels: Vec<f64> = suctions.to_vec();
-    let beyond = suctions
-        .iter()
-        .any(|&s| meniscus_radius(s, gamma) < 2.0 * h);
-    let resolved_requested = suctions
-        .iter()
-        .filter(|&&s| s > 0.0 && meniscus_radius(s, gamma) >= 2.0 * h)
-        .count();
-    let d_max = (d2_max as f64).sqrt();
-    if beyond && resolved_requested < MIN_RESOLVED && d_max > 2.0 {
-        for j in 0..SUPPORT {
-            // Radii from the largest pore down to 2h, geometric.
-            let t = j as f64 / (SUPPORT - 1) as f64;
-            let r = 2.0 * h * (d_max / 2.0).powf(1.0 - t);
-            levels.push(2.0 * gamma / r);
-        }
-    }
-    levels.sort_by(f64::total_cmp);
-    levels.dedup();
+    let levels = suction_levels(suctions, gamma, h, d2_max);
     let r2: Vec<f64> = levels
         .iter()
         .map(|&s| (meniscus_radius(s, gamma) / h).powi(2))
         .collect();
     let setup_seconds = t0.elapsed().as_secs_f64();
 
-    let image_level = |s: f64| levels.iter().position(|&l| l == s);
-    let write_image = |s: f64, phase: &dyn Fn(usize) -> u8| -> Result<(), PmError> {
-        for img in opts.images.iter().filter(|i| i.suction == s) {
-            write_phase_vti(&img.path, &grid, phase, s).map_err(|source| PmError::Io {
-                path: img.path.display().to_string(),
-                source,
-            })?;
-        }
-        Ok(())
+    let stepper = Stepper {
+        grid: &grid,
+        d2: &d2,
+        surface: &surface,
+        samples: &samples,
+        levels: &levels,
+        r2: &r2,
+        opts,
     };
-    let mut work: Vec<i32> = Vec::new();
-    let (counts, step_seconds): (Vec<StepCounts>, Vec<f64>) = match (opts.access, opts.opening) {
-        (Access::None, Opening::Thickness) => {
-            work.resize(grid.len(), 0);
-            let mut secs = paint_levels(&mut map, &d2, &mut work, &grid, &r2);
-            let mut rows = Vec::with_capacity(levels.len());
-            for (k, sec) in secs.iter_mut().enumerate() {
-                let t = Instant::now();
-                let k = k as u8;
-                let liquid = liquid_in_levels(&map, k);
-                rows.push(step_counts(liquid, |v| map[v] > k, &surface, &samples));
-                *sec += t.elapsed().as_secs_f64();
-                let level = &map;
-                write_image(levels[k as usize], &|v| match level[v] {
-                    SOLID => PHASE_SOLID,
-                    l if l <= k => PHASE_GAS,
-                    _ => PHASE_LIQUID,
-                })?;
-            }
-            (rows, secs)
-        }
-        (access, _) => {
-            let inlets = match access {
-                Access::None => None,
-                Access::Faces(f) => Some(f),
-            };
-            let pore_bits = BitGrid::from_fn(&grid, &map, |&m| m != SOLID);
-            // Voxel indices as bit positions, computed once.
-            let pos = |v: u32| pore_bits.position(&grid, v);
-            let (surface_b, samples_b) = (surface.remapped(pos), samples.remapped(pos));
-            let mut rows = Vec::with_capacity(levels.len());
-            let mut secs = Vec::with_capacity(levels.len());
-            for (k, &r2k) in r2.iter().enumerate() {
-                let t = Instant::now();
-                let gas = opening_gas(&d2, &pore_bits, &grid, r2k, inlets, &mut work);
-                let liquid = pore_bits.count_minus(&gas);
-                let is_liquid = |p: usize| !gas.test(p as u32);
-                rows.push(step_counts(liquid, is_liquid, &surface_b, &samples_b));
-                secs.push(t.elapsed().as_secs_f64());
-                write_image(levels[k], &|v| {
-                    if map[v] == SOLID {
-                        PHASE_SOLID
-                    } else if gas.test(pore_bits.position(&grid, v as u32)) {
-                        PHASE_GAS
-                    } else {
-                        PHASE_LIQUID
-                    }
-                })?;
-            }
-            (rows, secs)
-        }
+    let (counts, step_seconds) = match (opts.access, opts.opening) {
+        (Access::None, Opening::Thickness) => stepper.thickness(&mut map)?,
+        (Access::None, Opening::Balls) => stepper.opening(&map, None)?,
+        (Access::Faces(f), _) => stepper.opening(&map, Some(f))?,
     };
-    drop(work);
 
     let pore = surface.pore;
     let face_area = h * h;
     let point_area: Vec<f64> = (0..radii.len())
-        .map(|s| samples.point_area(s, radii[s]))
+        .map(|sphere| samples.point_area(sphere, radii[sphere]))
         .collect();
     let resolved = |s: f64| meniscus_radius(s, gamma) >= 2.0 * h;
     let sr_voxel = |c: &StepCounts| {
@@ -290,8 +225,11 @@ pub fn drainage_curve(
     };
     let steps = suctions
         .iter()
-        .map(|&s| {
-            let k = image_level(s).expect("every suction is a level");
+        .map(|&suction| {
+            let k = levels
+                .iter()
+                .position(|&l| l == suction)
+                .expect("every suction is a level");
             let c = &counts[k];
             let particle_area: Vec<f64> = c
                 .wet
@@ -299,16 +237,16 @@ pub fn drainage_curve(
                 .zip(&point_area)
                 .map(|(&w, &a)| w as f64 * a)
                 .collect();
-            let extrapolated = !resolved(s);
+            let extrapolated = !resolved(suction);
             let srv = sr_voxel(c);
             let sr = if !extrapolated {
                 srv
             } else {
-                fit.map_or(f64::NAN, |f| vg_saturation(s, f.alpha, f.n))
+                fit.map_or(f64::NAN, |f| vg_saturation(suction, f.alpha, f.n))
             };
             PmStep {
-                suction: s,
-                radius: meniscus_radius(s, gamma),
+                suction,
+                radius: meniscus_radius(suction, gamma),
                 sr,
                 sr_voxel: srv,
                 extrapolated,
@@ -321,7 +259,7 @@ pub fn drainage_curve(
         })
         .collect();
     let solid_area: f64 = (0..radii.len())
-        .map(|s| samples.points(s) as f64 * point_area[s])
+        .map(|sphere| samples.points(sphere) as f64 * point_area[sphere])
         .sum();
     Ok(PmCurve {
         steps,
@@ -341,4 +279,119 @@ pub fn drainage_curve(
         seconds: t0.elapsed().as_secs_f64(),
         memory,
     })
+}
+
+/// The suction levels of the steps: the distinct suctions ascending (radii descending), with support points
+/// for the fit when some requested suction is beyond the resolution (r < 2h) and few requested ones are
+/// resolved. `d2_max` is the largest squared distance to the solid (voxels²).
+fn suction_levels(suctions: &[f64], gamma: f64, h: f64, d2_max: i32) -> Vec<f64> {
+    let mut levels: Vec<f64> = suctions.to_vec();
+    let beyond = suctions
+        .iter()
+        .any(|&s| meniscus_radius(s, gamma) < 2.0 * h);
+    let resolved_requested = suctions
+        .iter()
+        .filter(|&&s| s > 0.0 && meniscus_radius(s, gamma) >= 2.0 * h)
+        .count();
+    let d_max = (d2_max as f64).sqrt();
+    if beyond && resolved_requested < MIN_RESOLVED && d_max > 2.0 {
+        for j in 0..SUPPORT {
+            // Radii from the largest pore down to 2h, geometric.
+            let t = j as f64 / (SUPPORT - 1) as f64;
+            let r = 2.0 * h * (d_max / 2.0).powf(1.0 - t);
+            levels.push(2.0 * gamma / r);
+        }
+    }
+    levels.sort_by(f64::total_cmp);
+    levels.dedup();
+    levels
+}
+
+/// What the drainage steps share: the grid and its distance map, surface indices, the levels.
+struct Stepper<'a> {
+    grid: &'a Grid,
+    /// Squared distance to the solid per voxel (voxels²).
+    d2: &'a [i32],
+    surface: &'a SurfaceIndex,
+    samples: &'a Samples,
+    /// Suctions of the steps (Pa), ascending.
+    levels: &'a [f64],
+    /// Squared meniscus radius per level (voxels²).
+    r2: &'a [f64],
+    opts: &'a PmOptions,
+}
+
+/// Counts and seconds per level.
+type StepRows = (Vec<StepCounts>, Vec<f64>);
+
+impl Stepper<'_> {
+    /// Writes the phase images asked for at suction `suction`, `phase(v)` the phase of voxel v.
+    fn write_images(&self, suction: f64, phase: &dyn Fn(usize) -> u8) -> Result<(), PmError> {
+        for img in self.opts.images.iter().filter(|i| i.suction == suction) {
+            write_phase_vti(&img.path, self.grid, phase, suction).map_err(|source| {
+                PmError::Io {
+                    path: img.path.display().to_string(),
+                    source,
+                }
+            })?;
+        }
+        Ok(())
+    }
+
+    /// The steps from one local-thickness map: `map` gets each pore voxel's drainage level.
+    fn thickness(&self, map: &mut [u8]) -> Result<StepRows, PmError> {
+        let mut work = vec![0; self.grid.len()];
+        let mut secs = paint_levels(map, self.d2, &mut work, self.grid, self.r2);
+        drop(work);
+        let mut rows = Vec::with_capacity(self.levels.len());
+        for (k, sec) in secs.iter_mut().enumerate() {
+            let t = Instant::now();
+            let k = k as u8;
+            let liquid = liquid_in_levels(map, k);
+            rows.push(step_counts(
+                liquid,
+                |v| map[v] > k,
+                self.surface,
+                self.samples,
+            ));
+            *sec += t.elapsed().as_secs_f64();
+            let level = &*map;
+            self.write_images(self.levels[k as usize], &|v| match level[v] {
+                SOLID => PHASE_SOLID,
+                l if l <= k => PHASE_GAS,
+                _ => PHASE_LIQUID,
+            })?;
+        }
+        Ok((rows, secs))
+    }
+
+    /// The steps by opening the pore with balls at each level, gas entering through `inlets` if given.
+    fn opening(&self, map: &[u8], inlets: Option<[bool; 6]>) -> Result<StepRows, PmError> {
+        let grid = self.grid;
+        let pore_bits = BitGrid::from_fn(grid, map, |&m| m != SOLID);
+        // Voxel indices as bit positions, computed once.
+        let pos = |v: u32| pore_bits.position(grid, v);
+        let (surface_b, samples_b) = (self.surface.remapped(pos), self.samples.remapped(pos));
+        let mut rows = Vec::with_capacity(self.levels.len());
+        let mut secs = Vec::with_capacity(self.levels.len());
+        let mut work: Vec<i32> = Vec::new();
+        for (k, &r2k) in self.r2.iter().enumerate() {
+            let t = Instant::now();
+            let gas = opening_gas(self.d2, &pore_bits, grid, r2k, inlets, &mut work);
+            let liquid = pore_bits.count_minus(&gas);
+            let is_liquid = |p: usize| !gas.test(p as u32);
+            rows.push(step_counts(liquid, is_liquid, &surface_b, &samples_b));
+            secs.push(t.elapsed().as_secs_f64());
+            self.write_images(self.levels[k], &|v| {
+                if map[v] == SOLID {
+                    PHASE_SOLID
+                } else if gas.test(pore_bits.position(grid, v as u32)) {
+                    PHASE_GAS
+                } else {
+                    PHASE_LIQUID
+                }
+            })?;
+        }
+        Ok((rows, secs))
+    }
 }

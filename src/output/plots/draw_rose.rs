@@ -6,6 +6,7 @@ use super::draw_xy::{PALETTE, trim};
 use super::font::FAMILY;
 use super::render::DrawResult;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::f64::consts::PI;
 
@@ -46,34 +47,7 @@ where
     let (mx, my) = ((w as i32 - side) / 2, (h as i32 - side) / 2);
     let area = below.margin(my, my, mx, mx);
     let mut chart = ChartBuilder::on(&area).build_cartesian_2d(-lim..lim, -lim..lim)?;
-    let grey = RGBColor(200, 200, 200);
-    let step = nice_step(r_max);
-    let mut k = 1.0;
-    while k * step <= 1.001 * r_max {
-        let r = k * step;
-        let ring: Vec<_> = (0..=120)
-            .map(|i| polar(2.0 * PI * i as f64 / 120.0, r, 1.0))
-            .collect();
-        chart.draw_series(LineSeries::new(ring, grey))?;
-        chart.draw_series(std::iter::once(Text::new(
-            format!("{}", trim(r)),
-            (0.02 * lim, -r),
-            (FAMILY, 13),
-        )))?;
-        k += 1.0;
-    }
-    chart.draw_series(LineSeries::new([(0.0, -lim), (0.0, lim)], grey))?;
-    chart.draw_series(LineSeries::new([(-lim, 0.0), (lim, 0.0)], grey))?;
-    chart.draw_series(std::iter::once(Text::new(
-        "loading axis (θ = 0)",
-        (0.03 * lim, 0.97 * lim),
-        (FAMILY, 14),
-    )))?;
-    chart.draw_series(std::iter::once(Text::new(
-        c.radius_label.clone(),
-        (-0.98 * lim, -0.92 * lim),
-        (FAMILY, 14),
-    )))?;
+    draw_scale(&mut chart, c, r_max, lim)?;
     // Opaque, so adjacent wedges leave no seams.
     let fill = RGBColor(150, 190, 225).filled();
     let wedges = c.bins.iter().flat_map(|&(t0, t1, r)| {
@@ -114,5 +88,47 @@ where
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()?;
+    Ok(())
+}
+
+/// The radius scale: rings at a 1-2-5 step up to `r_max` with their labels, the axes through the centre
+/// and the axis and radius labels; the plot spans ±`lim`.
+fn draw_scale<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    c: &RoseChart,
+    r_max: f64,
+    lim: f64,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let grey = RGBColor(200, 200, 200);
+    let step = nice_step(r_max);
+    let mut k = 1.0;
+    while k * step <= 1.001 * r_max {
+        let r = k * step;
+        let ring: Vec<_> = (0..=120)
+            .map(|i| polar(2.0 * PI * i as f64 / 120.0, r, 1.0))
+            .collect();
+        chart.draw_series(LineSeries::new(ring, grey))?;
+        chart.draw_series(std::iter::once(Text::new(
+            format!("{}", trim(r)),
+            (0.02 * lim, -r),
+            (FAMILY, 13),
+        )))?;
+        k += 1.0;
+    }
+    chart.draw_series(LineSeries::new([(0.0, -lim), (0.0, lim)], grey))?;
+    chart.draw_series(LineSeries::new([(-lim, 0.0), (lim, 0.0)], grey))?;
+    chart.draw_series(std::iter::once(Text::new(
+        "loading axis (θ = 0)",
+        (0.03 * lim, 0.97 * lim),
+        (FAMILY, 14),
+    )))?;
+    chart.draw_series(std::iter::once(Text::new(
+        c.radius_label.clone(),
+        (-0.98 * lim, -0.92 * lim),
+        (FAMILY, 14),
+    )))?;
     Ok(())
 }

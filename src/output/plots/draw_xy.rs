@@ -5,6 +5,7 @@ use super::chart::{Series, Style, XyChart};
 use super::font::FAMILY;
 use super::render::DrawResult;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 /// Colours of successive series (colour-blind-safe "tab10" order).
@@ -64,19 +65,7 @@ where
     DB::ErrorType: 'static,
 {
     let data: Vec<Vec<(f64, f64)>> = c.series.iter().map(|s| transformed(s, c.log_x)).collect();
-    let all = || data.iter().flatten();
-    let (x0, x1) = match (c.x_range, c.log_x) {
-        (Some((a, b)), false) => (a, b),
-        (Some((a, b)), true) => (a.max(f64::MIN_POSITIVE).log10(), b.log10()),
-        (None, false) => padded_range(all().map(|p| p.0), 0.02),
-        (None, true) => {
-            let (a, b) = padded_range(all().map(|p| p.0), 0.0);
-            (a.floor(), b.ceil().max(a.floor() + 1.0))
-        }
-    };
-    let (y0, y1) = c
-        .y_range
-        .unwrap_or_else(|| padded_range(all().map(|p| p.1), 0.05));
+    let ((x0, x1), (y0, y1)) = axis_ranges(c, &data);
     let mut chart = ChartBuilder::on(root)
         .caption(&c.title, (FAMILY, 24))
         .margin(16)
@@ -104,8 +93,48 @@ where
         mesh.x_labels(n_decades + 1);
     }
     mesh.draw()?;
+    if draw_series(&mut chart, c, &data)? {
+        chart
+            .configure_series_labels()
+            .label_font((FAMILY, 15))
+            .position(legend_corner(&data, (x0, x1), (y0, y1)))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// The x and y ranges of the plot (x in log10 space on a logarithmic axis): the chart's own, else the
+/// data's, padded; a logarithmic axis spans whole decades.
+fn axis_ranges(c: &XyChart, data: &[Vec<(f64, f64)>]) -> ((f64, f64), (f64, f64)) {
+    let all = || data.iter().flatten();
+    let x = match (c.x_range, c.log_x) {
+        (Some((a, b)), false) => (a, b),
+        (Some((a, b)), true) => (a.max(f64::MIN_POSITIVE).log10(), b.log10()),
+        (None, false) => padded_range(all().map(|p| p.0), 0.02),
+        (None, true) => {
+            let (a, b) = padded_range(all().map(|p| p.0), 0.0);
+            (a.floor(), b.ceil().max(a.floor() + 1.0))
+        }
+    };
+    let y = c
+        .y_range
+        .unwrap_or_else(|| padded_range(all().map(|p| p.1), 0.05));
+    (x, y)
+}
+
+/// Draws every series of `c` (points `data`, already transformed); whether any has a legend label.
+fn draw_series<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    c: &XyChart,
+    data: &[Vec<(f64, f64)>],
+) -> Result<bool, Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
     let mut any_label = false;
-    for (k, (s, pts)) in c.series.iter().zip(&data).enumerate() {
+    for (k, (s, pts)) in c.series.iter().zip(data).enumerate() {
         let colour = PALETTE[s.colour.unwrap_or(k) % PALETTE.len()];
         let style = colour.stroke_width(2);
         let line_key = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 22, y)], style);
@@ -138,16 +167,7 @@ where
             chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))?;
         }
     }
-    if any_label {
-        chart
-            .configure_series_labels()
-            .label_font((FAMILY, 15))
-            .position(legend_corner(&data, (x0, x1), (y0, y1)))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()?;
-    }
-    Ok(())
+    Ok(any_label)
 }
 
 /// The plot corner that the data crowd least (lines sampled along their segments), for the legend.
