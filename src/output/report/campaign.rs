@@ -52,9 +52,9 @@ fn job_folder(dir: &Path, job: &str) -> Option<PathBuf> {
         .find(|p| p.join("series.csv").is_file())
 }
 
+/// campaign.csv (and the jobs' folders under `dir`): strength envelopes, state figures, the curves of the
+/// jobs, their desaturation tests, and the table of tests.
 pub fn campaign_figures(dir: &Path, t: &Table) -> Result<(Vec<ReportFigure>, String), ReportError> {
-    let mut figs = Vec::new();
-    let mut html = String::new();
     // Tests of the extra matrix axes of a campaign (column `variant`) are grouped apart.
     let dens: Vec<String> = t
         .text("density")
@@ -69,13 +69,30 @@ pub fn campaign_figures(dir: &Path, t: &Table) -> Result<(Vec<ReportFigure>, Str
         })
         .collect();
     let groups = group_by(&dens);
+    let (mut figs, mut html) = envelopes(t, &groups)?;
+    figs.extend(state_figures(t, &dens)?);
+    figs.extend(curves_of_jobs(dir, t, &groups)?);
+    let (desat_figs, desat_html) = desaturation_jobs(dir)?;
+    figs.extend(desat_figs);
+    html.push_str(&tests_table(t, &dens)?);
+    html.push_str(&desat_html);
+    Ok((figs, html))
+}
+
+/// Strength envelopes at the peak and residual states per group of tests: figures and a table of the fits.
+fn envelopes(
+    t: &Table,
+    groups: &[(String, Vec<usize>)],
+) -> Result<(Vec<ReportFigure>, String), ReportError> {
+    let mut figs = Vec::new();
+    let mut html = String::new();
     let mut fit_rows = Vec::new();
     for (state, p, q) in [
         ("peak", "p_peak", "peak_q"),
         ("residual", "p_residual", "residual_q"),
     ] {
         let mut env = Vec::new();
-        for (d, rows) in &groups {
+        for (d, rows) in groups {
             let pts = t.pairs(p, q, |k| rows.contains(&k))?;
             if pts.is_empty() {
                 continue;
@@ -116,6 +133,13 @@ pub fn campaign_figures(dir: &Path, t: &Table) -> Result<(Vec<ReportFigure>, Str
             &fit_rows,
         ));
     }
+    Ok((figs, html))
+}
+
+/// The residual coordination number against suction and χ against Sr over the campaign's tests; `dens`
+/// is each test's density group.
+fn state_figures(t: &Table, dens: &[String]) -> Result<Vec<ReportFigure>, ReportError> {
+    let mut figs = Vec::new();
     let s3 = t.num("sigma3")?;
     let keys: Vec<String> = (0..t.rows.len())
         .map(|k| {
@@ -162,9 +186,12 @@ pub fn campaign_figures(dir: &Path, t: &Table) -> Result<(Vec<ReportFigure>, Str
             chart: figures::chi_sr(&chi),
         });
     }
-    figs.extend(curves_of_jobs(dir, t, &groups)?);
-    let (desat_figs, desat_html) = desaturation_jobs(dir)?;
-    figs.extend(desat_figs);
+    Ok(figs)
+}
+
+/// The table of tests, one row per campaign.csv row; `dens` is each test's density group.
+fn tests_table(t: &Table, dens: &[String]) -> Result<String, ReportError> {
+    let mut html = String::new();
     let data: Vec<_> = TEST_TABLE
         .iter()
         .map(|(column, _, _)| t.num(column))
@@ -186,8 +213,7 @@ pub fn campaign_figures(dir: &Path, t: &Table) -> Result<(Vec<ReportFigure>, Str
     headings.extend(TEST_TABLE.iter().map(|(_, heading, _)| *heading));
     html.push_str("<h3>Tests</h3>\n");
     html.push_str(&table(&headings, &rows));
-    html.push_str(&desat_html);
-    Ok((figs, html))
+    Ok(html)
 }
 
 /// The report's table of tests: a campaign.csv column by name, its heading, and the factor from the

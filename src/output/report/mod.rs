@@ -76,45 +76,9 @@ pub fn build_report(dir: &Path) -> Result<Report, ReportError> {
     }
     let summary = read_summary(dir)?;
     let mut figures = Vec::new();
-    let mut results = String::new();
+    let mut results = summary_tables(summary.as_ref());
     let mut notes = Vec::new();
-
-    if let Some(fin) = summary.as_ref().and_then(|s| s.final_values.as_ref()) {
-        let rows: Vec<Vec<String>> = fin
-            .iter()
-            .map(|(k, v)| {
-                vec![
-                    k.clone(),
-                    v.as_f64()
-                        .map_or_else(|| v.to_string(), |x| html::sig(x, 7)),
-                ]
-            })
-            .collect();
-        results.push_str("<h3>Final state</h3>\n");
-        results.push_str(&html::table(&["quantity (SI units)", "value"], &rows));
-    }
     let fit = summary.as_ref().and_then(|s| s.swcc_fit);
-    if let Some(f) = &fit {
-        results.push_str("<h3>Water-retention curve (van Genuchten fit)</h3>\n");
-        results.push_str(&html::table(
-            &[
-                "α (1/kPa)",
-                "n",
-                "m",
-                "R²",
-                "air-entry value (kPa)",
-                "residual suction (kPa)",
-            ],
-            &[vec![
-                num(f.alpha * 1e3),
-                num(f.n),
-                num(f.m),
-                num(f.r2),
-                num(f.air_entry * 1e-3),
-                num(f.residual_suction * 1e-3),
-            ]],
-        ));
-    }
     match data::Table::read(&dir.join("series.csv"))? {
         Some(t) => {
             let (f, h) = run::series_figures(&t)?;
@@ -143,6 +107,78 @@ pub fn build_report(dir: &Path) -> Result<Report, ReportError> {
     }
     figures.extend(snap_figs);
 
+    let (fig_list, fig_html) = write_figures(dir, &figures)?;
+
+    let mut page = page_head(dir, summary.as_ref(), &notes);
+    if !results.is_empty() {
+        section(&mut page, "results", "Key results", &results);
+    }
+    if !campaign_html.is_empty() {
+        section(&mut page, "campaign", "Campaign", &campaign_html);
+    }
+    if !desat_html.is_empty() {
+        section(&mut page, "desaturation", "Desaturation test", &desat_html);
+    }
+    if !figures.is_empty() {
+        section(
+            &mut page,
+            "figures",
+            "Figures",
+            &format!("{fig_list}{fig_html}"),
+        );
+    }
+    let scenario_html = scenario_html(summary.as_ref());
+    section(&mut page, "scenario", "Resolved scenario", &scenario_html);
+    page.push_str("</body>\n</html>\n");
+    Ok(Report {
+        html: page,
+        figures,
+    })
+}
+
+/// The tables of summary.json: the final state and the van Genuchten fit of the water-retention curve.
+fn summary_tables(summary: Option<&Summary>) -> String {
+    let mut results = String::new();
+    if let Some(fin) = summary.and_then(|s| s.final_values.as_ref()) {
+        let rows: Vec<Vec<String>> = fin
+            .iter()
+            .map(|(k, v)| {
+                vec![
+                    k.clone(),
+                    v.as_f64()
+                        .map_or_else(|| v.to_string(), |x| html::sig(x, 7)),
+                ]
+            })
+            .collect();
+        results.push_str("<h3>Final state</h3>\n");
+        results.push_str(&html::table(&["quantity (SI units)", "value"], &rows));
+    }
+    if let Some(f) = summary.and_then(|s| s.swcc_fit.as_ref()) {
+        results.push_str("<h3>Water-retention curve (van Genuchten fit)</h3>\n");
+        results.push_str(&html::table(
+            &[
+                "α (1/kPa)",
+                "n",
+                "m",
+                "R²",
+                "air-entry value (kPa)",
+                "residual suction (kPa)",
+            ],
+            &[vec![
+                num(f.alpha * 1e3),
+                num(f.n),
+                num(f.m),
+                num(f.r2),
+                num(f.air_entry * 1e-3),
+                num(f.residual_suction * 1e-3),
+            ]],
+        ));
+    }
+    results
+}
+
+/// Writes each figure as `dir/plots/<id>.png` and `.svg`; the page's list of figures and the figures' HTML.
+fn write_figures(dir: &Path, figures: &[ReportFigure]) -> Result<(String, String), ReportError> {
     let plots_dir = dir.join("plots");
     if !figures.is_empty() {
         std::fs::create_dir_all(&plots_dir).map_err(|source| ReportError::Io {
@@ -172,7 +208,11 @@ pub fn build_report(dir: &Path) -> Result<Report, ReportError> {
         ));
     }
     fig_list.push_str("</ol>\n");
+    Ok((fig_list, fig_html))
+}
 
+/// The page up to its sections: head, title, where the results come from, what was not found.
+fn page_head(dir: &Path, summary: Option<&Summary>, notes: &[&str]) -> String {
     let mut page = String::new();
     let _ = write!(
         page,
@@ -181,7 +221,6 @@ pub fn build_report(dir: &Path) -> Result<Report, ReportError> {
         style = html::STYLE
     );
     let version = summary
-        .as_ref()
         .and_then(|s| s.version.as_ref())
         .map(|v| v.as_str().map_or_else(|| v.to_string(), str::to_string));
     let _ = writeln!(
@@ -198,37 +237,19 @@ pub fn build_report(dir: &Path) -> Result<Report, ReportError> {
             escape(&notes.join(", "))
         );
     }
-    if !results.is_empty() {
-        section(&mut page, "results", "Key results", &results);
-    }
-    if !campaign_html.is_empty() {
-        section(&mut page, "campaign", "Campaign", &campaign_html);
-    }
-    if !desat_html.is_empty() {
-        section(&mut page, "desaturation", "Desaturation test", &desat_html);
-    }
-    if !figures.is_empty() {
-        section(
-            &mut page,
-            "figures",
-            "Figures",
-            &format!("{fig_list}{fig_html}"),
-        );
-    }
-    let scenario = summary.as_ref().and_then(|s| s.scenario.as_ref());
-    let scenario_html = match scenario {
+    page
+}
+
+/// The resolved scenario of summary.json as pretty JSON, or a note that there is none.
+fn scenario_html(summary: Option<&Summary>) -> String {
+    let scenario = summary.and_then(|s| s.scenario.as_ref());
+    match scenario {
         Some(v) => format!(
             "<pre>{}</pre>\n",
             escape(&serde_json::to_string_pretty(v).unwrap_or_default())
         ),
         None => "<p class=\"note\">No scenario recorded (summary.json missing or without <code>scenario</code>).</p>\n".into(),
-    };
-    section(&mut page, "scenario", "Resolved scenario", &scenario_html);
-    page.push_str("</body>\n</html>\n");
-    Ok(Report {
-        html: page,
-        figures,
-    })
+    }
 }
 
 /// Write `dir/report.html` (and the figures under `dir/plots/`); returns the page's path.

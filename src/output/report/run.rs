@@ -79,38 +79,7 @@ pub fn series_figures(t: &Table) -> Result<(Vec<ReportFigure>, String), ReportEr
                 figures::void_ratio_axial(&e),
             ));
         }
-        let (q_col, p_col, a_col) = (t.num("q")?, t.num("mean_contact_stress")?, axial);
-        let mut rows = Vec::new();
-        for (name, idx) in &tri {
-            let pts: Vec<_> = idx
-                .iter()
-                .filter_map(|&k| Some((a_col[k]?, q_col[k]?, p_col[k]?)))
-                .collect();
-            if let Some(sp) = peak_and_residual(&pts) {
-                rows.push(vec![
-                    name.clone(),
-                    num(sp.peak_q * 1e-3),
-                    num(sp.peak_axial_strain * 100.0),
-                    num(sp.p_peak * 1e-3),
-                    num(sp.residual_q * 1e-3),
-                    num(sp.p_residual * 1e-3),
-                ]);
-            }
-        }
-        if !rows.is_empty() {
-            html.push_str("<h3>Triaxial strength</h3>\n");
-            html.push_str(&table(
-                &[
-                    "stage",
-                    "peak q (kPa)",
-                    "at εa (%)",
-                    "p^c at peak (kPa)",
-                    "residual q (kPa)",
-                    "residual p^c (kPa)",
-                ],
-                &rows,
-            ));
-        }
+        html.push_str(&strength_table(t, &tri, &axial)?);
     }
     let all = stages(t, |_| true);
     let e_step = curves(t, &all, "step", "void_ratio")?;
@@ -138,6 +107,48 @@ pub fn series_figures(t: &Table) -> Result<(Vec<ReportFigure>, String), ReportEr
     Ok((figs, html))
 }
 
+/// The peak and residual of each triaxial stage `tri` as an HTML table under a heading; empty without one.
+fn strength_table(
+    t: &Table,
+    tri: &[(String, Vec<usize>)],
+    axial: &[Option<f64>],
+) -> Result<String, ReportError> {
+    let (q_col, p_col) = (t.num("q")?, t.num("mean_contact_stress")?);
+    let mut rows = Vec::new();
+    for (name, idx) in tri {
+        let pts: Vec<_> = idx
+            .iter()
+            .filter_map(|&k| Some((axial[k]?, q_col[k]?, p_col[k]?)))
+            .collect();
+        if let Some(sp) = peak_and_residual(&pts) {
+            rows.push(vec![
+                name.clone(),
+                num(sp.peak_q * 1e-3),
+                num(sp.peak_axial_strain * 100.0),
+                num(sp.p_peak * 1e-3),
+                num(sp.residual_q * 1e-3),
+                num(sp.p_residual * 1e-3),
+            ]);
+        }
+    }
+    let mut html = String::new();
+    if !rows.is_empty() {
+        html.push_str("<h3>Triaxial strength</h3>\n");
+        html.push_str(&table(
+            &[
+                "stage",
+                "peak q (kPa)",
+                "at εa (%)",
+                "p^c at peak (kPa)",
+                "residual q (kPa)",
+                "residual p^c (kPa)",
+            ],
+            &rows,
+        ));
+    }
+    Ok(html)
+}
+
 fn xy_step(title: &str, y_label: &str, curves: &[Curve], y_scale: f64) -> Chart {
     Chart::Xy(XyChart {
         title: title.into(),
@@ -162,14 +173,7 @@ pub fn desaturation_figures(
     fit: Option<&SwccSummary>,
 ) -> Result<(Vec<ReportFigure>, String), ReportError> {
     let mut figs = Vec::new();
-    let one = |y: &str, label: &str| -> Result<Vec<Curve>, ReportError> {
-        let pts = t.pairs("suction", y, |_| true)?;
-        Ok(if pts.is_empty() {
-            vec![]
-        } else {
-            vec![Curve::new(label, pts)]
-        })
-    };
+    let one = |y: &str, label: &str| suction_curve(t, y, label);
     let ev = one("volumetric_strain", "desaturation")?;
     if !ev.is_empty() {
         figs.push(fig(
@@ -216,6 +220,25 @@ pub fn desaturation_figures(
             figures::chi_sr(&chi),
         ));
     }
+    figs.extend(grain_scale_figures(t)?);
+    Ok((figs, desaturation_table(t)?))
+}
+
+/// Column `y` of desaturation.csv against suction as one curve `label`; none when the column is empty.
+fn suction_curve(t: &Table, y: &str, label: &str) -> Result<Vec<Curve>, ReportError> {
+    let pts = t.pairs("suction", y, |_| true)?;
+    Ok(if pts.is_empty() {
+        vec![]
+    } else {
+        vec![Curve::new(label, pts)]
+    })
+}
+
+/// desaturation.csv's grain-scale columns against suction: coordination, capillary forces, bridges,
+/// mean stresses.
+fn grain_scale_figures(t: &Table) -> Result<Vec<ReportFigure>, ReportError> {
+    let mut figs = Vec::new();
+    let one = |y: &str, label: &str| suction_curve(t, y, label);
     let mut z = Vec::new();
     for (col, label) in [
         ("z", "Z"),
@@ -272,6 +295,11 @@ pub fn desaturation_figures(
             figures::against_suction("Mean stresses", "mean stress (kPa)", &stress, 1e-3),
         ));
     }
+    Ok(figs)
+}
+
+/// desaturation.csv's key columns, one row per suction, as an HTML table.
+fn desaturation_table(t: &Table) -> Result<String, ReportError> {
     let cols = [
         "suction",
         "volumetric_strain",
@@ -314,7 +342,7 @@ pub fn desaturation_figures(
         ],
         &rows,
     );
-    Ok((figs, html))
+    Ok(html)
 }
 
 /// Per snapshot: force histograms and rose diagrams; a table of the key numbers.
