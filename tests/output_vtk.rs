@@ -8,6 +8,7 @@ use std::process::Command;
 use unsatdem::analysis::{AnalysisOptions, analyse};
 use unsatdem::output::snapshot_files::write_snapshot;
 use unsatdem::output::vtk::{CAP_ARRAYS, CONTACT_ARRAYS, CapMesh, PARTICLE_ARRAYS, read_pvd};
+use unsatdem::snapshot::Snapshot;
 
 /// A Python interpreter that imports `vtk`, or None (the test then says it is skipped; under CI it
 /// fails instead, since CI installs python3-vtk9).
@@ -160,9 +161,31 @@ fn vtk_files_read_back_in_vtk() {
     let got = read_back(&py, &files);
     let key = |p: &Path| p.to_str().unwrap().to_string();
     let snap = analysis_support::wetted_lattice();
-    let n = snap.positions.len();
+    check_particles(&got[key(&files[0])], &snap);
+    check_contacts(&got[key(&files[1])], &snap);
+    check_caps(&got[key(&files[2])], &snap);
+    let (n, nw) = (snap.positions.len(), snap.wall_contacts.len());
+    // The dry snapshot writes an empty but valid caps file.
+    assert_eq!(got[key(&files[3])]["points"], 0);
+    assert_eq!(got[key(&files[3])]["errors"], 0);
 
-    let p = &got[key(&files[0])];
+    for (pvd, points) in [(4usize, n), (5, n + nw)] {
+        let sets = got[key(&files[pvd])]["datasets"]
+            .as_array()
+            .unwrap()
+            .clone();
+        assert_eq!(sets.len(), 2, "{}", files[pvd].display());
+        assert_eq!(sets[0]["points"], points);
+        assert!(sets[0]["timestep"].as_f64().unwrap() < sets[1]["timestep"].as_f64().unwrap());
+    }
+    let entries = read_pvd(&files[4]).unwrap();
+    assert_eq!(entries[1].file, "snapshots/s1/particles.vtp");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// particles.vtp of the wetted lattice, as the reader saw it: counts, arrays, bounds and value ranges.
+fn check_particles(p: &serde_json::Value, snap: &Snapshot) {
+    let n = snap.positions.len();
     assert_eq!(p["errors"], 0);
     assert_eq!(p["points"], n);
     assert_eq!(p["verts"], n);
@@ -201,8 +224,11 @@ fn vtk_files_read_back_in_vtk() {
     let (_, wf_max) = range(p, "point_arrays", "wetted_fraction");
     assert!((wf_max - 0.6).abs() < 1e-12, "centre: 6 caps × 0.1");
     assert_eq!(range(p, "point_arrays", "fully_wetted"), (0.0, 1.0));
+}
 
-    let c = &got[key(&files[1])];
+/// contacts.vtp of the wetted lattice: one line per contact and wall contact, forces and branch lengths.
+fn check_contacts(c: &serde_json::Value, snap: &Snapshot) {
+    let n = snap.positions.len();
     let (nc, nw) = (snap.contacts.len(), snap.wall_contacts.len());
     assert_eq!(c["errors"], 0);
     assert_eq!(c["points"], n + nw);
@@ -217,8 +243,10 @@ fn vtk_files_read_back_in_vtk() {
     let (_, got_max) = range(c, "cell_arrays", "normal_force");
     assert!((got_max - f_max).abs() <= 1e-15 * f_max);
     assert_eq!(range(c, "cell_arrays", "branch_length").1, 39.9e-6);
+}
 
-    let k = &got[key(&files[2])];
+/// caps.vtp of the wetted lattice: one cap mesh per wetted side of every bridge that is not ruptured.
+fn check_caps(k: &serde_json::Value, snap: &Snapshot) {
     let mesh = CapMesh::default();
     let wetting = snap
         .capillary
@@ -233,22 +261,6 @@ fn vtk_files_read_back_in_vtk() {
     assert_eq!(k["polys"], 2 * wetting * mesh.triangles_per_cap());
     assert_eq!(names(&k["cell_order"]), CAP_ARRAYS);
     assert_eq!(range(k, "cell_arrays", "model"), (0.0, 1.0));
-    // The dry snapshot writes an empty but valid caps file.
-    assert_eq!(got[key(&files[3])]["points"], 0);
-    assert_eq!(got[key(&files[3])]["errors"], 0);
-
-    for (pvd, points) in [(4usize, n), (5, n + nw)] {
-        let sets = got[key(&files[pvd])]["datasets"]
-            .as_array()
-            .unwrap()
-            .clone();
-        assert_eq!(sets.len(), 2, "{}", files[pvd].display());
-        assert_eq!(sets[0]["points"], points);
-        assert!(sets[0]["timestep"].as_f64().unwrap() < sets[1]["timestep"].as_f64().unwrap());
-    }
-    let entries = read_pvd(&files[4]).unwrap();
-    assert_eq!(entries[1].file, "snapshots/s1/particles.vtp");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 const PARAVIEW: &str = r#"

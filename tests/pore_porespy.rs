@@ -128,6 +128,29 @@ fn compare_faces(label: &str, c: &PmCurve, refs: &[Row]) {
     }
 }
 
+/// The solid area sampled at the lowest suction (Sr = 1) against the packing's analytic area in the box.
+fn check_solid_area(packing: &str, tag: &str, none: &PmCurve) {
+    let analytic = meta()[packing]["solid_surface_area_in_box_m2"]
+        .as_f64()
+        .unwrap();
+    let area_err = none.solid_area / analytic - 1.0;
+    println!(
+        "{tag}: solid area at Sr = 1: sampled {:.5e} m², analytic {analytic:.5e} m² ({:+.2} %), \
+         voxel faces {:.5e} m² (× {:.3})",
+        none.solid_area,
+        100.0 * area_err,
+        none.solid_area_faces,
+        none.solid_area_faces / analytic
+    );
+    // The sampled interface area at the lowest suction (Sr = 1 there) is the solid area.
+    assert_eq!(none.steps[0].sr_voxel, 1.0);
+    assert!((none.steps[0].interface_area - none.solid_area).abs() <= 1e-12 * none.solid_area);
+    assert!(
+        area_err.abs() <= 0.02,
+        "{tag}: solid area off by {area_err}"
+    );
+}
+
 /// All checks of one (packing, voxel).
 fn check(packing: &str, voxel: &str, drainage_tol: f64) {
     let h: f64 = voxel.parse().unwrap();
@@ -184,21 +207,7 @@ fn check(packing: &str, voxel: &str, drainage_tol: f64) {
     for (a, b) in thick.steps.iter().zip(&none.steps) {
         assert!(a.liquid_voxels <= b.liquid_voxels, "{} Pa", a.suction);
     }
-    let analytic = meta()[packing]["solid_surface_area_in_box_m2"]
-        .as_f64()
-        .unwrap();
-    let area_err = none.solid_area / analytic - 1.0;
-    println!(
-        "{tag}: solid area at Sr = 1: sampled {:.5e} m², analytic {analytic:.5e} m² ({:+.2} %), \
-         voxel faces {:.5e} m² (× {:.3})",
-        none.solid_area,
-        100.0 * area_err,
-        none.solid_area_faces,
-        none.solid_area_faces / analytic
-    );
-    // The sampled interface area at the lowest suction (Sr = 1 there) is the solid area.
-    assert_eq!(none.steps[0].sr_voxel, 1.0);
-    assert!((none.steps[0].interface_area - none.solid_area).abs() <= 1e-12 * none.solid_area);
+    check_solid_area(packing, &tag, &none);
     assert!(e6 <= 1e-3, "{tag}: max |dSr| vs ref_hm_in6 = {e6}");
     assert!(e1 <= 1e-3, "{tag}: max |dSr| vs ref_hm_in1 = {e1}");
     assert!(
@@ -208,10 +217,6 @@ fn check(packing: &str, voxel: &str, drainage_tol: f64) {
     assert!(
         dn <= drainage_tol,
         "{tag}: max |dSr| vs ps_drainage_noaccess = {dn}"
-    );
-    assert!(
-        area_err.abs() <= 0.02,
-        "{tag}: solid area off by {area_err}"
     );
     let mut by_mode = BTreeMap::new();
     by_mode.insert("ref_hm_in6", e6);
