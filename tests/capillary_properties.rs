@@ -4,7 +4,7 @@ use glam::DVec3;
 use proptest::prelude::*;
 use std::f64::consts::PI;
 use unsatdem::capillary::{
-    Cap, Kernels, Lattice, LatticeScratch, LineCap, hemisphere_caps, lattice_interface,
+    Cap, InstructionSet, Lattice, LatticeScratch, LineCap, hemisphere_caps, lattice_interface,
     lattice_interface_in, lattice_interface_with, meniscus_radius, toroidal_bridge,
     toroidal_curvature, toroidal_roots, triangle_angles,
 };
@@ -124,7 +124,7 @@ proptest! {
         let mut a = LatticeScratch::new(&lat);
         let mut b = LatticeScratch::new(&lat);
         let x = lattice_interface_in(&mut a, &lat, &caps, 1e-5, 5e4, GAMMA, rule);
-        for k in Kernels::available() {
+        for k in InstructionSet::available() {
             let y = lattice_interface_with(k, &mut b, &lat, &caps, 1e-5, 5e4, GAMMA, rule);
             prop_assert_eq!(x, y, "{:?}", k);
         }

@@ -8,8 +8,8 @@
 //! bitwise the same result.
 
 use super::kernels::{
-    self, CAP_BITS, CAP_MASK, CHUNK, CapAxes, CapTest, LANES, LineList, MANY, PointSums,
-    TangentSums, sin_of,
+    Build, CAP_BITS, CAP_MASK, CapAxes, CapTest, INDEX_ROOM, InstructionSet, KernelWork, LANES,
+    LATTICE_RUN, LatticeKernels, LineList, MANY, PointSums, TangentSums, sin_of, sum_tail,
 };
 use super::lattice::{ACOS_PAD, Lattice, Span, acos_approx};
 use super::{Cap, LineCap, ParticleInterface};
@@ -34,6 +34,7 @@ pub struct LatticeScratch {
 }
 
 impl LatticeScratch {
+    /// Working memory for integrating on `lattice`.
     pub fn new(lattice: &Lattice) -> Self {
         Self {
             state: vec![0; lattice.len()],
@@ -42,7 +43,7 @@ impl LatticeScratch {
             spans: Vec::new(),
             axes: CapAxes::default(),
             lines: LineList::new(lattice.len()),
-            multi: vec![0; lattice.len() + kernels::INDEX_ROOM],
+            multi: vec![0; lattice.len() + INDEX_ROOM],
         }
     }
 }
@@ -75,24 +76,12 @@ pub fn lattice_interface(
 
 /// One particle's problem: its caps and the physical constants.
 #[derive(Clone, Copy)]
-struct Job<'a> {
+struct ParticleProblem<'a> {
     caps: &'a [Cap],
     radius: f64,
     suction: f64,
     gamma: f64,
     line_cap: LineCap,
-}
-
-impl<'a> Job<'a> {
-    fn new(caps: &'a [Cap], radius: f64, suction: f64, gamma: f64, line_cap: LineCap) -> Self {
-        Self {
-            caps,
-            radius,
-            suction,
-            gamma,
-            line_cap,
-        }
-    }
 }
 
 /// The wetted interface of a particle of radius `radius` with caps `caps` (cap axes are unit vectors),
@@ -107,53 +96,28 @@ pub fn lattice_interface_in(
     gamma: f64,
     line_cap: LineCap,
 ) -> ParticleInterface {
-    let job = Job::new(caps, radius, suction, gamma, line_cap);
-    integrate(scratch, lattice, job, Kernels::best())
+    let problem = ParticleProblem {
+        caps,
+        radius,
+        suction,
+        gamma,
+        line_cap,
+    };
+    Build::best().run(LatticePass {
+        scratch,
+        lattice,
+        problem,
+    })
 }
 
-/// Which build of the two hot loops runs (all give bitwise the same results), ordered narrowest first.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Kernels {
-    /// The baseline instruction set (SSE2 on x86-64).
-    Baseline,
-    /// AVX2, four points per vector.
-    Avx2,
-    /// AVX-512F, eight points per vector.
-    Avx512,
-}
-
-impl Kernels {
-    /// The widest build this CPU runs (the detection result is cached by std).
-    pub fn best() -> Self {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                return Kernels::Avx512;
-            }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                return Kernels::Avx2;
-            }
-        }
-        Kernels::Baseline
-    }
-
-    /// Every build this CPU runs, narrowest first.
-    pub fn available() -> Vec<Self> {
-        [Kernels::Baseline, Kernels::Avx2, Kernels::Avx512]
-            .into_iter()
-            .filter(|&k| k <= Self::best())
-            .collect()
-    }
-}
-
-/// `lattice_interface_in` with the given build of the hot loops, which must be one of
-/// `Kernels::available()` (to check that the builds agree).
+/// `lattice_interface_in` with the kernels of instruction set `set`, which must be one of
+/// `InstructionSet::available()` (to check that the builds agree).
 ///
 /// # Panics
-/// If this CPU cannot run `kernels`.
+/// If this CPU cannot run `set`.
 #[allow(clippy::too_many_arguments)]
 pub fn lattice_interface_with(
-    kernels: Kernels,
+    set: InstructionSet,
     scratch: &mut LatticeScratch,
     lattice: &Lattice,
     caps: &[Cap],
@@ -162,9 +126,35 @@ pub fn lattice_interface_with(
     gamma: f64,
     line_cap: LineCap,
 ) -> ParticleInterface {
-    assert!(kernels <= Kernels::best(), "{kernels:?} cannot run here");
-    let job = Job::new(caps, radius, suction, gamma, line_cap);
-    integrate(scratch, lattice, job, kernels)
+    let build = Build::of(set).unwrap_or_else(|| panic!("{set:?} cannot run here"));
+    let problem = ParticleProblem {
+        caps,
+        radius,
+        suction,
+        gamma,
+        line_cap,
+    };
+    build.run(LatticePass {
+        scratch,
+        lattice,
+        problem,
+    })
+}
+
+/// One particle's lattice integration, as the work of one build of the kernels (chosen once per particle).
+struct LatticePass<'a> {
+    scratch: &'a mut LatticeScratch,
+    lattice: &'a Lattice,
+    problem: ParticleProblem<'a>,
+}
+
+impl KernelWork for LatticePass<'_> {
+    type Output = ParticleInterface;
+
+    #[inline(always)]
+    fn run<K: LatticeKernels>(self, kernels: K) -> ParticleInterface {
+        integrate(kernels, self.scratch, self.lattice, self.problem)
+    }
 }
 
 /// α = atan2(|u × n|, u·n), accurate at every angle (model.md §3.5).
@@ -172,13 +162,15 @@ fn angle(u: DVec3, n: DVec3) -> f64 {
     u.cross(n).length().atan2(u.dot(n))
 }
 
-fn integrate(
+/// The lattice integration of `problem` with `kernels` (model.md §3.5–3.6).
+#[inline(always)]
+fn integrate<K: LatticeKernels>(
+    kernels: K,
     scratch: &mut LatticeScratch,
     lattice: &Lattice,
-    job: Job,
-    build: Kernels,
+    problem: ParticleProblem,
 ) -> ParticleInterface {
-    let caps = job.caps;
+    let caps = problem.caps;
     if caps.is_empty() {
         return ParticleInterface::default();
     }
@@ -186,6 +178,17 @@ fn integrate(
     let p = lattice.len();
     assert_eq!(scratch.state.len(), p, "scratch built for another lattice");
     let delta = half_spacing_angle(p);
+    cap_tests(scratch, caps, delta);
+    apply_caps(kernels, scratch, lattice, delta);
+    let points = point_sums(kernels, scratch, lattice);
+    let (sum_tau, sum_ut) = tangent_sums(kernels, scratch, points.nl, problem.line_cap);
+    interface(&problem, p, &points, sum_tau, sum_ut)
+}
+
+/// The classification thresholds of every cap (`scratch.caps`) and the sine and cosine of its reach θ + δ
+/// (`scratch.reach`), δ the half spacing.
+#[inline(always)]
+fn cap_tests(scratch: &mut LatticeScratch, caps: &[Cap], delta: f64) {
     let (sd, cd) = delta.sin_cos();
     scratch.caps.clear();
     scratch.reach.clear();
@@ -210,8 +213,17 @@ fn integrate(
         });
         scratch.reach.push((st * cd + ct * sd, ct * cd - st * sd));
     }
+}
+
+/// Every cap applied to the lattice points within its reach (the states in `scratch.state`).
+#[inline(always)]
+fn apply_caps<K: LatticeKernels>(
+    kernels: K,
+    scratch: &mut LatticeScratch,
+    lattice: &Lattice,
+    delta: f64,
+) {
     let (xs, ys, zs) = (&lattice.x[..], &lattice.y[..], &lattice.z[..]);
-    let state = &mut scratch.state[..];
     for (k, c) in scratch.caps.iter().enumerate() {
         scratch.spans.clear();
         let (sin_rho, cos_rho) = scratch.reach[k];
@@ -222,101 +234,110 @@ fn integrate(
             cos_rho,
             &mut scratch.spans,
         );
-        let pts = (&mut state[..], xs, ys, zs);
-        let spans = &scratch.spans[..];
-        match build {
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `build` is never above `Kernels::best()`, what the CPU supports.
-            Kernels::Avx512 => unsafe { kernels::avx512::apply_cap(pts, spans, c, k as u64) },
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: as above.
-            Kernels::Avx2 => unsafe { kernels::avx2::apply_cap(pts, spans, c, k as u64) },
-            _ => kernels::apply_cap(pts, spans, c, k as u64),
-        }
+        let pts = (&mut scratch.state[..], xs, ys, zs);
+        kernels.apply_cap(pts, &scratch.spans, c, k as u64);
     }
+}
 
-    // Weighted sum Σ w·u, w = 1 inside and ½ on the line (model.md §3.6), and the counts, in LANES interleaved
-    // partial sums (a fixed order). The states are cleared on the way; the line points are listed,
-    // ascending, for the tangent pass.
+/// The point sums' totals: Σ w·u, the points inside and on the line, and how many line points are listed.
+struct PointTotals {
+    sum_w: DVec3,
+    n_in: u64,
+    n_line: u64,
+    nl: usize,
+}
+
+/// The sum of 8 lanes in a fixed order.
+#[inline(always)]
+fn lane_sum(a: &[f64; LANES]) -> f64 {
+    ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]))
+}
+
+/// Weighted sum Σ w·u, w = 1 inside and ½ on the line (model.md §3.6), and the counts, in LANES interleaved
+/// partial sums (a fixed order). The states are cleared on the way; the line points are listed, ascending,
+/// for the tangent pass.
+#[inline(always)]
+fn point_sums<K: LatticeKernels>(
+    kernels: K,
+    scratch: &mut LatticeScratch,
+    lattice: &Lattice,
+) -> PointTotals {
+    let (xs, ys, zs) = (&lattice.x[..], &lattice.y[..], &lattice.z[..]);
+    let state = &mut scratch.state[..];
     let mut sums = PointSums::default();
-    let full = p / CHUNK * CHUNK;
-    let nl = {
-        let (st, x, y, z) = (&mut state[..full], &xs[..full], &ys[..full], &zs[..full]);
-        let lines = &mut scratch.lines;
-        let cs = lattice.chunk_sums();
-        match build {
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `build` is never above `Kernels::best()`, what the CPU supports.
-            Kernels::Avx512 => unsafe {
-                kernels::avx512::sum_points(&mut sums, st, x, y, z, cs, lines)
-            },
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: as above.
-            Kernels::Avx2 => unsafe {
-                kernels::avx2::sum_points(&mut sums, st, x, y, z, cs, lines)
-            },
-            _ => kernels::sum_points(&mut sums, st, x, y, z, cs, lines),
-        }
-    };
-    let nl = kernels::sum_tail(
+    let full = lattice.len() / LATTICE_RUN * LATTICE_RUN;
+    let nl = kernels.sum_points(
+        &mut sums,
+        &mut state[..full],
+        (&xs[..full], &ys[..full], &zs[..full]),
+        lattice.run_sums(),
+        &mut scratch.lines,
+    );
+    let nl = sum_tail(
         &mut sums,
         &mut state[full..],
         (&xs[full..], &ys[full..], &zs[full..]),
         &mut scratch.lines,
         nl,
     );
-    let lane_sum =
-        |a: &[f64; LANES]| ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
-    let sum_w = DVec3::new(lane_sum(&sums.x), lane_sum(&sums.y), lane_sum(&sums.z));
     let n_in: u64 = sums.inside.iter().sum();
-    // Inside implies reached, so the line count is reached − inside.
-    let n_line = sums.reached.iter().sum::<u64>() - n_in;
+    PointTotals {
+        sum_w: DVec3::new(lane_sum(&sums.x), lane_sum(&sums.y), lane_sum(&sums.z)),
+        n_in,
+        // Inside implies reached, so the line count is reached − inside.
+        n_line: sums.reached.iter().sum::<u64>() - n_in,
+        nl,
+    }
+}
 
+/// Σ τ and Σ u × τ over the first `nl` listed line points, each with the cap that `rule` gives it.
+#[inline(always)]
+fn tangent_sums<K: LatticeKernels>(
+    kernels: K,
+    scratch: &mut LatticeScratch,
+    nl: usize,
+    rule: LineCap,
+) -> (DVec3, DVec3) {
     // Tangents of the line points (model.md §3.6: τ = normalize(n_k − (u·n_k)·u), into the cap; not eq. B.3)
     // and u × τ, summed in LANES interleaved partial sums.
     scratch.axes.fill(&scratch.caps);
-    let mut t = TangentSums::default();
-    {
-        let (tests, rule) = (&scratch.caps[..], job.line_cap);
-        let choose = |u: DVec3, s: u64| {
-            let last = (s & CAP_MASK) as usize;
-            if s & MANY == 0 {
-                choose_of_two(tests, u, rule, ((s >> CAP_BITS) & CAP_MASK) as usize, last)
-            } else {
-                choose_line_cap(tests, u, rule, last)
-            }
-        };
-        let lines = &mut scratch.lines;
-        match build {
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `build` is never above `Kernels::best()`, what the CPU supports.
-            Kernels::Avx512 => unsafe {
-                let axes = &scratch.axes;
-                kernels::avx512::resolve_multi(lines, nl, &mut scratch.multi, axes, rule, choose)
-            },
-            _ => kernels::resolve_multi(lines, nl, choose),
+    let tests = &scratch.caps[..];
+    let choose = |u: DVec3, s: u64| {
+        let last = (s & CAP_MASK) as usize;
+        if s & MANY == 0 {
+            choose_of_two(tests, u, rule, ((s >> CAP_BITS) & CAP_MASK) as usize, last)
+        } else {
+            choose_line_cap(tests, u, rule, last)
         }
-    }
-    let (lines, axes) = (&scratch.lines, &scratch.axes);
-    match build {
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: `build` is never above `Kernels::best()`, what the CPU supports.
-        Kernels::Avx512 => unsafe { kernels::avx512::tangent_sums(&mut t, lines, nl, axes) },
-        _ => kernels::tangent_sums(&mut t, lines, nl, axes),
-    }
+    };
+    let (lines, axes) = (&mut scratch.lines, &scratch.axes);
+    kernels.resolve_multi(lines, nl, &mut scratch.multi, axes, rule, choose);
+    let mut t = TangentSums::default();
+    kernels.tangent_sums(&mut t, lines, nl, axes);
     let lanes3 =
         |a: &[[f64; LANES]; 3]| DVec3::new(lane_sum(&a[0]), lane_sum(&a[1]), lane_sum(&a[2]));
-    let (sum_tau, sum_ut) = (lanes3(&t.tau), lanes3(&t.u_tau));
+    (lanes3(&t.tau), lanes3(&t.u_tau))
+}
 
+/// The forces, torque and diagnostics of `problem` from the sums over a lattice of `p` points.
+#[inline(always)]
+fn interface(
+    problem: &ParticleProblem,
+    p: usize,
+    points: &PointTotals,
+    sum_tau: DVec3,
+    sum_ut: DVec3,
+) -> ParticleInterface {
+    let (n_in, n_line) = (points.n_in, points.n_line);
     // model.md §3.4: each point carries A = 4πR²/P and a line element l = √A.
-    let area_pt = 4.0 * PI * job.radius * job.radius / p as f64;
+    let area_pt = 4.0 * PI * problem.radius * problem.radius / p as f64;
     let l = area_pt.sqrt();
     // model.md §3.6: F_s = s·A·(Σ_inside u + ½·Σ_line u) (the printed eq. 8 has the opposite sign).
-    let pressure = job.suction * area_pt * sum_w;
+    let pressure = problem.suction * area_pt * points.sum_w;
     // model.md §3.6: F_γ = γ·l·Σ_line τ.
-    let tension = job.gamma * l * sum_tau;
+    let tension = problem.gamma * l * sum_tau;
     // model.md §3.6: T = Σ_line (R·u) × (γ·l·τ), a diagnostic (the exact torque is zero).
-    let torque = job.gamma * l * job.radius * sum_ut;
+    let torque = problem.gamma * l * problem.radius * sum_ut;
     ParticleInterface {
         force: pressure + tension,
         pressure,
@@ -325,7 +346,7 @@ fn integrate(
         // model.md §3.6 diagnostics: wetted area A·(N_in + ½·N_line), contact-line length l·N_line.
         area: area_pt * (n_in as f64 + 0.5 * n_line as f64),
         line_length: l * n_line as f64,
-        n_caps: caps.len() as u32,
+        n_caps: problem.caps.len() as u32,
         n_inside: n_in as u32,
         n_line: n_line as u32,
         fully_wetted: n_line == 0 && n_in as usize == p,

@@ -89,8 +89,8 @@ pub struct Lattice {
     bands: Vec<Band>,
     /// Per band and sector, the first sorted position of the sector (absolute), then the band's end.
     sector_start: Vec<u32>,
-    /// Σ u over each run of `kernels::CHUNK` consecutive sorted points (full runs only), in point order.
-    chunk_sums: Vec<[f64; 3]>,
+    /// Σ u over each run of `kernels::LATTICE_RUN` consecutive sorted points (full runs only), in point order.
+    run_sums: Vec<[f64; 3]>,
     dz: f64,
 }
 
@@ -165,15 +165,15 @@ impl Lattice {
                 sectors,
             });
         }
-        let chunk_sums = sorted
-            .chunks_exact(super::kernels::CHUNK)
+        let run_sums = sorted
+            .chunks_exact(super::kernels::LATTICE_RUN)
             .map(|c| {
                 let s = c.iter().fold(DVec3::ZERO, |a, u| a + *u);
                 [s.x, s.y, s.z]
             })
             .collect();
         Self {
-            chunk_sums,
+            run_sums,
             x: sorted.iter().map(|u| u.x).collect(),
             y: sorted.iter().map(|u| u.y).collect(),
             z: sorted.iter().map(|u| u.z).collect(),
@@ -198,9 +198,9 @@ impl Lattice {
         DVec3::new(self.x[k], self.y[k], self.z[k])
     }
 
-    /// Σ u over each full chunk of sorted points (see `kernels::CHUNK`).
-    pub(crate) fn chunk_sums(&self) -> &[[f64; 3]] {
-        &self.chunk_sums
+    /// Σ u over each full run of sorted points (see `kernels::LATTICE_RUN`).
+    pub(crate) fn run_sums(&self) -> &[[f64; 3]] {
+        &self.run_sums
     }
 
     /// Row index (0-based, i + N) in `fibonacci_lattice` order of sorted point `k`.

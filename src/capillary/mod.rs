@@ -25,12 +25,13 @@ pub use cap::Cap;
 pub use error::CapillaryError;
 pub use hemisphere::{BridgeGeometry, has_bridge, hemisphere_caps, meniscus_radius};
 pub use integrate::{
-    Kernels, LatticeScratch, MAX_CAPS, half_spacing_angle, lattice_interface, lattice_interface_in,
+    LatticeScratch, MAX_CAPS, half_spacing_angle, lattice_interface, lattice_interface_in,
     lattice_interface_with,
 };
 pub use interfaces::{
     Interfaces, capillary_candidates, caps_disjoint, interfaces, interfaces_from_candidates,
 };
+pub use kernels::InstructionSet;
 pub use lattice::{Lattice, fibonacci_lattice};
 pub use model::{CapillaryModel, MAX_LATTICE, MIN_LATTICE, validate_options};
 pub use options::{CapillaryOptions, Integration, LineCap, NoToroidalRoot, TorqueMode};

@@ -8,11 +8,11 @@
 //! of threads.
 
 use super::contacts::{PairOut, PairState, RowSum, StepArrays};
-use super::gather::{ChunkSums, Fixed, StepParams, gather_chunk};
+use super::gather::{ChunkSums, ReadOnlyParticles, StepParams, gather_chunk};
 use super::law::PairLaw;
 use super::pair_pass::{PassInputs, TaskOut, pair_rows};
 use super::shared_slice::SharedSlice;
-use super::world::CHUNK;
+use super::world::PARTICLE_CHUNK;
 use glam::DVec3;
 use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -33,7 +33,7 @@ struct Flag(AtomicU64);
 
 /// The cuts of the last step and the flags the blocks signal with.
 #[derive(Debug, Default)]
-pub(crate) struct Team {
+pub(crate) struct BlockSchedule {
     /// Block b is particles `bounds[b] .. bounds[b + 1]`.
     bounds: Vec<usize>,
     flags: Vec<Flag>,
@@ -41,24 +41,24 @@ pub(crate) struct Team {
     epoch: u64,
 }
 
-impl Clone for Team {
+impl Clone for BlockSchedule {
     fn clone(&self) -> Self {
         Self::default()
     }
 }
 
-impl Team {
+impl BlockSchedule {
     /// Cut `n` particles whose rows start at `row_start` into at most `threads` blocks of whole chunks, of
     /// about equal work, and open a new pass.
     fn cut(&mut self, row_start: &[u32], n: usize, threads: usize) {
-        let chunks = n.div_ceil(CHUNK);
+        let chunks = n.div_ceil(PARTICLE_CHUNK);
         let t = threads.clamp(1, chunks.max(1));
         let work = |end: usize| PAIR_WORK * row_start[end] as u64 + PARTICLE_WORK * end as u64;
         let total = work(n);
         self.bounds.clear();
         self.bounds.push(0);
         for c in 0..chunks {
-            let end = ((c + 1) * CHUNK).min(n);
+            let end = ((c + 1) * PARTICLE_CHUNK).min(n);
             let k = self.bounds.len() as u64;
             // The first chunk end at or past the k-th t-th of the work.
             if k < t as u64 && work(end) * t as u64 >= k * total {
@@ -144,18 +144,18 @@ pub(crate) struct StepData<'a> {
     pub pos: &'a mut [DVec3],
     pub vel: &'a mut [DVec3],
     pub omega: &'a mut [DVec3],
-    pub fixed: Fixed<'a>,
+    pub fixed: ReadOnlyParticles<'a>,
     pub contacts: StepArrays<'a>,
     pub sums: &'a mut [ChunkSums],
     pub params: StepParams,
 }
 
 /// The same, shared between the blocks: each takes its parts when the schedule makes them its own.
-struct Shared<'a> {
+struct SharedStepData<'a> {
     pos: SharedSlice<'a, DVec3>,
     vel: SharedSlice<'a, DVec3>,
     omega: SharedSlice<'a, DVec3>,
-    fixed: Fixed<'a>,
+    fixed: ReadOnlyParticles<'a>,
     row_start: &'a [u32],
     pairs: SharedSlice<'a, PairState>,
     ends: SharedSlice<'a, [u32; 2]>,
@@ -171,7 +171,12 @@ struct Shared<'a> {
 
 /// One step's pair pass, and its gather if `gather`, on the current rayon pool; the chunks' sums are left
 /// in `d.sums` (one per chunk).
-pub(crate) fn run_step<L: PairLaw>(team: &mut Team, law: &L, d: StepData, gather: bool) {
+pub(crate) fn run_step<L: PairLaw>(
+    schedule: &mut BlockSchedule,
+    law: &L,
+    d: StepData,
+    gather: bool,
+) {
     let n = d.pos.len();
     let c = d.contacts;
     assert!(
@@ -182,14 +187,14 @@ pub(crate) fn run_step<L: PairLaw>(team: &mut Team, law: &L, d: StepData, gather
             && c.rows.len() == n
             && c.row_start.len() == n + 1
             && c.incoming_start.len() == n + 1
-            && d.sums.len() == n.div_ceil(CHUNK)
-            && c.first_row.len() == n.div_ceil(CHUNK)
+            && d.sums.len() == n.div_ceil(PARTICLE_CHUNK)
+            && c.first_row.len() == n.div_ceil(PARTICLE_CHUNK)
     );
     let m = c.pairs.len();
     assert!(c.ends.len() == m && c.slot.len() == m && c.out.len() == m && c.owner.len() == m);
     assert!(c.row_start[n] as usize == m && c.incoming_start[n] as usize == m);
-    team.cut(c.row_start, n, rayon::current_num_threads());
-    let s = Shared {
+    schedule.cut(c.row_start, n, rayon::current_num_threads());
+    let s = SharedStepData {
         pos: SharedSlice::new(d.pos),
         vel: SharedSlice::new(d.vel),
         omega: SharedSlice::new(d.omega),
@@ -206,15 +211,15 @@ pub(crate) fn run_step<L: PairLaw>(team: &mut Team, law: &L, d: StepData, gather
         sums: SharedSlice::new(d.sums),
         params: d.params,
     };
-    let team = &*team;
+    let schedule = &*schedule;
     let one = |b: usize| {
         // SAFETY: the schedule of `block` (see there).
-        unsafe { block(team, law, &s, gather, b) }
+        unsafe { block(schedule, law, &s, gather, b) }
     };
-    if team.blocks() == 1 {
+    if schedule.blocks() == 1 {
         one(0);
     } else {
-        team.run(&one);
+        schedule.run(&one);
     }
 }
 
@@ -232,10 +237,16 @@ pub(crate) fn run_step<L: PairLaw>(team: &mut Team, law: &L, d: StepData, gather
 /// writes it; no later block reads it.
 ///
 /// # Safety
-/// Each block b is run exactly once per pass, on any thread, and `team` was cut for `s`.
-unsafe fn block<L: PairLaw>(team: &Team, law: &L, s: &Shared, gather: bool, b: usize) {
+/// Each block b is run exactly once per pass, on any thread, and `schedule` was cut for `s`.
+unsafe fn block<L: PairLaw>(
+    schedule: &BlockSchedule,
+    law: &L,
+    s: &SharedStepData,
+    gather: bool,
+    b: usize,
+) {
     let n = s.pos.len();
-    let (lo, hi) = (team.bounds[b], team.bounds[b + 1]);
+    let (lo, hi) = (schedule.bounds[b], schedule.bounds[b + 1]);
     let pairs = s.row_start[lo] as usize..s.row_start[hi] as usize;
     // SAFETY: see the schedule above; the slices are dropped before the block signals.
     unsafe {
@@ -260,8 +271,8 @@ unsafe fn block<L: PairLaw>(team: &Team, law: &L, s: &Shared, gather: bool, b: u
     if !gather {
         return;
     }
-    team.signal(b);
-    let chunks = lo / CHUNK..hi.div_ceil(CHUNK);
+    schedule.signal(b);
+    let chunks = lo / PARTICLE_CHUNK..hi.div_ceil(PARTICLE_CHUNK);
     // SAFETY: see the schedule above: block b's particles, row sums and chunk sums are its own now.
     let (xs, vs, ws, rows, sums) = unsafe {
         (
@@ -277,13 +288,13 @@ unsafe fn block<L: PairLaw>(team: &Team, law: &L, s: &Shared, gather: bool, b: u
     let own = |c: usize| s.first_row[c] as usize >= lo;
     for after_wait in [false, true] {
         if after_wait {
-            team.wait_before(b);
+            schedule.wait_before(b);
         }
         for (c, sum) in chunks.clone().zip(sums.iter_mut()) {
             if own(c) == after_wait {
                 continue;
             }
-            let (a, e) = (c * CHUNK, ((c + 1) * CHUNK).min(n));
+            let (a, e) = (c * PARTICLE_CHUNK, ((c + 1) * PARTICLE_CHUNK).min(n));
             let slots = s.incoming_start[a] as usize..s.incoming_start[e] as usize;
             // SAFETY: the `out` slots of the chunk's incoming pairs are written: by this block's pair pass
             // (own chunks) or by those of the blocks before (after the wait).
@@ -310,30 +321,34 @@ mod tests {
 
     #[test]
     fn cuts_are_whole_chunks_of_about_equal_work() {
-        let n = 40 * CHUNK + 17;
+        let n = 40 * PARTICLE_CHUNK + 17;
         // Rows of 0 to 9 pairs.
         let mut row_start = vec![0u32];
         for i in 0..n {
             row_start.push(row_start[i] + (i * 7 % 10) as u32);
         }
-        let mut team = Team::default();
+        let mut schedule = BlockSchedule::default();
         for t in 1..=8 {
-            team.cut(&row_start, n, t);
-            assert_eq!(team.blocks(), t);
-            assert_eq!(team.bounds[0], 0);
-            assert_eq!(team.bounds[t], n);
-            assert!(team.bounds.windows(2).all(|w| w[0] < w[1]));
-            assert!(team.bounds[1..t].iter().all(|&b| b % CHUNK == 0));
+            schedule.cut(&row_start, n, t);
+            assert_eq!(schedule.blocks(), t);
+            assert_eq!(schedule.bounds[0], 0);
+            assert_eq!(schedule.bounds[t], n);
+            assert!(schedule.bounds.windows(2).all(|w| w[0] < w[1]));
+            assert!(
+                schedule.bounds[1..t]
+                    .iter()
+                    .all(|&b| b % PARTICLE_CHUNK == 0)
+            );
             // A block's work is within one chunk's work of the mean.
             let work = |e: usize| PAIR_WORK * row_start[e] as u64 + PARTICLE_WORK * e as u64;
-            let chunk_max = (PAIR_WORK * 9 + PARTICLE_WORK) * CHUNK as u64;
-            for w in team.bounds.windows(2) {
+            let chunk_max = (PAIR_WORK * 9 + PARTICLE_WORK) * PARTICLE_CHUNK as u64;
+            for w in schedule.bounds.windows(2) {
                 let got = work(w[1]) - work(w[0]);
                 assert!(got.abs_diff(work(n) / t as u64) <= chunk_max, "{t}: {got}");
             }
         }
         // More threads than chunks: one block per chunk.
-        team.cut(&row_start[..=100], 100, 4);
-        assert_eq!(team.bounds, vec![0, 100]);
+        schedule.cut(&row_start[..=100], 100, 4);
+        assert_eq!(schedule.bounds, vec![0, 100]);
     }
 }

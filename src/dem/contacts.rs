@@ -2,7 +2,7 @@
 //! (i ascending, then j ascending). The history is keyed by the pair (i, j): it survives rebuilds and
 //! checkpoints and is dropped when the contact opens.
 
-use super::world::CHUNK;
+use super::world::PARTICLE_CHUNK;
 use crate::geometry::pairs_within;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -64,7 +64,7 @@ pub struct Contacts {
     /// The particle each entry of `out` belongs to (its pair's j), ascending.
     #[serde(skip)]
     pub owner: Vec<u32>,
-    /// Per chunk of `CHUNK` particles, the lowest row (first particle) among the pairs of its particles as
+    /// Per chunk of `PARTICLE_CHUNK` particles, the lowest row (first particle) among the pairs of its particles as
     /// second particle (`u32::MAX` if none): the chunk's gather needs the pair passes of rows from there on.
     #[serde(skip)]
     pub(crate) first_row: Vec<u32>,
@@ -161,9 +161,9 @@ impl Contacts {
             [p.i, p.j | if held { TOUCHED } else { 0 }]
         }));
         self.first_row.clear();
-        self.first_row.resize(n.div_ceil(CHUNK), u32::MAX);
+        self.first_row.resize(n.div_ceil(PARTICLE_CHUNK), u32::MAX);
         for p in &self.pairs {
-            let r = &mut self.first_row[p.j as usize / CHUNK];
+            let r = &mut self.first_row[p.j as usize / PARTICLE_CHUNK];
             *r = (*r).min(p.i);
         }
         self.owner.clear();
@@ -183,7 +183,7 @@ impl Contacts {
             && self.slot.len() == m
             && self.owner.len() == m
             && self.ends.len() == m
-            && self.first_row.len() == n.div_ceil(CHUNK)
+            && self.first_row.len() == n.div_ceil(PARTICLE_CHUNK)
     }
 
     /// The arrays a step works on.

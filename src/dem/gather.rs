@@ -1,10 +1,10 @@
-//! The gather of a step (model.md §2.3, 2.4, 2.6), one chunk of `CHUNK` particles at a time: each particle sums
+//! The gather of a step (model.md §2.3, 2.4, 2.6), one chunk of `PARTICLE_CHUNK` particles at a time: each particle sums
 //! its contact forces in a fixed order (by partner index), adds wall and held external forces, applies
 //! local damping and is integrated (leapfrog); the chunk's monitors are summed locally.
 
 use super::contacts::{PairOut, RowSum};
 use super::walls::WallLoad;
-use super::world::{CHUNK, WallLaw};
+use super::world::{PARTICLE_CHUNK, WallLaw};
 use glam::DVec3;
 
 /// One chunk's share of the step's global sums, combined in chunk order by the step.
@@ -34,7 +34,7 @@ pub(crate) struct StepParams {
 }
 
 /// The particle fields the gather reads but does not write, all of one length.
-pub(crate) struct Fixed<'a> {
+pub(crate) struct ReadOnlyParticles<'a> {
     pub radius: &'a [f64],
     pub inv_mass: &'a [f64],
     pub inv_inertia: &'a [f64],
@@ -44,12 +44,12 @@ pub(crate) struct Fixed<'a> {
     pub ref_pos: &'a [DVec3],
 }
 
-impl<'a> Fixed<'a> {
+impl<'a> ReadOnlyParticles<'a> {
     /// The same fields for particles `r`, all of length `r.len()`.
     #[inline(always)]
-    pub fn chunk(&self, r: std::ops::Range<usize>) -> Fixed<'a> {
+    pub fn chunk(&self, r: std::ops::Range<usize>) -> ReadOnlyParticles<'a> {
         let m = r.len();
-        Fixed {
+        ReadOnlyParticles {
             radius: &self.radius[r.clone()][..m],
             inv_mass: &self.inv_mass[r.clone()][..m],
             inv_inertia: &self.inv_inertia[r.clone()][..m],
@@ -61,8 +61,8 @@ impl<'a> Fixed<'a> {
     }
 }
 
-/// Gather and integrate the chunk of particles `base .. base + xs.len()` (at most CHUNK): `xs`, `vs`, `ws`
-/// its positions and velocities, `f` its fixed fields (`Fixed::chunk`), `rows` its row sums, `out` and
+/// Gather and integrate the chunk of particles `base .. base + xs.len()` (at most PARTICLE_CHUNK): `xs`, `vs`, `ws`
+/// its positions and velocities, `f` its fixed fields (`ReadOnlyParticles::chunk`), `rows` its row sums, `out` and
 /// `owner` the pair outputs of its incoming pairs and their particles.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
@@ -72,20 +72,20 @@ pub(crate) fn gather_chunk(
     xs: &mut [DVec3],
     vs: &mut [DVec3],
     ws: &mut [DVec3],
-    f: &Fixed,
+    f: &ReadOnlyParticles,
     rows: &[RowSum],
     out: &[PairOut],
     owner: &[u32],
 ) -> ChunkSums {
     let mut sums = ChunkSums::default();
     let m = xs.len();
-    assert!(m <= CHUNK);
+    assert!(m <= PARTICLE_CHUNK);
     let (vs, ws, rows) = (&mut vs[..m], &mut ws[..m], &rows[..m]);
     // Each particle sums its partners below it by ascending index (an open pair adds zero), then the row
     // sum of its partners above it: a fixed order for every particle, whatever the thread count. The
     // first sums run as one flat loop over the chunk's outputs (they are stored by owner), which has no
     // per-particle trip count to mispredict.
-    let mut acc = [PairOut::default(); CHUNK];
+    let mut acc = [PairOut::default(); PARTICLE_CHUNK];
     for (o, &j) in out.iter().zip(&owner[..out.len()]) {
         let a = &mut acc[j as usize - base];
         a.force += o.force;

@@ -19,4 +19,6 @@ pub use lanes::{Real, wide_lanes};
 pub use law::{ContactLaw, Global, PairLaw, RadiusScaled};
 pub use particles::Particles;
 pub use walls::{WallControl, WallLoad, Walls};
-pub use world::{CHUNK, DemError, MAX_TIMESTEP_FACTOR, StepStats, WallLaw, World, timestep_scale};
+pub use world::{
+    DemError, MAX_TIMESTEP_FACTOR, PARTICLE_CHUNK, StepStats, WallLaw, World, timestep_scale,
+};

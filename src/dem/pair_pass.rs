@@ -5,7 +5,7 @@
 //! batch, so none of this depends on the number of threads or on the processor.
 
 use super::contacts::{PairOut, PairState, RowSum, TOUCHED};
-use super::lanes::{F2, F4, Lanes, wide_lanes};
+use super::lanes::{F2, LaneWork, Lanes, run_widest};
 use super::law::PairLaw;
 use super::pair_force::{ContactIn, ContactOut, contact};
 use super::shared_slice::SharedSlice;
@@ -74,22 +74,28 @@ pub(crate) unsafe fn pair_rows<L: PairLaw>(
     rows: Range<usize>,
     t: TaskOut,
 ) {
-    if wide_lanes() {
-        // SAFETY: the processor has AVX (just checked).
-        unsafe { task_wide(law, inp, rows, t) };
-    } else {
-        task::<L, false>(law, inp, rows, t);
+    run_widest(PairRows { law, inp, rows, t });
+}
+
+/// The pass as work for the widest lanes (see `run_widest`).
+struct PairRows<'a, 'o, L> {
+    law: &'a L,
+    inp: &'a PassInputs<'a>,
+    rows: Range<usize>,
+    t: TaskOut<'a, 'o>,
+}
+
+impl<L: PairLaw> LaneWork for PairRows<'_, '_, L> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<Q: Lanes<4>, const WIDE: bool>(self) {
+        task::<L, Q, WIDE>(self.law, self.inp, self.rows, self.t);
     }
 }
 
-/// A task compiled for AVX, with the four-lane kernel.
-#[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx"))]
-unsafe fn task_wide<L: PairLaw>(law: &L, inp: &PassInputs, rows: Range<usize>, t: TaskOut) {
-    task::<L, true>(law, inp, rows, t)
-}
-
 #[inline(always)]
-fn task<L: PairLaw, const WIDE: bool>(
+fn task<L: PairLaw, Q: Lanes<4>, const WIDE: bool>(
     law: &L,
     inp: &PassInputs,
     rows: Range<usize>,
@@ -136,14 +142,14 @@ fn task<L: PairLaw, const WIDE: bool>(
                 }
             }
         }
-        flush::<L, WIDE>(law, inp, &pending[..np], &mut t);
+        flush::<L, Q, WIDE>(law, inp, &pending[..np], &mut t);
     }
 }
 
-/// Run the kernel on the pending contacts, four (if `WIDE`) or two at a time, the rest one by one, and
+/// Run the kernel on the pending contacts, four (`Q`, if `WIDE`) or two at a time, the rest one by one, and
 /// add their forces to their rows in order.
 #[inline(always)]
-fn flush<L: PairLaw, const WIDE: bool>(
+fn flush<L: PairLaw, Q: Lanes<4>, const WIDE: bool>(
     law: &L,
     inp: &PassInputs,
     pending: &[Pending],
@@ -152,7 +158,7 @@ fn flush<L: PairLaw, const WIDE: bool>(
     let mut rest = pending;
     if WIDE {
         let whole = rest.len() / 4 * 4;
-        eval::<4, F4, L>(law, inp, &rest[..whole], t);
+        eval::<4, Q, L>(law, inp, &rest[..whole], t);
         rest = &rest[whole..];
     }
     let whole = rest.len() / 2 * 2;
@@ -293,11 +299,21 @@ mod tests {
         }
     }
 
+    /// `lanes_match` on the widest build's four lanes.
+    struct WideMatch;
+
+    impl LaneWork for WideMatch {
+        type Output = ();
+        fn run<Q: Lanes<4>, const WIDE: bool>(self) {
+            if WIDE {
+                lanes_match::<4, Q>();
+            }
+        }
+    }
+
     #[test]
     fn lanes_match_the_scalar_kernel() {
         lanes_match::<2, F2>();
-        if wide_lanes() {
-            lanes_match::<4, F4>();
-        }
+        run_widest(WideMatch);
     }
 }

@@ -5,19 +5,24 @@
 use std::marker::PhantomData;
 use std::ops::Range;
 
+/// A `&mut [T]` lent to several threads at once, with unsafe accessors whose callers keep the parts they
+/// take disjoint in time.
 pub(crate) struct SharedSlice<'a, T> {
     ptr: *mut T,
     len: usize,
     _borrow: PhantomData<&'a mut [T]>,
 }
 
-// SAFETY: the elements are only reached through the unsafe accessors, whose callers guarantee that no
-// element is written by one thread while another thread reads or writes it.
+// SAFETY: a `SharedSlice` is a `&mut [T]` (sent with it, the elements may be written and dropped in place
+// on the receiving thread), which is `Send` for `T: Send`.
 unsafe impl<T: Send> Send for SharedSlice<'_, T> {}
-// SAFETY: as above.
-unsafe impl<T: Send> Sync for SharedSlice<'_, T> {}
+// SAFETY: through a shared `&SharedSlice`, several threads take `&mut T` (`get_mut`, `set`: elements move
+// between threads, so `T: Send`) and `&T` at once (`get`: elements are shared, so `T: Sync`); the
+// accessors' callers guarantee that no element is written by one thread while another reads or writes it.
+unsafe impl<T: Send + Sync> Sync for SharedSlice<'_, T> {}
 
 impl<'a, T> SharedSlice<'a, T> {
+    /// Lends `v`.
     pub(crate) fn new(v: &'a mut [T]) -> Self {
         Self {
             ptr: v.as_mut_ptr(),
@@ -26,6 +31,7 @@ impl<'a, T> SharedSlice<'a, T> {
         }
     }
 
+    /// The number of elements.
     pub(crate) fn len(&self) -> usize {
         self.len
     }

@@ -4,16 +4,16 @@
 //! particles (see `blocks`). Global sums use fixed-size chunks combined in index order, so the result never
 //! depends on the number of threads.
 
-use super::blocks::{StepData, Team, run_step};
+use super::blocks::{BlockSchedule, StepData, run_step};
 use super::contacts::Contacts;
-use super::gather::{ChunkSums, Fixed, StepParams};
+use super::gather::{ChunkSums, ReadOnlyParticles, StepParams};
 use super::law::{ContactLaw, PairLaw};
 use super::particles::Particles;
 use super::walls::Walls;
 use serde::{Deserialize, Serialize};
 
 /// Particles per gather task: fixed, so that every global sum has the same association order.
-pub const CHUNK: usize = 256;
+pub const PARTICLE_CHUNK: usize = 256;
 
 /// Refusal bound of the time-step factor c (model.md §2.4).
 pub const MAX_TIMESTEP_FACTOR: f64 = 0.5;
@@ -92,7 +92,7 @@ pub struct World {
     #[serde(skip)]
     sums: Vec<ChunkSums>,
     #[serde(skip)]
-    team: Team,
+    schedule: BlockSchedule,
 }
 
 /// Critical-step scale sqrt(m(R_min)/K_n,max) (model.md §2.4); dt = c times this.
@@ -129,7 +129,7 @@ impl World {
             stats: StepStats::default(),
             monitor: true,
             sums: Vec::new(),
-            team: Team::default(),
+            schedule: BlockSchedule::default(),
         }
     }
 
@@ -258,7 +258,8 @@ impl World {
 
     fn pass_with<L: PairLaw>(&mut self, law: &L, gather: bool) {
         let n = self.particles.len();
-        self.sums.resize(n.div_ceil(CHUNK), ChunkSums::default());
+        self.sums
+            .resize(n.div_ceil(PARTICLE_CHUNK), ChunkSums::default());
         let params = StepParams {
             dt: self.dt,
             alpha: self.damping,
@@ -274,7 +275,7 @@ impl World {
             pos: &mut p.pos[..],
             vel: &mut p.vel[..],
             omega: &mut p.omega[..],
-            fixed: Fixed {
+            fixed: ReadOnlyParticles {
                 radius: &p.radius[..n],
                 inv_mass: &p.inv_mass[..n],
                 inv_inertia: &p.inv_inertia[..n],
@@ -287,7 +288,7 @@ impl World {
             sums: &mut self.sums[..],
             params,
         };
-        run_step(&mut self.team, law, d, gather);
+        run_step(&mut self.schedule, law, d, gather);
     }
 }
 

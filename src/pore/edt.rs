@@ -171,8 +171,10 @@ impl Strided {
 /// A raw pointer shared by tasks that touch disjoint elements.
 #[derive(Clone, Copy)]
 struct SharedMut(*mut i32);
-// SAFETY: only used for element accesses that the caller proves disjoint between tasks.
+// SAFETY: the pointer is only used for element accesses (of `i32`, which is `Send` and `Sync`) that the
+// callers of `read` and `write` prove disjoint between tasks.
 unsafe impl Send for SharedMut {}
+// SAFETY: as for `Send`: shared between tasks, it reaches only elements that no two tasks access at once.
 unsafe impl Sync for SharedMut {}
 
 impl SharedMut {
@@ -180,12 +182,14 @@ impl SharedMut {
     /// `i` in bounds and not written concurrently by another task.
     #[inline]
     unsafe fn read(self, i: usize) -> i32 {
+        // SAFETY: in bounds and without a concurrent writer, by the caller's contract.
         unsafe { *self.0.add(i) }
     }
     /// # Safety
     /// `i` in bounds and not accessed concurrently by another task.
     #[inline]
     unsafe fn write(self, i: usize, v: i32) {
+        // SAFETY: in bounds and without a concurrent access, by the caller's contract.
         unsafe { *self.0.add(i) = v }
     }
 }

@@ -7,7 +7,8 @@ use super::grid::Grid;
 use super::voxel::SOLID;
 use rayon::prelude::*;
 
-const CHUNK: usize = 1 << 16;
+/// Voxels per parallel task of the surface sums (their order of summation is fixed by it).
+const VOXEL_BATCH: usize = 1 << 16;
 
 /// The pore voxels that share a face with a solid voxel (both inside the grid), with that face count.
 pub struct SurfaceIndex {
@@ -95,8 +96,8 @@ pub fn step_counts(
 ) -> StepCounts {
     let faces = surface
         .voxels
-        .par_chunks(CHUNK)
-        .zip(surface.faces.par_chunks(CHUNK))
+        .par_chunks(VOXEL_BATCH)
+        .zip(surface.faces.par_chunks(VOXEL_BATCH))
         .map(|(v, f)| {
             v.iter()
                 .zip(f)
@@ -125,7 +126,7 @@ pub fn step_counts(
 
 /// Liquid voxels of step `k` of a level map.
 pub fn liquid_in_levels(map: &[u8], k: u8) -> u64 {
-    map.par_chunks(CHUNK)
+    map.par_chunks(VOXEL_BATCH)
         .map(|c| c.iter().map(|&l| (l != SOLID && l > k) as u64).sum::<u64>())
         .sum()
 }

@@ -18,7 +18,7 @@ use rayon::prelude::*;
 use std::time::Instant;
 
 /// Elements per parallel task of the element-wise loops.
-const CHUNK: usize = 1 << 16;
+const VOXEL_BATCH: usize = 1 << 16;
 
 /// Paint levels 0.. of `map` for squared radii `r2` (voxel units, strictly descending); returns the
 /// seconds of each step. `d2` is the squared EDT, `work` a scratch array of the same length.
@@ -45,8 +45,8 @@ pub fn paint_levels(
         } else if r2k <= d2_max {
             // New ball centres r_k² ≤ D² < r_{k−1}², weight −D².
             let new: usize = work
-                .par_chunks_mut(CHUNK)
-                .zip(d2.par_chunks(CHUNK))
+                .par_chunks_mut(VOXEL_BATCH)
+                .zip(d2.par_chunks(VOXEL_BATCH))
                 .map(|(w, d)| {
                     let mut n = 0;
                     for (w, &d) in w.iter_mut().zip(d) {
@@ -63,8 +63,8 @@ pub fn paint_levels(
                 .sum();
             if new > 0 {
                 power_cover(work, grid);
-                map.par_chunks_mut(CHUNK)
-                    .zip(work.par_chunks(CHUNK))
+                map.par_chunks_mut(VOXEL_BATCH)
+                    .zip(work.par_chunks(VOXEL_BATCH))
                     .for_each(|(m, w)| {
                         for (m, &w) in m.iter_mut().zip(w) {
                             if w < 0 && *m == LIQUID {
