@@ -34,7 +34,7 @@ fn unit_strings_are_read_in_si() {
     .unwrap();
     assert_eq!(s.sample.n, 300);
     assert!((s.sample.psd[1].0.0 - 20e-6).abs() < 1e-20);
-    assert_eq!(s.material.kn_over_r.0, 1.5e8);
+    assert_eq!(s.material.laws.radius_scaled.kn_over_r.0, 1.5e8);
     match &s.stages[1] {
         Stage::Triaxial(t) => {
             assert_eq!(t.sigma3.0, 5e4);
@@ -121,4 +121,46 @@ fn default_snapshots_stop_at_the_end_of_a_shorter_test() {
             .unwrap_err()
             .to_string();
     assert!(err.contains("stages[0].snapshots[1]"), "{err}");
+}
+
+#[test]
+fn every_law_keeps_its_keys_in_material_in_the_written_order() {
+    let s = parse("[material]\ncontact_law = \"global\"\nkn = \"2 kN/m\"\ngamma_n = \"3 Hz\"\n")
+        .unwrap();
+    assert_eq!(s.material.laws.global.kn.0, 2e3);
+    assert_eq!(s.material.laws.global.gamma_n.0, 3.0);
+    let text = s.to_toml();
+    let section = text.split("[material]\n").nth(1).unwrap();
+    let keys: Vec<&str> = section
+        .lines()
+        .take_while(|l| !l.is_empty())
+        .map(|l| l.split(" = ").next().unwrap())
+        .collect();
+    assert_eq!(
+        keys,
+        [
+            "solid_density",
+            "density_scaling",
+            "contact_law",
+            "kn_over_r",
+            "ks_over_kn",
+            "friction",
+            "damping",
+            "normal_damping_ratio",
+            "kn",
+            "kt",
+            "gamma_n",
+            "gamma_t"
+        ]
+    );
+    assert_eq!(parse(&text).unwrap(), s);
+    // A stiffness must be positive only for the law in use; signs are checked for every law.
+    refused(
+        "[material]\ncontact_law = \"global\"\nkn = 0",
+        "material.kn",
+    );
+    assert!(parse("[material]\nkn = 0").is_ok());
+    refused("[material]\ngamma_t = -1", "material.gamma_t");
+    refused("[material]\nkn_over_r = 0", "material.kn_over_r");
+    refused("[material]\nkn_ovr_r = 1", "kn_ovr_r");
 }

@@ -142,10 +142,11 @@ fn build_world(p: &Packing, bounds: Aabb, peers: bool) -> Result<World> {
     s.dem.sort_particles = true;
     if peers {
         s.material.contact_law = unsatdem::scenario::LawKind::Global;
-        s.material.kn = unsatdem::units::Stiffness(peers::KN);
-        s.material.kt = unsatdem::units::Stiffness(peers::KT);
-        s.material.gamma_n = unsatdem::units::Rate(peers::GAMMA);
-        s.material.gamma_t = unsatdem::units::Rate(peers::GAMMA);
+        let global = &mut s.material.laws.global;
+        global.kn = unsatdem::units::Stiffness(peers::KN);
+        global.kt = unsatdem::units::Stiffness(peers::KT);
+        global.gamma_n = unsatdem::units::Rate(peers::GAMMA);
+        global.gamma_t = unsatdem::units::Rate(peers::GAMMA);
         s.dem.timestep = Some(unsatdem::units::Time(peers::DT));
     }
     let mut w = world_from(&s, p.centres.clone(), p.radii.clone(), bounds.lo, bounds.hi);

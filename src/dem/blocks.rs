@@ -9,7 +9,7 @@
 
 use super::contacts::{PairOut, PairState, RowSum, StepArrays};
 use super::gather::{ChunkSums, Fixed, StepParams, gather_chunk};
-use super::law::PairLaw;
+use super::laws::PairLaw;
 use super::pair_pass::{PassInputs, TaskOut, pair_rows};
 use super::shared_slice::SharedSlice;
 use super::world::CHUNK;

@@ -5,7 +5,7 @@ mod blocks;
 mod contacts;
 mod gather;
 mod lanes;
-mod law;
+mod laws;
 mod pair_force;
 mod pair_pass;
 mod particles;
@@ -16,7 +16,10 @@ mod world;
 
 pub use contacts::{Contacts, PairOut, PairState};
 pub use lanes::{Real, wide_lanes};
-pub use law::{ContactLaw, Global, PairLaw, RadiusScaled};
+pub use laws::{
+    ContactLaw, Global, GlobalParams, Law, LawKind, LawParamSet, LawParams, PairLaw, ParamError,
+    RadiusScaled, RadiusScaledParams, WallLaw, WithLaw,
+};
 pub use particles::Particles;
 pub use walls::{WallControl, WallLoad, Walls};
-pub use world::{CHUNK, DemError, MAX_TIMESTEP_FACTOR, StepStats, WallLaw, World, timestep_scale};
+pub use world::{CHUNK, DemError, MAX_TIMESTEP_FACTOR, StepStats, World, timestep_scale};

@@ -4,33 +4,45 @@
 //! type, so one contact (`f64`) and two contacts side by side (`F2`) run the same arithmetic.
 
 use super::lanes::{Real, V3};
-use super::law::PairLaw;
+use super::laws::PairLaw;
 
 /// One contact (or one per lane) as the kernel reads it; `d = x_j − x_i` with |d| < R_i + R_j.
 #[derive(Clone, Copy)]
 pub struct ContactIn<T> {
+    /// Branch vector x_j − x_i (m).
     pub d: V3<T>,
+    /// Radius of i (m).
     pub ra: T,
+    /// Radius of j (m).
     pub rb: T,
     /// v_j − v_i (half-step velocities).
     pub dv: V3<T>,
+    /// Angular velocity of i (rad/s).
     pub wa: V3<T>,
+    /// Angular velocity of j (rad/s).
     pub wb: V3<T>,
+    /// Mass of i (kg).
     pub ma: T,
+    /// Mass of j (kg).
     pub mb: T,
-    /// Tangential spring force on j and the normal it was last carried to (both zero for a new contact).
+    /// Tangential spring force on j (zero for a new contact).
     pub shear: V3<T>,
+    /// The unit normal `shear` was last carried to (zero for a new contact).
     pub normal: V3<T>,
 }
 
 /// What the kernel gives back: the new history and the forces and torques of the pair.
 #[derive(Clone, Copy)]
 pub struct ContactOut<T> {
+    /// The new tangential spring force on j.
     pub shear: V3<T>,
+    /// The current unit normal, which `shear` now belongs to.
     pub normal: V3<T>,
     /// Total contact force on j.
     pub force: V3<T>,
+    /// Contact torque on i.
     pub torque_i: V3<T>,
+    /// Contact torque on j.
     pub torque_j: V3<T>,
 }
 
@@ -54,7 +66,7 @@ pub fn rotate_about<T: Real>(v: V3<T>, n: V3<T>, phi: T) -> V3<T> {
     v.scale(c) + n.cross(v).scale(s)
 }
 
-/// Update one contact (or one per lane).
+/// Update one contact (or one per lane) under `law` over the time step `dt` (model.md §2.2).
 #[inline(always)]
 pub fn contact<T: Real, L: PairLaw>(law: &L, dt: f64, c: &ContactIn<T>) -> ContactOut<T> {
     let d2 = c.d.dot(c.d);

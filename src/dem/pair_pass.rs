@@ -6,7 +6,7 @@
 
 use super::contacts::{PairOut, PairState, RowSum, TOUCHED};
 use super::lanes::{F2, F4, Lanes, wide_lanes};
-use super::law::PairLaw;
+use super::laws::PairLaw;
 use super::pair_force::{ContactIn, ContactOut, contact};
 use super::shared_slice::SharedSlice;
 use glam::DVec3;
@@ -230,7 +230,7 @@ fn store(
 mod tests {
     use super::*;
     use crate::dem::lanes::V3;
-    use crate::dem::law::Global;
+    use crate::dem::laws::Global;
 
     fn sample(s: f64) -> ContactIn<f64> {
         ContactIn {

@@ -2,19 +2,11 @@
 //! current positions (the elastic state: normal springs and the stored tangential springs, no viscous
 //! part), so that forces and branch vectors belong to the same configuration.
 
-use super::law::{ContactLaw, PairLaw};
 use super::world::World;
 use crate::snapshot::{ContactRecord, Snapshot, WallContactRecord};
 use glam::DVec3;
 
 impl World {
-    fn pair_kn(&self, ra: f64, rb: f64) -> f64 {
-        match self.law {
-            ContactLaw::RadiusScaled(l) => l.stiffness(ra, rb).0,
-            ContactLaw::Global(l) => l.stiffness(ra, rb).0,
-        }
-    }
-
     /// Inter-particle contacts (δ > 0) at the current positions, by pair order.
     pub fn contact_records(&self) -> Vec<ContactRecord> {
         let p = &self.particles;
@@ -28,7 +20,9 @@ impl World {
                 continue;
             }
             let n = branch / d;
-            let f_n = self.pair_kn(p.radius[i], p.radius[j]) * overlap;
+            let f_n = self
+                .law
+                .elastic_normal_force(p.radius[i], p.radius[j], overlap);
             // The stored spring, carried into the current tangent plane.
             let f_t = if st.shear == DVec3::ZERO {
                 DVec3::ZERO

@@ -8,20 +8,25 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum WallControl {
+    /// Both walls held in place.
     Fixed,
-    /// Servo to a target pair-mean stress (Pa).
+    /// Servo to a target pair-mean stress.
     Stress {
+        /// The target (Pa).
         target: f64,
     },
-    /// Constant engineering strain rate (1/s, positive in compression) of the pair's separation `length0`;
-    /// both walls move, symmetrically.
+    /// Constant engineering strain rate of the pair's separation; both walls move, symmetrically.
     Strain {
+        /// The rate (1/s, positive in compression).
         rate: f64,
+        /// The separation the strain is measured from (m).
         length0: f64,
     },
-    /// Each wall at its own constant inward velocity (m/s).
+    /// Each wall at its own constant inward velocity.
     Velocity {
+        /// Inward velocity of the lower wall (m/s).
         lo: f64,
+        /// Inward velocity of the upper wall (m/s).
         hi: f64,
     },
 }
@@ -38,6 +43,7 @@ pub struct WallLoad {
 }
 
 impl WallLoad {
+    /// Add the loads of `other` (another part of the same step).
     pub fn add(&mut self, other: &WallLoad) {
         for w in 0..6 {
             self.force[w] += other.force[w];
@@ -47,12 +53,14 @@ impl WallLoad {
     }
 }
 
+/// The six walls: where they are, how each pair moves and what they carried in the last step.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Walls {
     /// Lower wall positions.
     pub lo: DVec3,
     /// Upper wall positions.
     pub hi: DVec3,
+    /// How the pair of each axis moves.
     pub control: [WallControl; 3],
     /// Servo β (model.md §2.3).
     pub servo_gain: f64,
@@ -67,6 +75,7 @@ pub struct Walls {
 }
 
 impl Walls {
+    /// Fixed walls at `lo` and `hi`, with the servo's stiffness without contacts and largest step (m).
     pub fn new(lo: DVec3, hi: DVec3, default_stiffness: f64, max_step: f64) -> Self {
         Self {
             lo,
@@ -80,10 +89,12 @@ impl Walls {
         }
     }
 
+    /// Edge lengths of the box.
     pub fn size(&self) -> DVec3 {
         self.hi - self.lo
     }
 
+    /// Volume of the box.
     pub fn volume(&self) -> f64 {
         let s = self.size();
         s.x * s.y * s.z
@@ -109,6 +120,7 @@ impl Walls {
         self.load.force[w] / self.area(w / 2)
     }
 
+    /// Normal stress of every wall in the last step.
     pub fn stresses(&self) -> [f64; 6] {
         std::array::from_fn(|w| self.stress(w))
     }

@@ -7,7 +7,9 @@
 use super::blocks::{StepData, Team, run_step};
 use super::contacts::Contacts;
 use super::gather::{ChunkSums, Fixed, StepParams};
-use super::law::{ContactLaw, PairLaw};
+// The gather reads the wall law from here.
+pub(crate) use super::laws::WallLaw;
+use super::laws::{ContactLaw, Law, PairLaw, WithLaw};
 use super::particles::Particles;
 use super::walls::Walls;
 use serde::{Deserialize, Serialize};
@@ -26,20 +28,6 @@ pub enum DemError {
         particle: usize,
         what: String,
     },
-}
-
-/// Sphere–wall spring K = `kn_over_r`·2R + `kn` (model.md §2.3: k_r·2R, the limit R_B → ∞ of R*).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct WallLaw {
-    pub kn_over_r: f64,
-    pub kn: f64,
-}
-
-impl WallLaw {
-    #[inline(always)]
-    pub fn stiffness(&self, r: f64) -> f64 {
-        self.kn_over_r * 2.0 * r + self.kn
-    }
 }
 
 /// Monitors of the last step (model.md §2.4).
@@ -72,7 +60,9 @@ pub struct World {
     pub particles: Particles,
     pub contacts: Contacts,
     pub walls: Walls,
+    /// The contact law between particles.
     pub law: ContactLaw,
+    /// The spring between a particle and a wall (the law's counterpart, see `Law::wall`).
     pub wall_law: WallLaw,
     /// Time step (s).
     pub dt: f64,
@@ -154,11 +144,7 @@ impl World {
         {
             let overlap = p.radius[i] + p.radius[j] - (p.pos[j] - p.pos[i]).length();
             if overlap > 0.0 {
-                let kn = match self.law {
-                    ContactLaw::RadiusScaled(l) => l.stiffness(p.radius[i], p.radius[j]).0,
-                    ContactLaw::Global(l) => l.stiffness(p.radius[i], p.radius[j]).0,
-                };
-                e += 0.5 * kn * overlap * overlap;
+                e += self.law.normal_energy(p.radius[i], p.radius[j], overlap);
             }
         }
         for (x, &r) in p.pos.iter().zip(&p.radius) {
@@ -250,10 +236,11 @@ impl World {
     /// The pair pass, and the gather if `gather`, of one step (the neighbour list is built first if due).
     fn pass(&mut self, gather: bool) {
         self.ensure_list();
-        match self.law {
-            ContactLaw::RadiusScaled(l) => self.pass_with(&l, gather),
-            ContactLaw::Global(l) => self.pass_with(&l, gather),
-        }
+        let law = self.law;
+        law.with(Pass {
+            world: self,
+            gather,
+        });
     }
 
     fn pass_with<L: PairLaw>(&mut self, law: &L, gather: bool) {
@@ -291,11 +278,24 @@ impl World {
     }
 }
 
+/// The pass of a step with the law's own type, so that the kernel is monomorphised for it.
+struct Pass<'w> {
+    world: &'w mut World,
+    gather: bool,
+}
+
+impl WithLaw for Pass<'_> {
+    type Output = ();
+    fn call<L: Law>(self, law: &L) {
+        self.world.pass_with(law, self.gather);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::dem::lanes::{NARROW_ONLY, wide_lanes};
-    use crate::dem::law::RadiusScaled;
+    use crate::dem::laws::RadiusScaled;
     use crate::dem::walls::WallControl;
     use glam::DVec3;
     use rand::{Rng, SeedableRng};

@@ -3,7 +3,7 @@
 use super::generate::{GenerateError, random_cloud, spatial_order};
 use crate::dem::{Particles, WallLaw, Walls, World, timestep_scale};
 use crate::geometry::{Packing, PackingError, read_packing};
-use crate::scenario::{LawKind, Scenario, contact_law};
+use crate::scenario::{Scenario, contact_law};
 use glam::DVec3;
 use std::path::Path;
 
@@ -34,16 +34,7 @@ pub fn timestep(s: &Scenario, r_min: f64, r_max: f64) -> f64 {
 
 /// Sphere–wall stiffness law matching the contact law (model.md §2.3).
 pub fn wall_law(s: &Scenario) -> WallLaw {
-    match s.material.contact_law {
-        LawKind::RadiusScaled => WallLaw {
-            kn_over_r: s.material.kn_over_r.0,
-            kn: 0.0,
-        },
-        LawKind::Global => WallLaw {
-            kn_over_r: 0.0,
-            kn: s.material.kn.0,
-        },
-    }
+    contact_law(s).wall()
 }
 
 /// A world around the given spheres and walls, with the scenario's material and integration settings.

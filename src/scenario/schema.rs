@@ -2,7 +2,8 @@
 //! `scenarios/reference.toml`); unknown fields are refused. Quantities accept unit strings.
 
 use crate::capillary::{Integration, LineCap, NoToroidalRoot, TorqueMode};
-use crate::units::{Density, Length, Pressure, Rate, Stiffness, SurfaceTension, Time};
+use crate::dem::{ContactLaw, LawParamSet};
+use crate::units::{Density, Length, Pressure, Rate, SurfaceTension, Time};
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -68,40 +69,24 @@ impl Default for Sample {
     }
 }
 
-/// Contact law selector.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum LawKind {
-    /// K_n = k_r·R* (model.md §2.2).
-    #[default]
-    RadiusScaled,
-    /// One K_n and K_t for every pair, with mass-proportional viscous damping (as LAMMPS/LIGGGHTS).
-    Global,
-}
+pub use crate::dem::LawKind;
 
-/// Solid and contact properties (model.md §2.1–2.4).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+/// Solid and contact properties (model.md §2.1–2.4). The keys of every contact law (`crate::dem::laws`) sit in
+/// this one section beside the material's own, whichever law `contact_law` picks (see `Serialize` below).
+#[derive(Debug, Clone, PartialEq)]
 pub struct Material {
+    /// Solid density ρ_s.
     pub solid_density: Density,
     /// Density scaling factor for quasi-static DEM (reported in every output).
     pub density_scaling: f64,
+    /// The contact law in use.
     pub contact_law: LawKind,
-    /// k_r = K_n/R.
-    pub kn_over_r: Pressure,
-    /// K_s/K_n.
-    pub ks_over_kn: f64,
     /// Inter-particle friction μ (stages may override it).
     pub friction: f64,
     /// Local damping α (stages may override it).
     pub damping: f64,
-    /// Optional viscous normal damping ratio ζ (radius_scaled law).
-    pub normal_damping_ratio: f64,
-    /// Global law only: K_n, K_t, γ_n, γ_t.
-    pub kn: Stiffness,
-    pub kt: Stiffness,
-    pub gamma_n: Rate,
-    pub gamma_t: Rate,
+    /// Every law's parameters (their keys are `[material]`'s own: `kn_over_r`, `kn`, …).
+    pub laws: LawParamSet,
 }
 
 impl Default for Material {
@@ -109,17 +94,136 @@ impl Default for Material {
         Self {
             solid_density: Density(2710.0),
             density_scaling: 1e6,
-            contact_law: LawKind::RadiusScaled,
-            kn_over_r: Pressure(1.5e8),
-            ks_over_kn: 2.0 / 3.0,
+            contact_law: LawKind::default(),
             friction: 0.5,
             damping: 0.7,
-            normal_damping_ratio: 0.0,
-            kn: Stiffness(1725.0),
-            kt: Stiffness(1150.0),
-            gamma_n: Rate(0.0),
-            gamma_t: Rate(0.0),
+            laws: LawParamSet::default(),
         }
+    }
+}
+
+impl Material {
+    /// The contact law the material describes.
+    pub fn law(&self) -> ContactLaw {
+        self.laws.law(self.contact_law, self.friction)
+    }
+}
+
+/// The order of `[material]`'s keys in a resolved scenario, the order it has always been written in; the keys
+/// of a law added later follow, in the order of the list of laws.
+const WRITTEN_ORDER: [&str; 12] = [
+    "solid_density",
+    "density_scaling",
+    "contact_law",
+    "kn_over_r",
+    "ks_over_kn",
+    "friction",
+    "damping",
+    "normal_damping_ratio",
+    "kn",
+    "kt",
+    "gamma_n",
+    "gamma_t",
+];
+
+/// `[material]`'s own keys (the others are the laws').
+const OWN_KEYS: [&str; 5] = [
+    "solid_density",
+    "density_scaling",
+    "contact_law",
+    "friction",
+    "damping",
+];
+
+/// Every key of `[material]`, in the written order: those of `WRITTEN_ORDER` that exist, then the law keys it
+/// does not name.
+fn material_keys() -> &'static [&'static str] {
+    static KEYS: std::sync::LazyLock<Vec<&'static str>> = std::sync::LazyLock::new(|| {
+        let exists = |k: &&str| OWN_KEYS.contains(k) || LawParamSet::keys().any(|l| l == *k);
+        let mut keys: Vec<_> = WRITTEN_ORDER.into_iter().filter(exists).collect();
+        keys.extend(LawParamSet::keys().filter(|k| !WRITTEN_ORDER.contains(k)));
+        keys
+    });
+    &KEYS
+}
+
+impl Serialize for Material {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let keys = material_keys();
+        let mut out = serializer.serialize_struct("Material", keys.len())?;
+        for &key in keys {
+            match key {
+                "solid_density" => out.serialize_field(key, &self.solid_density)?,
+                "density_scaling" => out.serialize_field(key, &self.density_scaling)?,
+                "contact_law" => out.serialize_field(key, &self.contact_law)?,
+                "friction" => out.serialize_field(key, &self.friction)?,
+                "damping" => out.serialize_field(key, &self.damping)?,
+                // Every other key of `material_keys()` is a law's.
+                _ => {
+                    self.laws.write_key(key, &mut out)?;
+                }
+            }
+        }
+        out.end()
+    }
+}
+
+/// A key of `[material]`, refused while it is read if unknown (so that the error points at the key).
+struct MaterialKey;
+
+impl<'de> serde::de::DeserializeSeed<'de> for MaterialKey {
+    type Value = &'static str;
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<&'static str, D::Error> {
+        d.deserialize_identifier(self)
+    }
+}
+
+impl serde::de::Visitor<'_> for MaterialKey {
+    type Value = &'static str;
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a key of [material]")
+    }
+    fn visit_str<E: serde::de::Error>(self, key: &str) -> Result<&'static str, E> {
+        let keys = material_keys();
+        keys.iter()
+            .find(|&&k| k == key)
+            .copied()
+            .ok_or_else(|| E::unknown_field(key, keys))
+    }
+}
+
+/// Reads `[material]` key by key: unknown keys refused, missing ones at their defaults.
+struct MaterialVisitor;
+
+impl<'de> serde::de::Visitor<'de> for MaterialVisitor {
+    type Value = Material;
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("struct Material")
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Material, A::Error> {
+        let mut m = Material::default();
+        while let Some(key) = map.next_key_seed(MaterialKey)? {
+            match key {
+                "solid_density" => m.solid_density = map.next_value()?,
+                "density_scaling" => m.density_scaling = map.next_value()?,
+                "contact_law" => m.contact_law = map.next_value()?,
+                "friction" => m.friction = map.next_value()?,
+                "damping" => m.damping = map.next_value()?,
+                _ => {
+                    if !m.laws.read_key(key, &mut map)? {
+                        return Err(serde::de::Error::unknown_field(key, material_keys()));
+                    }
+                }
+            }
+        }
+        Ok(m)
+    }
+}
+
+impl<'de> Deserialize<'de> for Material {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_struct("Material", material_keys(), MaterialVisitor)
     }
 }
 

@@ -1,7 +1,7 @@
 //! Range checks of a parsed scenario. Every check names the field as it is written in the file.
 
-use super::{LawKind, Scenario, ScenarioError, Stage};
-use crate::dem::{ContactLaw, Global, MAX_TIMESTEP_FACTOR, RadiusScaled, timestep_scale};
+use super::{Material, Scenario, ScenarioError, Stage};
+use crate::dem::{ContactLaw, MAX_TIMESTEP_FACTOR, timestep_scale};
 
 type Check = Result<(), ScenarioError>;
 
@@ -38,35 +38,33 @@ fn in_range(field: &str, v: f64, lo: f64, hi: f64, what: &str) -> Check {
 }
 
 /// sqrt(m(R_min)/K_n,max) for the scenario's material and PSD (model.md §2.4).
-pub fn timestep_bound_scale(s: &Scenario) -> f64 {
-    let r_min = s.sample.psd.first().map_or(0.0, |p| p.0.0) / 2.0;
-    let r_max = s.sample.psd.last().map_or(0.0, |p| p.0.0) / 2.0;
+pub fn timestep_bound_scale(scenario: &Scenario) -> f64 {
+    let psd = &scenario.sample.psd;
+    let r_min = psd.first().map_or(0.0, |p| p.0.0) / 2.0;
+    let r_max = psd.last().map_or(0.0, |p| p.0.0) / 2.0;
+    let m = &scenario.material;
     timestep_scale(
-        &contact_law(s),
-        s.material.solid_density.0 * s.material.density_scaling,
+        &m.law(),
+        m.solid_density.0 * m.density_scaling,
         r_min,
         r_max,
     )
 }
 
 /// The contact law the scenario describes.
-pub fn contact_law(s: &Scenario) -> ContactLaw {
-    let m = &s.material;
-    match m.contact_law {
-        LawKind::RadiusScaled => ContactLaw::RadiusScaled(RadiusScaled {
-            kn_over_r: m.kn_over_r.0,
-            ks_over_kn: m.ks_over_kn,
-            friction: m.friction,
-            normal_damping_ratio: m.normal_damping_ratio,
-        }),
-        LawKind::Global => ContactLaw::Global(Global {
-            kn: m.kn.0,
-            kt: m.kt.0,
-            friction: m.friction,
-            gamma_n: m.gamma_n.0,
-            gamma_t: m.gamma_t.0,
-        }),
-    }
+pub fn contact_law(scenario: &Scenario) -> ContactLaw {
+    scenario.material.law()
+}
+
+/// The `[material]` checks: the material's own keys, then every law's (`crate::dem::laws`).
+fn check_material(m: &Material) -> Check {
+    positive("material.solid_density", m.solid_density.0)?;
+    positive("material.density_scaling", m.density_scaling)?;
+    non_negative("material.friction", m.friction)?;
+    damping("material.damping", Some(m.damping))?;
+    m.laws
+        .check(m.contact_law)
+        .map_err(|e| ScenarioError::invalid(format!("material.{}", e.field), e.value, e.reason))
 }
 
 fn friction(field: &str, v: Option<f64>) -> Check {
@@ -162,22 +160,7 @@ impl Scenario {
             "must lie in [0.5, 0.99] (a loose cloud)",
         )?;
 
-        let m = &self.material;
-        positive("material.solid_density", m.solid_density.0)?;
-        positive("material.density_scaling", m.density_scaling)?;
-        match m.contact_law {
-            LawKind::RadiusScaled => positive("material.kn_over_r", m.kn_over_r.0)?,
-            LawKind::Global => {
-                positive("material.kn", m.kn.0)?;
-                non_negative("material.kt", m.kt.0)?;
-            }
-        }
-        non_negative("material.ks_over_kn", m.ks_over_kn)?;
-        non_negative("material.friction", m.friction)?;
-        damping("material.damping", Some(m.damping))?;
-        non_negative("material.normal_damping_ratio", m.normal_damping_ratio)?;
-        non_negative("material.gamma_n", m.gamma_n.0)?;
-        non_negative("material.gamma_t", m.gamma_t.0)?;
+        check_material(&self.material)?;
 
         let d = &self.dem;
         positive("dem.timestep_factor", d.timestep_factor)?;
