@@ -239,6 +239,29 @@ fn group_label(density: &str, variant: &str) -> String {
     }
 }
 
+/// The bytes of campaign.csv: a header of [`COLUMNS`], one line per test.
+fn campaign_csv(rows: &[TestRow]) -> Result<Vec<u8>, CampaignError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let io = |e: csv::Error| CampaignError::Other(format!("campaign.csv: {e}"));
+    w.write_record(COLUMNS).map_err(io)?;
+    for r in rows {
+        let mut rec = vec![
+            r.job.clone(),
+            r.density.clone(),
+            cell(Some(r.sigma3)),
+            cell(Some(r.suction)),
+        ];
+        rec.extend(r.values.iter().map(|v| cell(*v)));
+        rec.push(r.variant.clone());
+        rec.push(r.status.clone());
+        w.write_record(&rec).map_err(io)?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| CampaignError::Other(format!("campaign.csv: {e}")))?;
+    Ok(bytes)
+}
+
 /// Build `campaign.csv`, `campaign.json` and `report.html` in a campaign folder (one that `unsatdem
 /// campaign` ran or one exported for a cluster, its job folders back in `jobs/`).
 pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
@@ -266,24 +289,7 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
             values,
         });
     }
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let io = |e: csv::Error| CampaignError::Other(format!("campaign.csv: {e}"));
-    w.write_record(COLUMNS).map_err(io)?;
-    for r in &rows {
-        let mut rec = vec![
-            r.job.clone(),
-            r.density.clone(),
-            cell(Some(r.sigma3)),
-            cell(Some(r.suction)),
-        ];
-        rec.extend(r.values.iter().map(|v| cell(*v)));
-        rec.push(r.variant.clone());
-        rec.push(r.status.clone());
-        w.write_record(&rec).map_err(io)?;
-    }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| CampaignError::Other(format!("campaign.csv: {e}")))?;
+    let bytes = campaign_csv(&rows)?;
     let csv_path = dir.join("campaign.csv");
     write_atomic(&csv_path, &bytes).map_err(CampaignError::io(&csv_path))?;
 
@@ -418,4 +424,49 @@ pub struct Collected {
     pub csv: std::path::PathBuf,
     pub json: std::path::PathBuf,
     pub report: std::path::PathBuf,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn campaign_csv_bytes() {
+        let mut values = [None; 11];
+        values[0] = Some(0.6);
+        values[1] = Some(123456.75);
+        values[2] = Some(1e-5);
+        values[4] = Some(1e20);
+        values[6] = Some(f64::NAN);
+        values[7] = Some(f64::INFINITY);
+        values[10] = Some(1.0);
+        let rows = [
+            TestRow {
+                job: "tx_dense_s0".into(),
+                density: "dense".into(),
+                variant: String::new(),
+                sigma3: 20e3,
+                suction: 0.0,
+                status: "finished".into(),
+                values,
+            },
+            TestRow {
+                job: "tx, \"quoted\"".into(),
+                density: "loose".into(),
+                variant: "mu=0.5".into(),
+                sigma3: f64::NAN,
+                suction: 1.0 / 3.0,
+                status: "not run".into(),
+                values: [None; 11],
+            },
+        ];
+        let bytes = campaign_csv(&rows).unwrap();
+        assert_eq!(
+            String::from_utf8(bytes).unwrap(),
+            "job,density,sigma3,suction,e0,peak_q,peak_axial_strain,residual_q,p_peak,p_residual,\
+             z_residual,chi_start,sr_start,chi_residual,sr_residual,variant,status\n\
+             tx_dense_s0,dense,20000,0,0.6,123456.75,0.00001,,100000000000000000000,,,,,,1,,finished\n\
+             \"tx, \"\"quoted\"\"\",loose,,0.3333333333333333,,,,,,,,,,,,mu=0.5,not run\n"
+        );
+    }
 }

@@ -250,3 +250,77 @@ fn summary(res: &CapillaryResult, suction: f64, opts: &CapillaryOptions) -> Stri
     );
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+    use unsatdem::capillary::{Bridge, ParticleInterface};
+
+    #[test]
+    fn forces_and_bridges_csv_bytes() {
+        let res = CapillaryResult {
+            particles: vec![
+                ParticleInterface {
+                    force: DVec3::new(1e-5, -2.5e-4, 1.0 / 3.0),
+                    pressure: DVec3::new(1e20, 0.0, -0.0),
+                    tension: DVec3::new(1.0, 12.0, 0.1),
+                    torque: DVec3::new(-7e-9, 5e-324, 1e300),
+                    area: 3.5e-9,
+                    line_length: 2e-4,
+                    n_caps: 3,
+                    n_inside: 4001,
+                    n_line: 17,
+                    fully_wetted: true,
+                },
+                ParticleInterface::default(),
+            ],
+            bridges: vec![
+                Bridge {
+                    i: 0,
+                    j: 1,
+                    gap: -1e-6,
+                    isolated: true,
+                    model: BridgeModel::Hemisphere,
+                    theta_i: 0.5,
+                    theta_j: 1.0,
+                    r1: 1e-5,
+                    r2: -3e-6,
+                },
+                Bridge {
+                    i: 1,
+                    j: 4,
+                    gap: 0.0,
+                    isolated: false,
+                    model: BridgeModel::Ruptured,
+                    theta_i: std::f64::consts::FRAC_PI_2,
+                    theta_j: 1e-17,
+                    r1: 12.0,
+                    r2: 1e21,
+                },
+            ],
+        };
+        assert_eq!(
+            forces_csv(&res),
+            "particle,Fx,Fy,Fz,Fpx,Fpy,Fpz,Ftx,Fty,Ftz,Tx,Ty,Tz,area,line_length,n_caps,n_inside,n_line\n\
+             0,1e-5,-2.5e-4,3.333333333333333e-1,1e20,0e0,-0e0,1e0,1.2e1,1e-1,-7e-9,5e-324,1e300,\
+             3.5e-9,2e-4,3,4001,17\n\
+             1,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0,0,0\n"
+        );
+        assert_eq!(
+            bridges_csv(&res),
+            "i,j,gap,isolated,model,theta_i,theta_j,r1,r2\n\
+             0,1,-1e-6,true,hemisphere,5e-1,1e0,1e-5,-3e-6\n\
+             1,4,0e0,false,ruptured,1.5707963267948966e0,1e-17,1.2e1,1e21\n"
+        );
+        let dry = CapillaryResult::default();
+        assert_eq!(
+            forces_csv(&dry),
+            "particle,Fx,Fy,Fz,Fpx,Fpy,Fpz,Ftx,Fty,Ftz,Tx,Ty,Tz,area,line_length,n_caps,n_inside,n_line\n"
+        );
+        assert_eq!(
+            bridges_csv(&dry),
+            "i,j,gap,isolated,model,theta_i,theta_j,r1,r2\n"
+        );
+    }
+}

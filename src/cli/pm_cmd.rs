@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use unsatdem::atomic::write_atomic;
 use unsatdem::geometry::{Aabb, read_packing};
 use unsatdem::pore::{
-    Access, FACES, Opening, PhaseImage, PmCurve, PmError, PmOptions, Walls, drainage_curve,
+    Access, FACES, Opening, PhaseImage, PmCurve, PmError, PmOptions, PmStep, Walls, drainage_curve,
     memory_estimate,
 };
 use unsatdem::units::{Length, Pressure, SurfaceTension};
@@ -295,7 +295,7 @@ pub fn run(args: Args) -> Result<()> {
             PmError::Invalid { .. } | PmError::TooLarge { .. } => refuse(e),
             e => anyhow::Error::new(e),
         })?;
-    write_atomic(&args.out, csv_table(&curve).as_bytes())
+    write_atomic(&args.out, csv_table(&curve.steps).as_bytes())
         .with_context(|| format!("writing {}", args.out.display()))?;
     let json = summary_json(&args, &bounds, gamma, &opts, &curve);
     write_atomic(&json_path, serde_json::to_string_pretty(&json)?.as_bytes())
@@ -304,11 +304,11 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-fn csv_table(c: &PmCurve) -> String {
+fn csv_table(steps: &[PmStep]) -> String {
     let mut s = String::from(
         "suction_Pa,Sr,interface_area_m2,interface_area_faces_m2,seconds,extrapolated\n",
     );
-    for st in &c.steps {
+    for st in steps {
         let _ = writeln!(
             s,
             "{},{},{},{},{},{}",
@@ -403,5 +403,42 @@ fn print_summary(c: &PmCurve, fit: bool) {
             (None, Some(e)) => println!("van Genuchten: no fit ({e})"),
             (None, None) => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn swcc_csv_bytes() {
+        let step = |suction, sr, area, extrapolated| PmStep {
+            suction,
+            radius: 1e-5,
+            sr,
+            sr_voxel: 0.5,
+            extrapolated,
+            liquid_voxels: 10,
+            interface_area: area,
+            interface_area_faces: 2.0 * area,
+            particle_area: vec![1.0],
+            seconds: 0.125,
+        };
+        let steps = [
+            step(0.0, 1.0, 0.0, false),
+            step(1e20, f64::NAN, 1e-5, true),
+            step(2500.5, 1.0 / 3.0, 3.25e-9, false),
+        ];
+        assert_eq!(
+            csv_table(&steps),
+            "suction_Pa,Sr,interface_area_m2,interface_area_faces_m2,seconds,extrapolated\n\
+             0,1,0,0,0.125,false\n\
+             100000000000000000000,NaN,0.00001,0.00002,0.125,true\n\
+             2500.5,0.3333333333333333,0.00000000325,0.0000000065,0.125,false\n"
+        );
+        assert_eq!(
+            csv_table(&[]),
+            "suction_Pa,Sr,interface_area_m2,interface_area_faces_m2,seconds,extrapolated\n"
+        );
     }
 }

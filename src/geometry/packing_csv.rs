@@ -217,4 +217,26 @@ mod tests {
         // Overlap without containment is a valid packing.
         assert!(read_packing_str("x,y,z,radius\n0,0,0,1\n1.5,0,0,1\n").is_ok());
     }
+
+    #[test]
+    fn packing_csv_bytes() {
+        let p = Packing {
+            centres: vec![
+                DVec3::new(0.1, 1.0 / 3.0, -2e-7),
+                DVec3::new(1.0, 1e20, 0.0),
+            ],
+            radii: vec![1e-5, 7.1e-6],
+            bounds: Some(Aabb::new(DVec3::new(-1e-5, 0.0, 0.5), DVec3::splat(4.0))),
+        };
+        assert_eq!(
+            packing_csv_string(&p, "made by a test\nsecond line"),
+            "# made by a test\n# second line\n# box -1e-5,0e0,5e-1,4e0,4e0,4e0\nx,y,z,radius\n\
+             1e-1,3.333333333333333e-1,-2e-7,1e-5\n1e0,1e20,0e0,7.1e-6\n"
+        );
+        let bare = Packing { bounds: None, ..p };
+        assert_eq!(
+            packing_csv_string(&bare, ""),
+            "x,y,z,radius\n1e-1,3.333333333333333e-1,-2e-7,1e-5\n1e0,1e20,0e0,7.1e-6\n"
+        );
+    }
 }
