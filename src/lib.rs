@@ -6,7 +6,7 @@
 //!
 //! | layer | modules |
 //! |---|---|
-//! | ground | [`units`], [`atomic`], [`geometry`] |
+//! | ground | [`units`], [`atomic`], [`table`], [`geometry`] |
 //! | models | [`capillary`], [`pore`] (pure: spheres, a suction and options in; forces, saturation out) |
 //! | dem | [`snapshot`], [`dem`] (the particle state; capillary forces are external loads) |
 //! | analysis | [`analysis`] (reads state, never mutates it) |
@@ -27,6 +27,7 @@ pub mod output;
 pub mod pore;
 pub mod scenario;
 pub mod snapshot;
+pub mod table;
 pub mod units;
 
 /// Program version, for summaries and job identities.

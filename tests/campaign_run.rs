@@ -9,7 +9,8 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 use unsatdem::analysis::fit_envelope;
-use unsatdem::campaign::COLUMNS;
+use unsatdem::campaign::TestRow;
+use unsatdem::table::columns;
 
 /// The uninterrupted tiny campaign, run once for all tests of this file.
 fn baseline() -> &'static Path {
@@ -33,7 +34,7 @@ fn num(s: &str) -> Option<f64> {
 fn summary_has_one_row_per_test_with_the_job_values() {
     let dir = baseline();
     let (header, rows) = read_csv(&dir.join("campaign.csv"));
-    assert_eq!(header, COLUMNS);
+    assert_eq!(header, columns::<TestRow>());
     assert_eq!(rows.len(), 2, "one row per triaxial test");
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     for (row, (job, suction)) in rows.iter().zip([(TINY_JOBS[2], 0.0), (TINY_JOBS[3], 40e3)]) {

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 const LAYERS: &[&[&str]] = &[
     &["units"],
     &["atomic"],
+    &["table"],
     &["geometry"],
     &["capillary", "pore"],
     &["snapshot"],

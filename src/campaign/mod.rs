@@ -21,7 +21,7 @@ pub use plan::{Job, JobKind, Plan, kpa};
 pub use schedule::{Action, Observer, Options, Outcome, actions, describe, job_dir, run_plan};
 pub use slurm::{JOB_SCENARIO, SCRIPT, export_slurm, script, slurm_time};
 pub use spec::{Axis, CampaignSpec, DesatSpec, Level, Matrix, Templates};
-pub use summary::{COLUMNS, Collected, JobState, PLAN, PlanFile, PlannedJob, TestRow, collect};
+pub use summary::{Collected, JobState, PLAN, PlanFile, PlannedJob, TestRow, collect};
 
 use std::path::PathBuf;
 

@@ -11,6 +11,7 @@ use super::schedule::job_dir;
 use crate::analysis::{EnvelopeFit, fit_envelope};
 use crate::atomic::write_atomic;
 use crate::scenario::Scenario;
+use crate::table::{TableWriter, plain_if_finite};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use std::path::Path;
@@ -79,41 +80,6 @@ impl PlanFile {
             origin: path.display().to_string(),
             message: e.to_string(),
         })
-    }
-}
-
-/// The columns of campaign.csv (SI units), as the report reads them.
-pub const COLUMNS: [&str; 17] = [
-    "job",
-    "density",
-    "sigma3",
-    "suction",
-    "e0",
-    "peak_q",
-    "peak_axial_strain",
-    "residual_q",
-    "p_peak",
-    "p_residual",
-    "z_residual",
-    "chi_start",
-    "sr_start",
-    "chi_residual",
-    "sr_residual",
-    "variant",
-    "status",
-];
-
-/// The columns that come from the triaxial stage's summary, COLUMNS[4..15].
-fn stage_columns() -> &'static [&'static str] {
-    &COLUMNS[4..15]
-}
-
-/// The stage summary field behind a column: the same name, but for `e0`.
-fn stage_field(column: &str) -> &str {
-    if column == "e0" {
-        "void_ratio_start_of_shear"
-    } else {
-        column
     }
 }
 
@@ -204,30 +170,79 @@ fn field(stage: Option<&Value>, name: &str) -> Option<f64> {
     stage?.get(name)?.as_f64()
 }
 
-fn cell(v: Option<f64>) -> String {
-    v.filter(|x| x.is_finite())
-        .map_or_else(String::new, |x| format!("{x}"))
-}
-
-/// One row of campaign.csv.
-#[derive(Debug, Clone, PartialEq)]
+/// One row of campaign.csv (SI units): its fields are the columns, in order, as the report reads them.
+/// The values from `e0` to `sr_residual` are those of the triaxial stage's summary (model.md §6); a
+/// missing or non-finite number is an empty cell.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct TestRow {
     pub job: String,
     pub density: String,
-    pub variant: String,
+    /// Cell pressure σ3 (Pa).
+    #[serde(serialize_with = "plain_if_finite")]
     pub sigma3: f64,
+    /// Matric suction (Pa).
+    #[serde(serialize_with = "plain_if_finite")]
     pub suction: f64,
+    /// Void ratio at the start of shear.
+    #[serde(serialize_with = "plain_if_finite")]
+    pub e0: Option<f64>,
+    #[serde(serialize_with = "plain_if_finite")]
+    pub peak_q: Option<f64>,
+    #[serde(serialize_with = "plain_if_finite")]
+    pub peak_axial_strain: Option<f64>,
+    #[serde(serialize_with = "plain_if_finite")]
+    pub residual_q: Option<f64>,
+    #[serde(serialize_with = "plain_if_finite")]
+    pub p_peak: Option<f64>,
+    #[serde(serialize_with = "plain_if_finite")]
+    pub p_residual: Option<f64>,
+    #[serde(serialize_with = "plain_if_finite")]
+    pub z_residual: Option<f64>,
+    #[serde(serialize_with = "plain_if_finite")]
+    pub chi_start: Option<f64>,
+    #[serde(serialize_with = "plain_if_finite")]
+    pub sr_start: Option<f64>,
+    #[serde(serialize_with = "plain_if_finite")]
+    pub chi_residual: Option<f64>,
+    #[serde(serialize_with = "plain_if_finite")]
+    pub sr_residual: Option<f64>,
+    pub variant: String,
     pub status: String,
-    /// Values of the stage columns, in their order.
-    pub values: [Option<f64>; 11],
 }
 
 impl TestRow {
-    fn get(&self, column: &str) -> Option<f64> {
-        stage_columns()
-            .iter()
-            .position(|c| *c == column)
-            .and_then(|k| self.values[k])
+    /// The row of a triaxial job: its plan entry and the last stage of its summary.
+    fn new(job: &PlannedJob, state: &JobState) -> Self {
+        let stage = |name: &str| field(state.stage.as_ref(), name);
+        TestRow {
+            job: job.name.clone(),
+            density: job.density.clone(),
+            sigma3: job.pressure.unwrap_or(f64::NAN),
+            suction: job.suction.unwrap_or(f64::NAN),
+            e0: stage("void_ratio_start_of_shear"),
+            peak_q: stage("peak_q"),
+            peak_axial_strain: stage("peak_axial_strain"),
+            residual_q: stage("residual_q"),
+            p_peak: stage("p_peak"),
+            p_residual: stage("p_residual"),
+            z_residual: stage("z_residual"),
+            chi_start: stage("chi_start"),
+            sr_start: stage("sr_start"),
+            chi_residual: stage("chi_residual"),
+            sr_residual: stage("sr_residual"),
+            variant: job.variant.clone(),
+            status: state.status.clone(),
+        }
+    }
+
+    /// (p, q) at the peak state, where both exist.
+    fn peak(&self) -> Option<(f64, f64)> {
+        self.p_peak.zip(self.peak_q)
+    }
+
+    /// (p, q) at the residual state, where both exist.
+    fn residual(&self) -> Option<(f64, f64)> {
+        self.p_residual.zip(self.residual_q)
     }
 }
 
@@ -239,27 +254,14 @@ fn group_label(density: &str, variant: &str) -> String {
     }
 }
 
-/// The bytes of campaign.csv: a header of [`COLUMNS`], one line per test.
+/// The bytes of campaign.csv: the header of [`TestRow`]'s columns, one line per test.
 fn campaign_csv(rows: &[TestRow]) -> Result<Vec<u8>, CampaignError> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let io = |e: csv::Error| CampaignError::Other(format!("campaign.csv: {e}"));
-    w.write_record(COLUMNS).map_err(io)?;
+    let io = |e: std::io::Error| CampaignError::Other(format!("campaign.csv: {e}"));
+    let mut table = TableWriter::new(Vec::new()).map_err(io)?;
     for r in rows {
-        let mut rec = vec![
-            r.job.clone(),
-            r.density.clone(),
-            cell(Some(r.sigma3)),
-            cell(Some(r.suction)),
-        ];
-        rec.extend(r.values.iter().map(|v| cell(*v)));
-        rec.push(r.variant.clone());
-        rec.push(r.status.clone());
-        w.write_record(&rec).map_err(io)?;
+        table.row(r).map_err(io)?;
     }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| CampaignError::Other(format!("campaign.csv: {e}")))?;
-    Ok(bytes)
+    table.finish().map_err(io)
 }
 
 /// Build `campaign.csv`, `campaign.json` and `report.html` in a campaign folder (one that `unsatdem
@@ -269,26 +271,13 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
     let states: Vec<JobState> = (0..plan.jobs.len())
         .map(|k| job_state(dir, &plan, k))
         .collect();
-    let mut rows = Vec::new();
-    for (k, j) in plan.jobs.iter().enumerate() {
-        if j.kind != JobKind::Triaxial {
-            continue;
-        }
-        let st = &states[k];
-        let mut values = [None; 11];
-        for (i, c) in stage_columns().iter().enumerate() {
-            values[i] = field(st.stage.as_ref(), stage_field(c));
-        }
-        rows.push(TestRow {
-            job: j.name.clone(),
-            density: j.density.clone(),
-            variant: j.variant.clone(),
-            sigma3: j.pressure.unwrap_or(f64::NAN),
-            suction: j.suction.unwrap_or(f64::NAN),
-            status: st.status.clone(),
-            values,
-        });
-    }
+    let rows: Vec<TestRow> = plan
+        .jobs
+        .iter()
+        .zip(&states)
+        .filter(|(j, _)| j.kind == JobKind::Triaxial)
+        .map(|(j, st)| TestRow::new(j, st))
+        .collect();
     let bytes = campaign_csv(&rows)?;
     let csv_path = dir.join("campaign.csv");
     write_atomic(&csv_path, &bytes).map_err(CampaignError::io(&csv_path))?;
@@ -303,14 +292,14 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
     }
     let mut envelopes = Vec::new();
     for (d, v) in &groups {
-        for (state, p, q) in [
-            ("peak", "p_peak", "peak_q"),
-            ("residual", "p_residual", "residual_q"),
+        for (state, p_q) in [
+            ("peak", TestRow::peak as fn(&TestRow) -> _),
+            ("residual", TestRow::residual),
         ] {
             let points: Vec<(f64, f64)> = rows
                 .iter()
                 .filter(|r| &r.density == d && &r.variant == v)
-                .filter_map(|r| Some((r.get(p)?, r.get(q)?)))
+                .filter_map(p_q)
                 .collect();
             if points.is_empty() {
                 continue;
@@ -334,7 +323,7 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
             let mut pts: Vec<(f64, f64)> = rows
                 .iter()
                 .filter(|r| &r.density == d && &r.variant == v && r.sigma3 == s3)
-                .filter_map(|r| Some((r.suction, r.get("z_residual")?)))
+                .filter_map(|r| Some((r.suction, r.z_residual?)))
                 .collect();
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
             z_curves.push(json!({
@@ -348,8 +337,8 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
         .map(|r| {
             json!({
                 "job": r.job, "density": r.density, "sigma3": r.sigma3, "suction": r.suction,
-                "sr_start": r.get("sr_start"), "chi_start": r.get("chi_start"),
-                "sr_residual": r.get("sr_residual"), "chi_residual": r.get("chi_residual"),
+                "sr_start": r.sr_start, "chi_start": r.chi_start,
+                "sr_residual": r.sr_residual, "chi_residual": r.chi_residual,
             })
         })
         .collect();
@@ -432,14 +421,6 @@ mod tests {
 
     #[test]
     fn campaign_csv_bytes() {
-        let mut values = [None; 11];
-        values[0] = Some(0.6);
-        values[1] = Some(123456.75);
-        values[2] = Some(1e-5);
-        values[4] = Some(1e20);
-        values[6] = Some(f64::NAN);
-        values[7] = Some(f64::INFINITY);
-        values[10] = Some(1.0);
         let rows = [
             TestRow {
                 job: "tx_dense_s0".into(),
@@ -448,7 +429,14 @@ mod tests {
                 sigma3: 20e3,
                 suction: 0.0,
                 status: "finished".into(),
-                values,
+                e0: Some(0.6),
+                peak_q: Some(123456.75),
+                peak_axial_strain: Some(1e-5),
+                p_peak: Some(1e20),
+                z_residual: Some(f64::NAN),
+                chi_start: Some(f64::INFINITY),
+                sr_residual: Some(1.0),
+                ..TestRow::default()
             },
             TestRow {
                 job: "tx, \"quoted\"".into(),
@@ -457,7 +445,7 @@ mod tests {
                 sigma3: f64::NAN,
                 suction: 1.0 / 3.0,
                 status: "not run".into(),
-                values: [None; 11],
+                ..TestRow::default()
             },
         ];
         let bytes = campaign_csv(&rows).unwrap();

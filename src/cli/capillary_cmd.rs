@@ -3,6 +3,7 @@
 
 use super::refuse;
 use anyhow::Context;
+use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use unsatdem::capillary::{
@@ -10,6 +11,7 @@ use unsatdem::capillary::{
     NoToroidalRoot, TorqueMode,
 };
 use unsatdem::geometry::read_packing;
+use unsatdem::table::{Exp, table_string};
 use unsatdem::units::{Dimension, parse_quantity};
 
 #[derive(clap::Args)]
@@ -155,44 +157,82 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// A row of the per-particle table: the force F_c, its pressure and tension parts, the lattice torque
+/// and the wetted interface; the field names are the published column names.
+#[derive(Default, Serialize)]
+#[allow(non_snake_case)]
+struct ParticleRow {
+    particle: usize,
+    Fx: Exp,
+    Fy: Exp,
+    Fz: Exp,
+    Fpx: Exp,
+    Fpy: Exp,
+    Fpz: Exp,
+    Ftx: Exp,
+    Fty: Exp,
+    Ftz: Exp,
+    Tx: Exp,
+    Ty: Exp,
+    Tz: Exp,
+    area: Exp,
+    line_length: Exp,
+    n_caps: u32,
+    n_inside: u32,
+    n_line: u32,
+}
+
+/// A row of the per-bridge table.
+#[derive(Default, Serialize)]
+struct BridgeRow {
+    i: u32,
+    j: u32,
+    gap: Exp,
+    isolated: bool,
+    model: &'static str,
+    theta_i: Exp,
+    theta_j: Exp,
+    r1: Exp,
+    r2: Exp,
+}
+
 /// `particle,Fx,…,n_line`: one row per particle in packing order, f64 in round-trip form.
 pub fn forces_csv(res: &CapillaryResult) -> String {
-    let mut s = String::with_capacity(64 + res.particles.len() * 360);
-    s.push_str("particle,Fx,Fy,Fz,Fpx,Fpy,Fpz,Ftx,Fty,Ftz,Tx,Ty,Tz,area,line_length,n_caps,n_inside,n_line\n");
-    for (k, p) in res.particles.iter().enumerate() {
-        let _ = write!(s, "{k}");
-        for v in [p.force, p.pressure, p.tension, p.torque] {
-            let _ = write!(s, ",{:e},{:e},{:e}", v.x, v.y, v.z);
-        }
-        let _ = writeln!(
-            s,
-            ",{:e},{:e},{},{},{}",
-            p.area, p.line_length, p.n_caps, p.n_inside, p.n_line
-        );
-    }
-    s
+    table_string(res.particles.iter().enumerate().map(|(k, p)| ParticleRow {
+        particle: k,
+        Fx: Exp(p.force.x),
+        Fy: Exp(p.force.y),
+        Fz: Exp(p.force.z),
+        Fpx: Exp(p.pressure.x),
+        Fpy: Exp(p.pressure.y),
+        Fpz: Exp(p.pressure.z),
+        Ftx: Exp(p.tension.x),
+        Fty: Exp(p.tension.y),
+        Ftz: Exp(p.tension.z),
+        Tx: Exp(p.torque.x),
+        Ty: Exp(p.torque.y),
+        Tz: Exp(p.torque.z),
+        area: Exp(p.area),
+        line_length: Exp(p.line_length),
+        n_caps: p.n_caps,
+        n_inside: p.n_inside,
+        n_line: p.n_line,
+    }))
 }
 
 /// `i,j,gap,isolated,model,theta_i,theta_j,r1,r2`: one row per bridge, sorted by (i, j).
 pub fn bridges_csv(res: &CapillaryResult) -> String {
-    let mut s = String::with_capacity(48 + res.bridges.len() * 160);
-    s.push_str("i,j,gap,isolated,model,theta_i,theta_j,r1,r2\n");
-    for b in &res.bridges {
-        let _ = writeln!(
-            s,
-            "{},{},{:e},{},{},{:e},{:e},{:e},{:e}",
-            b.i,
-            b.j,
-            b.gap,
-            b.isolated,
-            b.model.name(),
-            b.theta_i,
-            b.theta_j,
-            b.r1,
-            b.r2
-        );
-    }
-    s
+    table_string(res.bridges.iter().map(|b| BridgeRow {
+        i: b.i,
+        j: b.j,
+        gap: Exp(b.gap),
+        isolated: b.isolated,
+        model: b.model.name(),
+        theta_i: Exp(b.theta_i),
+        theta_j: Exp(b.theta_j),
+        r1: Exp(b.r1),
+        r2: Exp(b.r2),
+    }))
 }
 
 /// A few lines for the terminal: counts, mean caps, and the net capillary force (which need not vanish,

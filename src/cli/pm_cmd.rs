@@ -4,7 +4,7 @@
 use super::refuse;
 use anyhow::{Context, Result};
 use glam::DVec3;
-use std::fmt::Write as _;
+use serde::Serialize;
 use std::path::{Path, PathBuf};
 use unsatdem::atomic::write_atomic;
 use unsatdem::geometry::{Aabb, read_packing};
@@ -12,6 +12,7 @@ use unsatdem::pore::{
     Access, FACES, Opening, PhaseImage, PmCurve, PmError, PmOptions, PmStep, Walls, drainage_curve,
     memory_estimate,
 };
+use unsatdem::table::{Plain, table_string};
 use unsatdem::units::{Length, Pressure, SurfaceTension};
 
 /// The options, boxed so that the command enum stays small.
@@ -304,23 +305,28 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
+/// A row of the drainage table (--out); the field names are the published column names.
+#[derive(Default, Serialize)]
+#[allow(non_snake_case)]
+struct SwccRow {
+    suction_Pa: Plain,
+    Sr: Plain,
+    interface_area_m2: Plain,
+    interface_area_faces_m2: Plain,
+    seconds: Plain,
+    extrapolated: bool,
+}
+
+/// The drainage table: one row per suction step, numbers as `Display` writes them.
 fn csv_table(steps: &[PmStep]) -> String {
-    let mut s = String::from(
-        "suction_Pa,Sr,interface_area_m2,interface_area_faces_m2,seconds,extrapolated\n",
-    );
-    for st in steps {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{}",
-            st.suction,
-            st.sr,
-            st.interface_area,
-            st.interface_area_faces,
-            st.seconds,
-            st.extrapolated
-        );
-    }
-    s
+    table_string(steps.iter().map(|st| SwccRow {
+        suction_Pa: Plain(st.suction),
+        Sr: Plain(st.sr),
+        interface_area_m2: Plain(st.interface_area),
+        interface_area_faces_m2: Plain(st.interface_area_faces),
+        seconds: Plain(st.seconds),
+        extrapolated: st.extrapolated,
+    }))
 }
 
 fn summary_json(

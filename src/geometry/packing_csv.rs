@@ -2,7 +2,9 @@
 //! and an optional `# box x0,y0,z0,x1,y1,z1` comment that records the sample walls.
 
 use super::{Aabb, Packing, pairs_within};
+use crate::table::{Exp, table_string};
 use glam::DVec3;
+use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -154,7 +156,16 @@ fn parse_box(text: &str, line: usize) -> Result<Aabb, PackingError> {
     }
 }
 
-/// Packing CSV text with full (round-trip) precision.
+/// A sphere line of the packing CSV, at full (round-trip) precision.
+#[derive(Default, Serialize)]
+struct SphereRow {
+    x: Exp,
+    y: Exp,
+    z: Exp,
+    radius: Exp,
+}
+
+/// Packing CSV text with full (round-trip) precision: `# ` comment lines, the box, the spheres.
 pub fn packing_csv_string(p: &Packing, comment: &str) -> String {
     let mut s = String::with_capacity(p.len() * 96 + 128);
     for c in comment.lines() {
@@ -167,10 +178,14 @@ pub fn packing_csv_string(p: &Packing, comment: &str) -> String {
             b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z
         );
     }
-    s.push_str("x,y,z,radius\n");
-    for (c, r) in p.centres.iter().zip(&p.radii) {
-        let _ = writeln!(s, "{:e},{:e},{:e},{:e}", c.x, c.y, c.z, r);
-    }
+    s.push_str(&table_string(p.centres.iter().zip(&p.radii).map(
+        |(c, &r)| SphereRow {
+            x: Exp(c.x),
+            y: Exp(c.y),
+            z: Exp(c.z),
+            radius: Exp(r),
+        },
+    )));
     s
 }
 

@@ -1,80 +1,118 @@
 //! Per-contact and per-bridge CSV tables at snapshots (model.md §7). SI units; floats in shortest
-//! round-trip form.
+//! round-trip form (`Debug`'s).
 
 use crate::atomic::AtomicFile;
 use crate::snapshot::Snapshot;
-use std::io::{self, Write};
+use crate::table::{Shortest, TableWriter};
+use serde::Serialize;
+use std::io;
 use std::path::Path;
 
-pub const CONTACT_COLUMNS: &str =
-    "i,j,branch_x,branch_y,branch_z,f_n,f_t,overlap,force_x,force_y,force_z";
-pub const WALL_CONTACT_COLUMNS: &str =
-    "particle,wall,point_x,point_y,point_z,force_x,force_y,force_z,overlap";
-pub const BRIDGE_COLUMNS: &str = "i,j,gap,model,theta_i,theta_j,r1,r2,isolated";
+/// A row of contacts.csv.
+#[derive(Default, Serialize)]
+struct ContactRow {
+    i: u32,
+    j: u32,
+    branch_x: Shortest,
+    branch_y: Shortest,
+    branch_z: Shortest,
+    f_n: Shortest,
+    f_t: Shortest,
+    overlap: Shortest,
+    force_x: Shortest,
+    force_y: Shortest,
+    force_z: Shortest,
+}
+
+/// A row of wall_contacts.csv.
+#[derive(Default, Serialize)]
+struct WallContactRow {
+    particle: u32,
+    wall: u8,
+    point_x: Shortest,
+    point_y: Shortest,
+    point_z: Shortest,
+    force_x: Shortest,
+    force_y: Shortest,
+    force_z: Shortest,
+    overlap: Shortest,
+}
+
+/// A row of bridges.csv.
+#[derive(Default, Serialize)]
+struct BridgeRow {
+    i: u32,
+    j: u32,
+    gap: Shortest,
+    model: &'static str,
+    theta_i: Shortest,
+    theta_j: Shortest,
+    r1: Shortest,
+    r2: Shortest,
+    /// 1 when both hemisphere caps are isolated, else 0.
+    isolated: u8,
+}
 
 /// contacts.csv: one row per inter-particle contact; f_t is |F_t| (N), force is the total force of i on j.
 pub fn write_contacts_csv(path: &Path, snap: &Snapshot) -> io::Result<()> {
-    let mut f = AtomicFile::create(path)?;
-    writeln!(f, "{CONTACT_COLUMNS}")?;
+    let mut table = TableWriter::new(AtomicFile::create(path)?)?;
     for c in &snap.contacts {
         let (b, g) = (c.branch, c.force);
-        writeln!(
-            f,
-            "{},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-            c.i,
-            c.j,
-            b.x,
-            b.y,
-            b.z,
-            c.f_n,
-            c.f_t.length(),
-            c.overlap,
-            g.x,
-            g.y,
-            g.z
-        )?;
+        table.row(&ContactRow {
+            i: c.i,
+            j: c.j,
+            branch_x: Shortest(b.x),
+            branch_y: Shortest(b.y),
+            branch_z: Shortest(b.z),
+            f_n: Shortest(c.f_n),
+            f_t: Shortest(c.f_t.length()),
+            overlap: Shortest(c.overlap),
+            force_x: Shortest(g.x),
+            force_y: Shortest(g.y),
+            force_z: Shortest(g.z),
+        })?;
     }
-    f.commit()
+    table.finish()?.commit()
 }
 
 /// wall_contacts.csv: one row per particle–wall contact; wall = 2·axis + (0 lower, 1 upper).
 pub fn write_wall_contacts_csv(path: &Path, snap: &Snapshot) -> io::Result<()> {
-    let mut f = AtomicFile::create(path)?;
-    writeln!(f, "{WALL_CONTACT_COLUMNS}")?;
+    let mut table = TableWriter::new(AtomicFile::create(path)?)?;
     for w in &snap.wall_contacts {
         let (p, g) = (w.point, w.force);
-        writeln!(
-            f,
-            "{},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-            w.particle, w.wall, p.x, p.y, p.z, g.x, g.y, g.z, w.overlap
-        )?;
+        table.row(&WallContactRow {
+            particle: w.particle,
+            wall: w.wall,
+            point_x: Shortest(p.x),
+            point_y: Shortest(p.y),
+            point_z: Shortest(p.z),
+            force_x: Shortest(g.x),
+            force_y: Shortest(g.y),
+            force_z: Shortest(g.z),
+            overlap: Shortest(w.overlap),
+        })?;
     }
-    f.commit()
+    table.finish()?.commit()
 }
 
 /// bridges.csv: one row per liquid bridge of the last capillary update (header only when dry);
 /// angles in rad, lengths in m.
 pub fn write_bridges_csv(path: &Path, snap: &Snapshot) -> io::Result<()> {
-    let mut f = AtomicFile::create(path)?;
-    writeln!(f, "{BRIDGE_COLUMNS}")?;
-    if let Some(r) = &snap.capillary {
-        for b in &r.bridges {
-            writeln!(
-                f,
-                "{},{},{:?},{},{:?},{:?},{:?},{:?},{}",
-                b.i,
-                b.j,
-                b.gap,
-                b.model.name(),
-                b.theta_i,
-                b.theta_j,
-                b.r1,
-                b.r2,
-                u8::from(b.isolated)
-            )?;
-        }
+    let mut table = TableWriter::new(AtomicFile::create(path)?)?;
+    for b in snap.capillary.iter().flat_map(|r| &r.bridges) {
+        table.row(&BridgeRow {
+            i: b.i,
+            j: b.j,
+            gap: Shortest(b.gap),
+            model: b.model.name(),
+            theta_i: Shortest(b.theta_i),
+            theta_j: Shortest(b.theta_j),
+            r1: Shortest(b.r1),
+            r2: Shortest(b.r2),
+            isolated: u8::from(b.isolated),
+        })?;
     }
-    f.commit()
+    table.finish()?.commit()
 }
 
 #[cfg(test)]
