@@ -6,7 +6,7 @@
 //!
 //! | layer | modules |
 //! |---|---|
-//! | ground | [`units`], [`atomic`], [`geometry`] |
+//! | ground | [`units`], [`atomic`], [`table`], [`geometry`] |
 //! | models | [`capillary`], [`pore`] (pure: spheres, a suction and options in; forces, saturation out) |
 //! | snapshot | [`snapshot`] (a read-only picture of the state at one step) |
 //! | dem | [`dem`] (the particle state; capillary forces are external loads) |
@@ -28,6 +28,7 @@ pub mod output;
 pub mod pore;
 pub mod scenario;
 pub mod snapshot;
+pub mod table;
 pub mod units;
 
 /// Program version, for summaries and job identities.

@@ -2,7 +2,9 @@
 //! and an optional `# box x0,y0,z0,x1,y1,z1` comment that records the sample walls.
 
 use super::{Aabb, Packing, pairs_within};
+use crate::table::{Exp, table_string};
 use glam::DVec3;
+use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -168,7 +170,16 @@ fn parse_box(text: &str, line: usize) -> Result<Aabb, PackingError> {
     }
 }
 
-/// Packing CSV text with full (round-trip) precision.
+/// A sphere line of the packing CSV, at full (round-trip) precision.
+#[derive(Default, Serialize)]
+struct SphereRow {
+    x: Exp,
+    y: Exp,
+    z: Exp,
+    radius: Exp,
+}
+
+/// Packing CSV text with full (round-trip) precision: `# ` comment lines, the box, the spheres.
 pub fn packing_csv_string(p: &Packing, comment: &str) -> String {
     let mut s = String::with_capacity(p.len() * 96 + 128);
     for c in comment.lines() {
@@ -181,10 +192,14 @@ pub fn packing_csv_string(p: &Packing, comment: &str) -> String {
             b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z
         );
     }
-    s.push_str("x,y,z,radius\n");
-    for (c, r) in p.centres.iter().zip(&p.radii) {
-        let _ = writeln!(s, "{:e},{:e},{:e},{:e}", c.x, c.y, c.z, r);
-    }
+    s.push_str(&table_string(p.centres.iter().zip(&p.radii).map(
+        |(c, &r)| SphereRow {
+            x: Exp(c.x),
+            y: Exp(c.y),
+            z: Exp(c.z),
+            radius: Exp(r),
+        },
+    )));
     s
 }
 
@@ -230,5 +245,27 @@ mod tests {
         );
         // Overlap without containment is a valid packing.
         assert!(read_packing_str("x,y,z,radius\n0,0,0,1\n1.5,0,0,1\n").is_ok());
+    }
+
+    #[test]
+    fn packing_csv_bytes() {
+        let p = Packing {
+            centres: vec![
+                DVec3::new(0.1, 1.0 / 3.0, -2e-7),
+                DVec3::new(1.0, 1e20, 0.0),
+            ],
+            radii: vec![1e-5, 7.1e-6],
+            bounds: Some(Aabb::new(DVec3::new(-1e-5, 0.0, 0.5), DVec3::splat(4.0))),
+        };
+        assert_eq!(
+            packing_csv_string(&p, "made by a test\nsecond line"),
+            "# made by a test\n# second line\n# box -1e-5,0e0,5e-1,4e0,4e0,4e0\nx,y,z,radius\n\
+             1e-1,3.333333333333333e-1,-2e-7,1e-5\n1e0,1e20,0e0,7.1e-6\n"
+        );
+        let bare = Packing { bounds: None, ..p };
+        assert_eq!(
+            packing_csv_string(&bare, ""),
+            "x,y,z,radius\n1e-1,3.333333333333333e-1,-2e-7,1e-5\n1e0,1e20,0e0,7.1e-6\n"
+        );
     }
 }
