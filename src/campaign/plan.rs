@@ -162,7 +162,7 @@ impl Builder<'_> {
         pressure: Option<f64>,
         suction: Option<f64>,
         choices: Vec<(usize, usize)>,
-        mut stage: Table,
+        stage: Table,
     ) -> Result<usize, CampaignError> {
         let spec = self.spec;
         if let Some(j) = self.jobs.iter().find(|j| j.name == name) {
@@ -174,12 +174,47 @@ impl Builder<'_> {
                 ),
             });
         }
+        let t = self.scenario_table(&name, kind, parent, &choices, stage);
+        let scenario = self.resolve(&t, &name, kind)?;
+        let toml = scenario.to_toml();
+        let parent_identity = parent.map(|p| self.jobs[p].identity.clone());
+        let identity = job_identity(crate::VERSION, &toml, parent_identity.as_deref());
+        let content = unnamed(&scenario);
+        self.refuse_same_scenario(&name, density, parent, &choices, &content)?;
+        self.jobs.push(Job {
+            name,
+            kind,
+            parent,
+            density: density.to_string(),
+            variant,
+            pressure,
+            suction,
+            choices,
+            scenario,
+            toml,
+            identity,
+        });
+        self.contents.push(content);
+        Ok(self.jobs.len() - 1)
+    }
+
+    /// The scenario of a job as TOML: the base with the job's axis values, branching from its parent,
+    /// with `stage` (the axis values of its kind added) as its one stage.
+    fn scenario_table(
+        &self,
+        name: &str,
+        kind: JobKind,
+        parent: Option<usize>,
+        choices: &[(usize, usize)],
+        mut stage: Table,
+    ) -> Table {
+        let spec = self.spec;
         let mut t = spec.base.clone();
         t.insert(
             "name".into(),
             Value::String(format!("{}: {name}", spec.name)),
         );
-        for &(a, v) in &choices {
+        for &(a, v) in choices {
             let axis = &self.axes[a];
             let value = axis.values[v].clone();
             match axis.stage() {
@@ -203,9 +238,16 @@ impl Builder<'_> {
         }
         stage.insert("type".into(), Value::String(kind.name().into()));
         t.insert("stages".into(), Value::Array(vec![Value::Table(stage)]));
-        let text = toml::to_string(&t).map_err(|e| CampaignError::Other(e.to_string()))?;
+        t
+    }
+
+    /// Validate a job's scenario; a message names its stage by kind (`triaxial.sigma3`), as the campaign
+    /// file does.
+    fn resolve(&self, t: &Table, name: &str, kind: JobKind) -> Result<Scenario, CampaignError> {
+        let spec = self.spec;
+        let text = toml::to_string(t).map_err(|e| CampaignError::Other(e.to_string()))?;
         let origin = format!("{}: job {name}", spec.origin);
-        let scenario = Scenario::from_toml(&text, &origin).map_err(|e| CampaignError::Invalid {
+        Scenario::from_toml(&text, &origin).map_err(|e| CampaignError::Invalid {
             origin: spec.origin.clone(),
             message: format!(
                 "job {name}: {}",
@@ -214,54 +256,47 @@ impl Builder<'_> {
                     .replace("stages[0].", &format!("{}.", kind.name()))
                     .replace("stages[0]", kind.name())
             ),
-        })?;
-        let toml = scenario.to_toml();
-        let parent_identity = parent.map(|p| self.jobs[p].identity.clone());
-        let identity = job_identity(crate::VERSION, &toml, parent_identity.as_deref());
-        let content = unnamed(&scenario);
-        if let Some(j) = self
+        })
+    }
+
+    /// Refuse a job whose scenario (but for its name) another job with the same parent already has.
+    fn refuse_same_scenario(
+        &self,
+        name: &str,
+        density: &str,
+        parent: Option<usize>,
+        choices: &[(usize, usize)],
+        content: &str,
+    ) -> Result<(), CampaignError> {
+        let Some(j) = self
             .jobs
             .iter()
             .zip(&self.contents)
             .find(|(j, c)| j.parent == parent && **c == content)
             .map(|(j, _)| j)
-        {
-            let cause = if j.density != density {
-                format!(
-                    "densities `{}` and `{density}` are the same preparation",
-                    j.density
-                )
-            } else {
-                let axis = choices
-                    .iter()
-                    .find(|c| !j.choices.contains(c))
-                    .map(|&(a, _)| format!("`matrix.{}`", self.axes[a].path))
-                    .unwrap_or_else(|| "an axis".into());
-                format!("duplicate values in {axis}")
-            };
-            return Err(CampaignError::Invalid {
-                origin: spec.origin.clone(),
-                message: format!(
-                    "jobs `{}` and `{name}` have the same scenario: {cause}",
-                    j.name
-                ),
-            });
-        }
-        self.jobs.push(Job {
-            name,
-            kind,
-            parent,
-            density: density.to_string(),
-            variant,
-            pressure,
-            suction,
-            choices,
-            scenario,
-            toml,
-            identity,
-        });
-        self.contents.push(content);
-        Ok(self.jobs.len() - 1)
+        else {
+            return Ok(());
+        };
+        let cause = if j.density != density {
+            format!(
+                "densities `{}` and `{density}` are the same preparation",
+                j.density
+            )
+        } else {
+            let axis = choices
+                .iter()
+                .find(|c| !j.choices.contains(c))
+                .map(|&(a, _)| format!("`matrix.{}`", self.axes[a].path))
+                .unwrap_or_else(|| "an axis".into());
+            format!("duplicate values in {axis}")
+        };
+        Err(CampaignError::Invalid {
+            origin: self.spec.origin.clone(),
+            message: format!(
+                "jobs `{}` and `{name}` have the same scenario: {cause}",
+                j.name
+            ),
+        })
     }
 }
 
@@ -285,13 +320,166 @@ fn float(x: f64) -> Value {
     Value::Float(x)
 }
 
+/// The levels of the job tree.
+impl Builder<'_> {
+    /// The axes that split the tree at `level`.
+    fn axes_at(&self, level: Level) -> Vec<usize> {
+        (0..self.axes.len())
+            .filter(|&a| self.axes[a].level == level)
+            .collect()
+    }
+
+    /// The tags of the choices of the axes at `level`.
+    fn level_tags(&self, choices: &[(usize, usize)], level: Level) -> String {
+        let at_level: Vec<_> = choices
+            .iter()
+            .copied()
+            .filter(|&(a, _)| self.axes[a].level == level)
+            .collect();
+        self.tags(&at_level)
+    }
+
+    /// Level 1: one preparation per density and combination of the preparation axes.
+    fn prepare_jobs(&mut self, densities: &[String]) -> Result<Vec<usize>, CampaignError> {
+        let spec = self.spec;
+        let mut prepares = Vec::new();
+        for d in densities {
+            for pc in combinations(self.axes, &self.axes_at(Level::Prepare)) {
+                let tags = self.tags(&pc);
+                let mut stage = spec.templates.prepare.clone();
+                merge(&mut stage, spec.density(d).expect("checked in the spec"));
+                let k = self.add(
+                    joined(&["prepare", d, &tags]),
+                    JobKind::Prepare,
+                    None,
+                    d,
+                    tags.clone(),
+                    None,
+                    None,
+                    pc.clone(),
+                    stage,
+                )?;
+                prepares.push(k);
+            }
+        }
+        Ok(prepares)
+    }
+
+    /// Level 2: consolidations, once per pressure a test or the desaturation needs.
+    fn consolidation_jobs(
+        &mut self,
+        prepares: &[usize],
+    ) -> Result<Vec<(usize, f64)>, CampaignError> {
+        let spec = self.spec;
+        let mut consolidations: Vec<(usize, f64)> = Vec::new();
+        for &p in prepares {
+            let (d, ptags, pc) = {
+                let j = &self.jobs[p];
+                (j.density.clone(), j.variant.clone(), j.choices.clone())
+            };
+            let mut pressures: Vec<f64> = match &spec.matrix {
+                Some(m) if m.density.contains(&d) => m.sigma3.clone(),
+                _ => Vec::new(),
+            };
+            if let Some(ds) = &spec.desaturation
+                && ds.density == d
+                && !pressures.contains(&ds.net_stress)
+            {
+                pressures.push(ds.net_stress);
+            }
+            for &s3 in &pressures {
+                for cc in combinations(self.axes, &self.axes_at(Level::Consolidate)) {
+                    let ctags = self.tags(&cc);
+                    let mut stage = spec.templates.consolidate.clone();
+                    stage.insert("pressure".into(), float(s3));
+                    let choices = [pc.clone(), cc].concat();
+                    let k = self.add(
+                        joined(&["consolidate", &d, &ptags, &kpa(s3), &ctags]),
+                        JobKind::Consolidate,
+                        Some(p),
+                        &d,
+                        joined(&[&ptags, &ctags]),
+                        Some(s3),
+                        None,
+                        choices,
+                        stage,
+                    )?;
+                    consolidations.push((k, s3));
+                }
+            }
+        }
+        Ok(consolidations)
+    }
+
+    /// Level 3: the triaxial tests and the desaturation test that branch from consolidation `c` at `s3`.
+    fn test_jobs(&mut self, c: usize, s3: f64) -> Result<(), CampaignError> {
+        let spec = self.spec;
+        let (d, cvariant, cchoices) = {
+            let j = &self.jobs[c];
+            (j.density.clone(), j.variant.clone(), j.choices.clone())
+        };
+        let ptags = self.level_tags(&cchoices, Level::Prepare);
+        let ctags = self.level_tags(&cchoices, Level::Consolidate);
+        if let Some(m) = &spec.matrix
+            && m.density.contains(&d)
+            && m.sigma3.contains(&s3)
+        {
+            for &s in &m.suction {
+                for tc in combinations(self.axes, &self.axes_at(Level::Test)) {
+                    let ttags = self.tags(&tc);
+                    let mut stage = spec.templates.triaxial.clone();
+                    stage.insert("sigma3".into(), float(s3));
+                    stage.insert("suction".into(), float(s));
+                    let choices = [cchoices.clone(), tc].concat();
+                    self.add(
+                        joined(&[
+                            "triaxial",
+                            &d,
+                            &ptags,
+                            &kpa(s3),
+                            &ctags,
+                            &format!("s{}", kpa(s)),
+                            &ttags,
+                        ]),
+                        JobKind::Triaxial,
+                        Some(c),
+                        &d,
+                        joined(&[&cvariant, &ttags]),
+                        Some(s3),
+                        Some(s),
+                        choices,
+                        stage,
+                    )?;
+                }
+            }
+        }
+        if let Some(ds) = &spec.desaturation
+            && ds.density == d
+            && ds.net_stress == s3
+        {
+            let mut stage = spec.templates.desaturation.clone();
+            stage.insert("net_stress".into(), float(s3));
+            self.add(
+                joined(&["desaturation", &d, &ptags, &kpa(s3), &ctags]),
+                JobKind::Desaturation,
+                Some(c),
+                &d,
+                cvariant.clone(),
+                Some(s3),
+                None,
+                cchoices.clone(),
+                stage,
+            )?;
+        }
+        Ok(())
+    }
+}
+
 impl Plan {
     /// Expand a campaign into its jobs and check every one of them.
     pub fn new(spec: &CampaignSpec) -> Result<Plan, CampaignError> {
         let no_axes = Vec::new();
         let axes = spec.matrix.as_ref().map_or(&no_axes, |m| &m.axes);
-        let at =
-            |l: Level| -> Vec<usize> { (0..axes.len()).filter(|&a| axes[a].level == l).collect() };
         let mut b = Builder {
             spec,
             axes,
@@ -308,135 +496,10 @@ impl Plan {
         {
             densities.push(d.density.clone());
         }
-        // Level 1: preparations.
-        let mut prepares = Vec::new();
-        for d in &densities {
-            for pc in combinations(axes, &at(Level::Prepare)) {
-                let tags = b.tags(&pc);
-                let mut stage = spec.templates.prepare.clone();
-                merge(&mut stage, spec.density(d).expect("checked in the spec"));
-                let k = b.add(
-                    joined(&["prepare", d, &tags]),
-                    JobKind::Prepare,
-                    None,
-                    d,
-                    tags.clone(),
-                    None,
-                    None,
-                    pc.clone(),
-                    stage,
-                )?;
-                prepares.push(k);
-            }
-        }
-        // Level 2: consolidations, once per pressure a test or the desaturation needs.
-        let mut consolidations: Vec<(usize, f64)> = Vec::new();
-        for &p in &prepares {
-            let (d, ptags, pc) = {
-                let j = &b.jobs[p];
-                (j.density.clone(), j.variant.clone(), j.choices.clone())
-            };
-            let mut pressures: Vec<f64> = match &spec.matrix {
-                Some(m) if m.density.contains(&d) => m.sigma3.clone(),
-                _ => Vec::new(),
-            };
-            if let Some(ds) = &spec.desaturation
-                && ds.density == d
-                && !pressures.contains(&ds.net_stress)
-            {
-                pressures.push(ds.net_stress);
-            }
-            for &s3 in &pressures {
-                for cc in combinations(axes, &at(Level::Consolidate)) {
-                    let ctags = b.tags(&cc);
-                    let mut stage = spec.templates.consolidate.clone();
-                    stage.insert("pressure".into(), float(s3));
-                    let choices = [pc.clone(), cc].concat();
-                    let k = b.add(
-                        joined(&["consolidate", &d, &ptags, &kpa(s3), &ctags]),
-                        JobKind::Consolidate,
-                        Some(p),
-                        &d,
-                        joined(&[&ptags, &ctags]),
-                        Some(s3),
-                        None,
-                        choices,
-                        stage,
-                    )?;
-                    consolidations.push((k, s3));
-                }
-            }
-        }
-        // Level 3: the tests.
+        let prepares = b.prepare_jobs(&densities)?;
+        let consolidations = b.consolidation_jobs(&prepares)?;
         for &(c, s3) in &consolidations {
-            let (d, cvariant, cchoices) = {
-                let j = &b.jobs[c];
-                (j.density.clone(), j.variant.clone(), j.choices.clone())
-            };
-            let (ptags, ctags) = {
-                let pc: Vec<_> = cchoices
-                    .iter()
-                    .copied()
-                    .filter(|&(a, _)| axes[a].level == Level::Prepare)
-                    .collect();
-                let cc: Vec<_> = cchoices
-                    .iter()
-                    .copied()
-                    .filter(|&(a, _)| axes[a].level == Level::Consolidate)
-                    .collect();
-                (b.tags(&pc), b.tags(&cc))
-            };
-            if let Some(m) = &spec.matrix
-                && m.density.contains(&d)
-                && m.sigma3.contains(&s3)
-            {
-                for &s in &m.suction {
-                    for tc in combinations(axes, &at(Level::Test)) {
-                        let ttags = b.tags(&tc);
-                        let mut stage = spec.templates.triaxial.clone();
-                        stage.insert("sigma3".into(), float(s3));
-                        stage.insert("suction".into(), float(s));
-                        let choices = [cchoices.clone(), tc].concat();
-                        b.add(
-                            joined(&[
-                                "triaxial",
-                                &d,
-                                &ptags,
-                                &kpa(s3),
-                                &ctags,
-                                &format!("s{}", kpa(s)),
-                                &ttags,
-                            ]),
-                            JobKind::Triaxial,
-                            Some(c),
-                            &d,
-                            joined(&[&cvariant, &ttags]),
-                            Some(s3),
-                            Some(s),
-                            choices,
-                            stage,
-                        )?;
-                    }
-                }
-            }
-            if let Some(ds) = &spec.desaturation
-                && ds.density == d
-                && ds.net_stress == s3
-            {
-                let mut stage = spec.templates.desaturation.clone();
-                stage.insert("net_stress".into(), float(s3));
-                b.add(
-                    joined(&["desaturation", &d, &ptags, &kpa(s3), &ctags]),
-                    JobKind::Desaturation,
-                    Some(c),
-                    &d,
-                    cvariant.clone(),
-                    Some(s3),
-                    None,
-                    cchoices.clone(),
-                    stage,
-                )?;
-            }
+            b.test_jobs(c, s3)?;
         }
         // Generated level by level: parents come before their children.
         let jobs = b.jobs;

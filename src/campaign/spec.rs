@@ -192,73 +192,9 @@ impl CampaignSpec {
             Some(Value::String(s)) => s.clone(),
             Some(v) => return Err(invalid(origin, format!("`name` = {v}: must be a string"))),
         };
-        let (mut base, base_origin, base_dir) = match top.get("base") {
-            None => (Table::new(), origin.to_string(), dir.to_path_buf()),
-            Some(Value::String(file)) => {
-                let path = dir.join(file);
-                let text = std::fs::read_to_string(&path).map_err(CampaignError::io(&path))?;
-                let t: Table = toml::from_str(&text)
-                    .map_err(|e| invalid(&path.display().to_string(), e.to_string()))?;
-                let d = path.parent().map_or(PathBuf::from("."), Path::to_path_buf);
-                (t, path.display().to_string(), d)
-            }
-            Some(v) => table(origin, "base", v)
-                .map(|t| (t.clone(), format!("{origin}: [base]"), dir.to_path_buf()))?,
-        };
-        // The base must be a valid scenario on its own (this names unknown or bad fields).
-        Scenario::from_toml(&toml::to_string(&base).unwrap_or_default(), &base_origin)
-            .map_err(|e| invalid(origin, format!("base: {e}")))?;
-        base.remove("name");
-        let mut templates = Templates::default();
-        if let Some(stages) = base.remove("stages") {
-            let list = stages.as_array().cloned().unwrap_or_default();
-            let mut seen = Vec::new();
-            for (k, st) in list.iter().enumerate() {
-                let mut st = table(origin, &format!("base stages[{k}]"), st)?.clone();
-                let kind = st
-                    .remove("type")
-                    .and_then(|v| v.as_str().map(str::to_string))
-                    .unwrap_or_default();
-                if seen.contains(&kind) {
-                    return Err(invalid(
-                        origin,
-                        format!(
-                            "base: two `{kind}` stages; a campaign takes one template per kind"
-                        ),
-                    ));
-                }
-                seen.push(kind.clone());
-                *templates.slot(&kind) = st;
-            }
-        }
-        if let Some(v) = get_path(&base, "sample.from") {
-            return Err(invalid(
-                origin,
-                format!(
-                    "base: `sample.from` = {v}: a campaign prepares its own samples (start from a packing with `sample.packing`)"
-                ),
-            ));
-        }
-        if let Some(Value::String(p)) = get_path(&base, "sample.packing") {
-            let abs = std::path::absolute(base_dir.join(p)).unwrap_or_else(|_| base_dir.join(p));
-            set_path(
-                &mut base,
-                "sample.packing",
-                Value::String(abs.display().to_string()),
-            );
-        }
-        if let Some(v) = get_path(&base, "capillary.suction") {
-            let s = pressure(origin, "base capillary.suction", v)?;
-            if s != 0.0 {
-                return Err(invalid(
-                    origin,
-                    format!(
-                        "base: `capillary.suction` = {v}: preparations and consolidations run dry; the suction of each test is `matrix.suction`"
-                    ),
-                ));
-            }
-        }
-
+        let (mut base, base_dir) = read_base(&top, origin, dir)?;
+        let mut templates = take_templates(&mut base, origin)?;
+        check_base(&mut base, origin, &base_dir)?;
         for kind in ["prepare", "consolidate", "triaxial"] {
             if let Some(v) = top.get(kind) {
                 let t = table(origin, kind, v)?;
@@ -269,66 +205,11 @@ impl CampaignSpec {
             }
         }
 
-        let mut desaturation = None;
-        if let Some(v) = top.get("desaturation") {
-            let mut t = table(origin, "desaturation", v)?.clone();
-            let density = match t.remove("density") {
-                None => "dense".to_string(),
-                Some(Value::String(s)) => s,
-                Some(v) => {
-                    return Err(invalid(
-                        origin,
-                        format!("`desaturation.density` = {v}: must be a density name"),
-                    ));
-                }
-            };
-            merge(&mut templates.desaturation, &t);
-            let net_stress = match templates.desaturation.get("net_stress") {
-                Some(v) => pressure(origin, "desaturation.net_stress", v)?,
-                None => Desaturation::default().net_stress.0,
-            };
-            if !(net_stress > 0.0 && net_stress.is_finite()) {
-                return Err(invalid(
-                    origin,
-                    format!("`desaturation.net_stress` = {net_stress} Pa: must be positive"),
-                ));
-            }
-            desaturation = Some(DesatSpec {
-                density,
-                net_stress,
-            });
-        }
-
-        let mut densities: Vec<(String, Table)> = Vec::new();
-        if let Some(v) = top.get("densities") {
-            for (name, preset) in table(origin, "densities", v)? {
-                if !valid_name(name) {
-                    return Err(invalid(
-                        origin,
-                        format!(
-                            "`densities.{name}`: a density name may hold only letters, digits, `_` and `.`"
-                        ),
-                    ));
-                }
-                let t = table(origin, &format!("densities.{name}"), preset)?;
-                for k in t.keys() {
-                    check_generated(
-                        origin,
-                        &format!("densities.{name}.{k}"),
-                        &format!("prepare.{k}"),
-                    )?;
-                }
-                densities.push((name.clone(), t.clone()));
-            }
-        }
-        for (name, mu) in [("dense", 0.001), ("loose", 1.0)] {
-            if !densities.iter().any(|(n, _)| n == name) {
-                let mut t = Table::new();
-                t.insert("friction_prep".into(), Value::Float(mu));
-                densities.push((name.into(), t));
-            }
-        }
-
+        let desaturation = match top.get("desaturation") {
+            Some(v) => Some(parse_desaturation(origin, v, &mut templates.desaturation)?),
+            None => None,
+        };
+        let densities = parse_densities(&top, origin)?;
         let matrix = match top.get("matrix") {
             None => None,
             Some(v) => Some(parse_matrix(
@@ -371,6 +252,154 @@ impl CampaignSpec {
             .find(|(n, _)| n == name)
             .map(|(_, t)| t)
     }
+}
+
+/// The base scenario (inline or from its file, checked as a scenario on its own) without its name, and
+/// the folder its relative paths start from.
+fn read_base(top: &Table, origin: &str, dir: &Path) -> Result<(Table, PathBuf), CampaignError> {
+    let (mut base, base_origin, base_dir) = match top.get("base") {
+        None => (Table::new(), origin.to_string(), dir.to_path_buf()),
+        Some(Value::String(file)) => {
+            let path = dir.join(file);
+            let text = std::fs::read_to_string(&path).map_err(CampaignError::io(&path))?;
+            let t: Table = toml::from_str(&text)
+                .map_err(|e| invalid(&path.display().to_string(), e.to_string()))?;
+            let d = path.parent().map_or(PathBuf::from("."), Path::to_path_buf);
+            (t, path.display().to_string(), d)
+        }
+        Some(v) => table(origin, "base", v)
+            .map(|t| (t.clone(), format!("{origin}: [base]"), dir.to_path_buf()))?,
+    };
+    // The base must be a valid scenario on its own (this names unknown or bad fields).
+    Scenario::from_toml(&toml::to_string(&base).unwrap_or_default(), &base_origin)
+        .map_err(|e| invalid(origin, format!("base: {e}")))?;
+    base.remove("name");
+    Ok((base, base_dir))
+}
+
+/// The base's stages, taken out of it as one template per kind.
+fn take_templates(base: &mut Table, origin: &str) -> Result<Templates, CampaignError> {
+    let mut templates = Templates::default();
+    if let Some(stages) = base.remove("stages") {
+        let list = stages.as_array().cloned().unwrap_or_default();
+        let mut seen = Vec::new();
+        for (k, st) in list.iter().enumerate() {
+            let mut st = table(origin, &format!("base stages[{k}]"), st)?.clone();
+            let kind = st
+                .remove("type")
+                .and_then(|v| v.as_str().map(str::to_string))
+                .unwrap_or_default();
+            if seen.contains(&kind) {
+                return Err(invalid(
+                    origin,
+                    format!("base: two `{kind}` stages; a campaign takes one template per kind"),
+                ));
+            }
+            seen.push(kind.clone());
+            *templates.slot(&kind) = st;
+        }
+    }
+    Ok(templates)
+}
+
+/// Refuse what a campaign sets itself in the base, and make its packing path absolute.
+fn check_base(base: &mut Table, origin: &str, base_dir: &Path) -> Result<(), CampaignError> {
+    if let Some(v) = get_path(base, "sample.from") {
+        return Err(invalid(
+            origin,
+            format!(
+                "base: `sample.from` = {v}: a campaign prepares its own samples (start from a packing with `sample.packing`)"
+            ),
+        ));
+    }
+    if let Some(Value::String(p)) = get_path(base, "sample.packing") {
+        let abs = std::path::absolute(base_dir.join(p)).unwrap_or_else(|_| base_dir.join(p));
+        set_path(
+            base,
+            "sample.packing",
+            Value::String(abs.display().to_string()),
+        );
+    }
+    if let Some(v) = get_path(base, "capillary.suction") {
+        let s = pressure(origin, "base capillary.suction", v)?;
+        if s != 0.0 {
+            return Err(invalid(
+                origin,
+                format!(
+                    "base: `capillary.suction` = {v}: preparations and consolidations run dry; the suction of each test is `matrix.suction`"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `[desaturation]`: its density and net stress; its other fields go into its stage template.
+fn parse_desaturation(
+    origin: &str,
+    v: &Value,
+    template: &mut Table,
+) -> Result<DesatSpec, CampaignError> {
+    let mut t = table(origin, "desaturation", v)?.clone();
+    let density = match t.remove("density") {
+        None => "dense".to_string(),
+        Some(Value::String(s)) => s,
+        Some(v) => {
+            return Err(invalid(
+                origin,
+                format!("`desaturation.density` = {v}: must be a density name"),
+            ));
+        }
+    };
+    merge(template, &t);
+    let net_stress = match template.get("net_stress") {
+        Some(v) => pressure(origin, "desaturation.net_stress", v)?,
+        None => Desaturation::default().net_stress.0,
+    };
+    if !(net_stress > 0.0 && net_stress.is_finite()) {
+        return Err(invalid(
+            origin,
+            format!("`desaturation.net_stress` = {net_stress} Pa: must be positive"),
+        ));
+    }
+    Ok(DesatSpec {
+        density,
+        net_stress,
+    })
+}
+
+/// The density presets, `dense` and `loose` built in unless the file defines them.
+fn parse_densities(top: &Table, origin: &str) -> Result<Vec<(String, Table)>, CampaignError> {
+    let mut densities: Vec<(String, Table)> = Vec::new();
+    if let Some(v) = top.get("densities") {
+        for (name, preset) in table(origin, "densities", v)? {
+            if !valid_name(name) {
+                return Err(invalid(
+                    origin,
+                    format!(
+                        "`densities.{name}`: a density name may hold only letters, digits, `_` and `.`"
+                    ),
+                ));
+            }
+            let t = table(origin, &format!("densities.{name}"), preset)?;
+            for k in t.keys() {
+                check_generated(
+                    origin,
+                    &format!("densities.{name}.{k}"),
+                    &format!("prepare.{k}"),
+                )?;
+            }
+            densities.push((name.clone(), t.clone()));
+        }
+    }
+    for (name, mu) in [("dense", 0.001), ("loose", 1.0)] {
+        if !densities.iter().any(|(n, _)| n == name) {
+            let mut t = Table::new();
+            t.insert("friction_prep".into(), Value::Float(mu));
+            densities.push((name.into(), t));
+        }
+    }
+    Ok(densities)
 }
 
 impl Templates {
@@ -449,18 +478,54 @@ fn parse_matrix(
         t.get(k)
             .ok_or_else(|| invalid(origin, format!("`matrix.{k}`: missing ({what})")))
     };
-    let mut density = Vec::new();
-    for (k, v) in array(
+    let density = matrix_densities(
         origin,
-        "matrix.density",
         need(
             "density",
             "a list of density names, e.g. [\"dense\", \"loose\"]",
         )?,
-    )?
-    .iter()
-    .enumerate()
-    {
+        densities,
+    )?;
+    let sigma3 = pressures(
+        origin,
+        "matrix.sigma3",
+        need("sigma3", "a list of confining stresses")?,
+        false,
+    )?;
+    let suction = pressures(
+        origin,
+        "matrix.suction",
+        need("suction", "a list of suctions")?,
+        true,
+    )?;
+    let mut rest = Table::new();
+    for (k, v) in t {
+        if !["density", "sigma3", "suction"].contains(&k.as_str()) {
+            rest.insert(k.clone(), v.clone());
+        }
+    }
+    let mut flat = Vec::new();
+    flatten("", &rest, &mut flat);
+    let axes = flat
+        .into_iter()
+        .map(|(path, v)| parse_axis(origin, path, &v))
+        .collect::<Result<_, _>>()?;
+    Ok(Matrix {
+        density,
+        sigma3,
+        suction,
+        axes,
+    })
+}
+
+/// `matrix.density`: names of known densities, each once.
+fn matrix_densities(
+    origin: &str,
+    v: &Value,
+    densities: &[(String, Table)],
+) -> Result<Vec<String>, CampaignError> {
+    let mut density = Vec::new();
+    for (k, v) in array(origin, "matrix.density", v)?.iter().enumerate() {
         let name = v.as_str().ok_or_else(|| {
             invalid(
                 origin,
@@ -483,82 +548,58 @@ fn parse_matrix(
         }
         density.push(name.to_string());
     }
-    let sigma3 = pressures(
-        origin,
-        "matrix.sigma3",
-        need("sigma3", "a list of confining stresses")?,
-        false,
-    )?;
-    let suction = pressures(
-        origin,
-        "matrix.suction",
-        need("suction", "a list of suctions")?,
-        true,
-    )?;
-    let mut rest = Table::new();
-    for (k, v) in t {
-        if !["density", "sigma3", "suction"].contains(&k.as_str()) {
-            rest.insert(k.clone(), v.clone());
-        }
-    }
-    let mut flat = Vec::new();
-    flatten("", &rest, &mut flat);
-    let mut axes = Vec::new();
-    for (path, v) in flat {
-        let key = format!("matrix.{path}");
-        let first = path.split('.').next().unwrap_or_default();
-        let level = match SECTIONS.iter().find(|(s, _)| *s == first) {
-            Some((_, l)) => *l,
-            None if first == "desaturation" => {
-                return Err(invalid(
-                    origin,
-                    format!(
-                        "`{key}`: the desaturation test has no matrix axes; set its fields in [desaturation]"
-                    ),
-                ));
-            }
-            None => {
-                return Err(invalid(
-                    origin,
-                    format!(
-                        "`{key}`: unknown field (an axis is `<section>.<field>` with section one of {})",
-                        SECTIONS.map(|s| s.0).join(", ")
-                    ),
-                ));
-            }
-        };
-        if !path.contains('.') {
+    Ok(density)
+}
+
+/// One more matrix axis, `matrix.<section>.<field> = [values]`: its level from its section.
+fn parse_axis(origin: &str, path: String, v: &Value) -> Result<Axis, CampaignError> {
+    let key = format!("matrix.{path}");
+    let first = path.split('.').next().unwrap_or_default();
+    let level = match SECTIONS.iter().find(|(s, _)| *s == first) {
+        Some((_, l)) => *l,
+        None if first == "desaturation" => {
             return Err(invalid(
                 origin,
-                format!("`{key}`: name a field of the section, e.g. `{path}.<field>`"),
+                format!(
+                    "`{key}`: the desaturation test has no matrix axes; set its fields in [desaturation]"
+                ),
             ));
         }
-        check_generated(origin, &key, &path)?;
-        let values = array(origin, &key, &v)?.clone();
-        for (k, item) in values.iter().enumerate() {
-            if matches!(item, Value::Array(_) | Value::Table(_)) {
-                return Err(invalid(
-                    origin,
-                    format!("`{key}[{k}]` = {item}: axis values must be single values"),
-                ));
-            }
-            if let Some(j) = values[..k].iter().position(|w| w == item) {
-                return Err(invalid(
-                    origin,
-                    format!("`{key}`: duplicate value {item} (entries {j} and {k})"),
-                ));
-            }
+        None => {
+            return Err(invalid(
+                origin,
+                format!(
+                    "`{key}`: unknown field (an axis is `<section>.<field>` with section one of {})",
+                    SECTIONS.map(|s| s.0).join(", ")
+                ),
+            ));
         }
-        axes.push(Axis {
-            path,
-            level,
-            values,
-        });
+    };
+    if !path.contains('.') {
+        return Err(invalid(
+            origin,
+            format!("`{key}`: name a field of the section, e.g. `{path}.<field>`"),
+        ));
     }
-    Ok(Matrix {
-        density,
-        sigma3,
-        suction,
-        axes,
+    check_generated(origin, &key, &path)?;
+    let values = array(origin, &key, v)?.clone();
+    for (k, item) in values.iter().enumerate() {
+        if matches!(item, Value::Array(_) | Value::Table(_)) {
+            return Err(invalid(
+                origin,
+                format!("`{key}[{k}]` = {item}: axis values must be single values"),
+            ));
+        }
+        if let Some(j) = values[..k].iter().position(|w| w == item) {
+            return Err(invalid(
+                origin,
+                format!("`{key}`: duplicate value {item} (entries {j} and {k})"),
+            ));
+        }
+    }
+    Ok(Axis {
+        path,
+        level,
+        values,
     })
 }
