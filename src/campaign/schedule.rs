@@ -286,6 +286,58 @@ fn execute(
     }
 }
 
+/// Where a job stands in the scheduler.
+#[derive(Clone, PartialEq)]
+enum Progress {
+    Waiting,
+    /// Running on this many threads.
+    Running(usize),
+    Done(Outcome),
+}
+
+/// The waiting jobs whose parent finished well, longest remaining chain first (by `rank`).
+fn ready_jobs(plan: &Plan, progress: &[Progress], rank: &[f64]) -> Vec<usize> {
+    let mut ready: Vec<usize> = (0..progress.len())
+        .filter(|&k| {
+            progress[k] == Progress::Waiting
+                && plan.jobs[k]
+                    .parent
+                    .is_none_or(|p| matches!(&progress[p], Progress::Done(o) if o.ok()))
+        })
+        .collect();
+    ready.sort_by(|&a, &b| rank[b].total_cmp(&rank[a]).then(a.cmp(&b)));
+    ready
+}
+
+/// The ready jobs that start now, with their threads: at most `open` jobs, sharing the `free` cores
+/// among the jobs that can start (results do not depend on it).
+fn assign_threads(ready: &[usize], mut free: usize, mut open: usize) -> Vec<(usize, usize)> {
+    let mut starts = Vec::new();
+    let mut left = ready.len();
+    for &k in ready {
+        if open == 0 || free == 0 {
+            break;
+        }
+        let threads = (free / open.min(left)).max(1);
+        free -= threads;
+        open -= 1;
+        left -= 1;
+        starts.push((k, threads));
+    }
+    starts
+}
+
+/// Mark the waiting jobs below failed job `k` as skipped.
+fn skip_descendants(plan: &Plan, k: usize, progress: &mut [Progress], observer: &dyn Observer) {
+    for d in plan.descendants(k) {
+        if progress[d] == Progress::Waiting {
+            let o = Outcome::Skipped(format!("{} failed", plan.jobs[k].name));
+            observer.ended(d, &plan.jobs[d], &o);
+            progress[d] = Progress::Done(o);
+        }
+    }
+}
+
 /// Run the jobs that need it, in dependency order, longest remaining chain first (by `rank`).
 pub fn run_plan(
     plan: &Plan,
@@ -295,19 +347,13 @@ pub fn run_plan(
     opts: &Options,
     observer: &dyn Observer,
 ) -> Vec<Outcome> {
-    #[derive(Clone, PartialEq)]
-    enum St {
-        Waiting,
-        Running(usize),
-        Done(Outcome),
-    }
     let n = plan.jobs.len();
     let slots = opts.slots.max(1);
     let cores = opts.cores.max(1);
-    let mut st: Vec<St> = vec![St::Waiting; n];
+    let mut progress: Vec<Progress> = vec![Progress::Waiting; n];
     for k in 0..n {
         if actions[k] == Action::Skip {
-            st[k] = St::Done(Outcome::AlreadyDone);
+            progress[k] = Progress::Done(Outcome::AlreadyDone);
             observer.ended(k, &plan.jobs[k], &Outcome::AlreadyDone);
         }
     }
@@ -315,37 +361,20 @@ pub fn run_plan(
     std::thread::scope(|scope| {
         loop {
             let running: Vec<usize> = (0..n)
-                .filter(|&k| matches!(st[k], St::Running(_)))
+                .filter(|&k| matches!(progress[k], Progress::Running(_)))
                 .collect();
             let busy: usize = running
                 .iter()
-                .map(|&k| match st[k] {
-                    St::Running(t) => t,
+                .map(|&k| match progress[k] {
+                    Progress::Running(t) => t,
                     _ => 0,
                 })
                 .sum();
-            let mut ready: Vec<usize> = (0..n)
-                .filter(|&k| {
-                    st[k] == St::Waiting
-                        && plan.jobs[k]
-                            .parent
-                            .is_none_or(|p| matches!(&st[p], St::Done(o) if o.ok()))
-                })
-                .collect();
-            ready.sort_by(|&a, &b| rank[b].total_cmp(&rank[a]).then(a.cmp(&b)));
-            let mut free = cores.saturating_sub(busy);
-            let mut open = slots.saturating_sub(running.len());
-            let mut left = ready.len();
-            for k in ready {
-                if open == 0 || free == 0 {
-                    break;
-                }
-                // Share the free cores among the jobs that can start now (results do not depend on it).
-                let threads = (free / open.min(left)).max(1);
-                free -= threads;
-                open -= 1;
-                left -= 1;
-                st[k] = St::Running(threads);
+            let ready = ready_jobs(plan, &progress, rank);
+            let free = cores.saturating_sub(busy);
+            let open = slots.saturating_sub(running.len());
+            for (k, threads) in assign_threads(&ready, free, open) {
+                progress[k] = Progress::Running(threads);
                 let tx = tx.clone();
                 let abort = opts
                     .abort
@@ -358,7 +387,7 @@ pub fn run_plan(
                     let _ = tx.send((k, o));
                 });
             }
-            if !st.iter().any(|s| matches!(s, St::Running(_))) {
+            if !progress.iter().any(|s| matches!(s, Progress::Running(_))) {
                 break;
             }
             let Ok((k, outcome)) = rx.recv() else {
@@ -366,20 +395,15 @@ pub fn run_plan(
             };
             observer.ended(k, &plan.jobs[k], &outcome);
             if !outcome.ok() {
-                for d in plan.descendants(k) {
-                    if st[d] == St::Waiting {
-                        let o = Outcome::Skipped(format!("{} failed", plan.jobs[k].name));
-                        observer.ended(d, &plan.jobs[d], &o);
-                        st[d] = St::Done(o);
-                    }
-                }
+                skip_descendants(plan, k, &mut progress, observer);
             }
-            st[k] = St::Done(outcome);
+            progress[k] = Progress::Done(outcome);
         }
     });
-    st.into_iter()
+    progress
+        .into_iter()
         .map(|s| match s {
-            St::Done(o) => o,
+            Progress::Done(o) => o,
             _ => Outcome::Skipped("not started".into()),
         })
         .collect()

@@ -75,8 +75,16 @@ pub fn export_slurm(
 /// The Slurm script: arrays per level, the task body, and the submission chain.
 pub fn script(plan: &Plan, estimate: &Estimate, threads: usize) -> String {
     let levels = plan.levels();
-    let names = ["preparation", "consolidation", "tests"];
     let mut s = String::new();
+    script_header(&mut s, plan, threads);
+    level_arrays(&mut s, plan, estimate, &levels);
+    task_body(&mut s, levels.len());
+    submission(&mut s, &levels);
+    s
+}
+
+/// The comment on how to submit and collect, and the `#SBATCH` settings.
+fn script_header(s: &mut String, plan: &Plan, threads: usize) {
     let _ = writeln!(s, "#!/bin/bash");
     let _ = writeln!(
         s,
@@ -102,6 +110,11 @@ pub fn script(plan: &Plan, estimate: &Estimate, threads: usize) -> String {
     let _ = writeln!(s, "#SBATCH --cpus-per-task={}", threads.max(1));
     let _ = writeln!(s, "#SBATCH --output=logs/%x-%A_%a.out");
     s.push_str("set -euo pipefail\n\nUNSATDEM=\"${UNSATDEM:-unsatdem}\"\n\n");
+}
+
+/// Per level, its job names and its time limit.
+fn level_arrays(s: &mut String, plan: &Plan, estimate: &Estimate, levels: &[Vec<usize>]) {
+    let names = ["preparation", "consolidation", "tests"];
     for (l, jobs) in levels.iter().enumerate() {
         let level = l + 1;
         let _ = writeln!(
@@ -127,6 +140,10 @@ pub fn script(plan: &Plan, estimate: &Estimate, threads: usize) -> String {
             slurm_time((longest * TIME_MARGIN).max(3600.0))
         );
     }
+}
+
+/// What an array task does: run or resume its job.
+fn task_body(s: &mut String, levels: usize) {
     s.push_str(
         "\nrun_job() {\n\
          \x20 local dir=\"jobs/$1\"\n\
@@ -141,7 +158,7 @@ pub fn script(plan: &Plan, estimate: &Estimate, threads: usize) -> String {
          \x20 cd \"${SLURM_SUBMIT_DIR:?}\"\n\
          \x20 case \"${CAMPAIGN_LEVEL:?}\" in\n",
     );
-    for l in 1..=levels.len() {
+    for l in 1..=levels {
         let _ = writeln!(s, "    {l}) jobs=(\"${{LEVEL_{l}[@]}}\") ;;");
     }
     s.push_str(
@@ -153,6 +170,10 @@ pub fn script(plan: &Plan, estimate: &Estimate, threads: usize) -> String {
          cd \"$(dirname \"$0\")\"\n\
          mkdir -p logs\n",
     );
+}
+
+/// The chain of `sbatch` calls, each level after the one before.
+fn submission(s: &mut String, levels: &[Vec<usize>]) {
     for (l, jobs) in levels.iter().enumerate() {
         let level = l + 1;
         let dep = if level > 1 {
@@ -175,5 +196,4 @@ pub fn script(plan: &Plan, estimate: &Estimate, threads: usize) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    s
 }

@@ -264,34 +264,22 @@ fn campaign_csv(rows: &[TestRow]) -> Result<Vec<u8>, CampaignError> {
     table.finish().map_err(io)
 }
 
-/// Build `campaign.csv`, `campaign.json` and `report.html` in a campaign folder (one that `unsatdem
-/// campaign` ran or one exported for a cluster, its job folders back in `jobs/`).
-pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
-    let plan = PlanFile::read(dir)?;
-    let states: Vec<JobState> = (0..plan.jobs.len())
-        .map(|k| job_state(dir, &plan, k))
-        .collect();
-    let rows: Vec<TestRow> = plan
-        .jobs
-        .iter()
-        .zip(&states)
-        .filter(|(j, _)| j.kind == JobKind::Triaxial)
-        .map(|(j, st)| TestRow::new(j, st))
-        .collect();
-    let bytes = campaign_csv(&rows)?;
-    let csv_path = dir.join("campaign.csv");
-    write_atomic(&csv_path, &bytes).map_err(CampaignError::io(&csv_path))?;
-
-    // model.md §6 envelopes per density (and variant) at peak and residual states.
+/// The (density, variant) groups of the rows, in row order.
+fn groups(rows: &[TestRow]) -> Vec<(String, String)> {
     let mut groups: Vec<(String, String)> = Vec::new();
-    for r in &rows {
+    for r in rows {
         let g = (r.density.clone(), r.variant.clone());
         if !groups.contains(&g) {
             groups.push(g);
         }
     }
+    groups
+}
+
+/// model.md §6 envelopes per density (and variant) at peak and residual states.
+fn envelopes(rows: &[TestRow], groups: &[(String, String)]) -> Vec<Value> {
     let mut envelopes = Vec::new();
-    for (d, v) in &groups {
+    for (d, v) in groups {
         for (state, p_q) in [
             ("peak", TestRow::peak as fn(&TestRow) -> _),
             ("residual", TestRow::residual),
@@ -311,8 +299,13 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
             }));
         }
     }
+    envelopes
+}
+
+/// Z at the residual state against suction, per group and σ3, by increasing suction.
+fn z_curves(rows: &[TestRow], groups: &[(String, String)]) -> Vec<Value> {
     let mut z_curves = Vec::new();
-    for (d, v) in &groups {
+    for (d, v) in groups {
         let mut s3s: Vec<f64> = Vec::new();
         for r in rows.iter().filter(|r| &r.density == d && &r.variant == v) {
             if !s3s.contains(&r.sigma3) {
@@ -331,8 +324,12 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
             }));
         }
     }
-    let chi: Vec<Value> = rows
-        .iter()
+    z_curves
+}
+
+/// χ against Sr at the start of shear and at the residual state, per finished test.
+fn chi_points(rows: &[TestRow]) -> Vec<Value> {
+    rows.iter()
         .filter(|r| r.status == "finished")
         .map(|r| {
             json!({
@@ -341,21 +338,26 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
                 "sr_residual": r.sr_residual, "chi_residual": r.chi_residual,
             })
         })
-        .collect();
-    let estimated = |k: usize| {
-        plan.estimate
-            .as_ref()
-            .and_then(|e| e.jobs.get(k))
-            .filter(|(n, _, _)| *n == plan.jobs[k].name)
-            .map(|(_, c, s)| (c.steps, *s))
-    };
-    let jobs: Vec<Value> = plan
-        .jobs
+        .collect()
+}
+
+/// The estimate of job `k` (steps, seconds), where the plan holds one for it.
+fn estimated(plan: &PlanFile, k: usize) -> Option<(f64, f64)> {
+    plan.estimate
+        .as_ref()
+        .and_then(|e| e.jobs.get(k))
+        .filter(|(n, _, _)| *n == plan.jobs[k].name)
+        .map(|(_, c, s)| (c.steps, *s))
+}
+
+/// Each job of the plan with its state and estimate, for campaign.json.
+fn job_entries(plan: &PlanFile, states: &[JobState]) -> Vec<Value> {
+    plan.jobs
         .iter()
         .enumerate()
         .map(|(k, j)| {
             let st = &states[k];
-            let est = estimated(k);
+            let est = estimated(plan, k);
             json!({
                 "name": j.name, "kind": j.kind, "parent": j.parent, "density": j.density,
                 "variant": j.variant, "pressure": j.pressure, "suction": j.suction,
@@ -364,10 +366,35 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
                 "estimated_steps": est.map(|e| e.0), "estimated_seconds": est.map(|e| e.1),
             })
         })
+        .collect()
+}
+
+/// Build `campaign.csv`, `campaign.json` and `report.html` in a campaign folder (one that `unsatdem
+/// campaign` ran or one exported for a cluster, its job folders back in `jobs/`).
+pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
+    let plan = PlanFile::read(dir)?;
+    let states: Vec<JobState> = (0..plan.jobs.len())
+        .map(|k| job_state(dir, &plan, k))
         .collect();
+    let rows: Vec<TestRow> = plan
+        .jobs
+        .iter()
+        .zip(&states)
+        .filter(|(j, _)| j.kind == JobKind::Triaxial)
+        .map(|(j, st)| TestRow::new(j, st))
+        .collect();
+    let bytes = campaign_csv(&rows)?;
+    let csv_path = dir.join("campaign.csv");
+    write_atomic(&csv_path, &bytes).map_err(CampaignError::io(&csv_path))?;
+
+    let groups = groups(&rows);
+    let envelopes = envelopes(&rows, &groups);
+    let z_curves = z_curves(&rows, &groups);
+    let chi = chi_points(&rows);
+    let jobs = job_entries(&plan, &states);
     let count = |s: &str| states.iter().filter(|x| x.status == s).count();
     let measured: Vec<(f64, f64)> = (0..plan.jobs.len())
-        .filter_map(|k| Some((estimated(k)?.1, states[k].wall_seconds?)))
+        .filter_map(|k| Some((estimated(&plan, k)?.1, states[k].wall_seconds?)))
         .collect();
     let doc = json!({
         "program": "unsatdem",
