@@ -29,15 +29,20 @@ const SOLID_FRACTION: f64 = 0.6;
 /// The work of one job.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct JobCost {
+    /// Particles of the sample.
     pub particles: usize,
+    /// DEM steps (estimated).
     pub steps: f64,
+    /// Capillary updates (estimated).
     pub capillary_updates: f64,
     /// Pore-morphology evaluations and the voxels of each.
     pub pm_evaluations: f64,
+    /// Voxels of each pore-morphology evaluation.
     pub pm_voxels: f64,
 }
 
 impl JobCost {
+    /// Particles × steps: the measure of DEM work.
     pub fn particle_steps(&self) -> f64 {
         self.particles as f64 * self.steps
     }
@@ -46,9 +51,13 @@ impl JobCost {
 /// This machine's speed, measured on a small sample.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Calibration {
+    /// Threads the calibration ran on.
     pub threads: usize,
+    /// Particles of the calibration sample.
     pub particles: usize,
+    /// Steps of the calibration run.
     pub steps: u64,
+    /// Wall seconds per particle and step.
     pub seconds_per_particle_step: f64,
     /// One capillary update, per particle (at 40 kPa).
     pub seconds_per_particle_update: f64,
@@ -59,6 +68,7 @@ pub struct Calibration {
 }
 
 impl Calibration {
+    /// Estimated wall seconds of a job of cost `c` on this machine.
     pub fn seconds(&self, c: &JobCost) -> f64 {
         c.particle_steps() * self.seconds_per_particle_step
             + c.particles as f64 * c.capillary_updates * self.seconds_per_particle_update
@@ -221,13 +231,17 @@ pub fn calibrate(base: &Scenario, threads: usize) -> Result<Calibration, Campaig
 /// The cost of a campaign: per job and in total, with a projected wall time.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
+    /// Per job: its name, its cost and its estimated seconds.
     pub jobs: Vec<(String, JobCost, f64)>,
+    /// Σ particles × steps over the jobs.
     pub particle_steps: f64,
     /// Σ job seconds (as if one job at a time).
     pub serial_seconds: f64,
     /// With `slots` jobs at a time along the job tree.
     pub projected_seconds: f64,
+    /// Jobs at a time the projection assumes.
     pub slots: usize,
+    /// The speed of this machine, where measured (without it, no seconds).
     pub calibration: Option<Calibration>,
 }
 
@@ -277,6 +291,7 @@ pub fn critical_paths(plan: &Plan, secs: &[f64]) -> Vec<f64> {
     rank
 }
 
+/// The cost of every job of a plan and, with a calibration, its seconds and the projected wall time.
 pub fn estimate(plan: &Plan, calibration: Option<Calibration>, slots: usize) -> Estimate {
     let costs: Vec<JobCost> = plan.jobs.iter().map(job_cost).collect();
     let secs: Vec<f64> = costs

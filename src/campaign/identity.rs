@@ -31,26 +31,38 @@ pub fn job_identity(version: &str, resolved_toml: &str, parent: Option<&str>) ->
     format!("{:032x}", fnv1a128(text.as_bytes()))
 }
 
+/// Where a job stands, as its `job.json` records it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum JobStatus {
     /// Written by an export: the job has not run here.
     Exported,
+    /// Started and not finished (running, or interrupted).
     Running,
+    /// Finished: its results are complete.
     Finished,
+    /// Stopped by an error (see `error`).
     Failed,
 }
 
 /// `job.json`: what a job is and how it went.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct JobRecord {
+    /// Job name (its folder under `jobs/`).
     pub job: String,
+    /// Stage kind of its one stage.
     pub kind: JobKind,
+    /// Identity of the job (plan.rs: `Job::identity`).
     pub identity: String,
+    /// Program version that wrote the record.
     pub version: String,
+    /// Name of the job it branches from.
     pub parent: Option<String>,
+    /// Identity of that job.
     pub parent_identity: Option<String>,
+    /// How the job went.
     pub status: JobStatus,
+    /// Why the job failed, if it did.
     #[serde(default)]
     pub error: Option<String>,
     /// Threads of its last sitting.
@@ -92,6 +104,7 @@ impl JobRecord {
     }
 }
 
+/// The record in a job folder; `None` where the folder has none.
 pub fn read_record(dir: &Path) -> Result<Option<JobRecord>, CampaignError> {
     let path = dir.join(RECORD);
     if !path.is_file() {
@@ -103,6 +116,7 @@ pub fn read_record(dir: &Path) -> Result<Option<JobRecord>, CampaignError> {
         .map_err(|e| CampaignError::Other(format!("{}: {e}", path.display())))
 }
 
+/// Write a job folder's record atomically.
 pub fn write_record(dir: &Path, r: &JobRecord) -> Result<(), CampaignError> {
     let path = dir.join(RECORD);
     let text = serde_json::to_string_pretty(r).expect("record serialises");

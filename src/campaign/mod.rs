@@ -25,19 +25,29 @@ pub use summary::{Collected, JobState, PLAN, PlanFile, PlannedJob, TestRow, coll
 
 use std::path::PathBuf;
 
+/// Why a campaign cannot be planned, run or collected.
 #[derive(Debug, thiserror::Error)]
 pub enum CampaignError {
     /// A bad campaign file (refused before any job starts).
     #[error("{origin}: {message}")]
-    Invalid { origin: String, message: String },
+    Invalid {
+        /// The file (or the part of it) at fault.
+        origin: String,
+        /// What is wrong, naming the key as written.
+        message: String,
+    },
     /// Job folders that hold another scenario's results (refused without --force).
     #[error("{0}")]
     Conflict(String),
+    /// A file or folder that could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
+        /// The file or folder.
         path: PathBuf,
+        /// The error of the operating system.
         source: std::io::Error,
     },
+    /// Any other failure, in words.
     #[error("{0}")]
     Other(String),
 }

@@ -10,16 +10,22 @@ use crate::scenario::Scenario;
 use serde::{Deserialize, Serialize};
 use toml::{Table, Value};
 
+/// The kind of a job: the one stage its scenario runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum JobKind {
+    /// Prepare a sample of a density.
     Prepare,
+    /// Consolidate a prepared sample at a pressure.
     Consolidate,
+    /// A triaxial test at a suction, from a consolidated sample.
     Triaxial,
+    /// A desaturation test at a net stress, from a consolidated sample.
     Desaturation,
 }
 
 impl JobKind {
+    /// The stage type in a scenario file and the word in job names.
     pub fn name(self) -> &'static str {
         match self {
             JobKind::Prepare => "prepare",
@@ -42,10 +48,13 @@ impl JobKind {
 /// One job: a one-stage scenario, run in its own folder `jobs/<name>`.
 #[derive(Debug, Clone)]
 pub struct Job {
+    /// Unique name, also its folder under `jobs/`.
     pub name: String,
+    /// The one stage it runs.
     pub kind: JobKind,
     /// Index of the job it branches from.
     pub parent: Option<usize>,
+    /// Density preset of its sample.
     pub density: String,
     /// Tags of the extra matrix axes (empty without them), e.g. `update_interval2000`.
     pub variant: String,
@@ -55,6 +64,7 @@ pub struct Job {
     pub suction: Option<f64>,
     /// (axis, value) choices of the extra axes that apply to this job.
     pub choices: Vec<(usize, usize)>,
+    /// The validated scenario.
     pub scenario: Scenario,
     /// The resolved scenario (every default written out), as `scenario.toml` in the job folder.
     pub toml: String,
@@ -65,8 +75,11 @@ pub struct Job {
 /// Every job of a campaign, parents before children.
 #[derive(Debug, Clone)]
 pub struct Plan {
+    /// Campaign name.
     pub name: String,
+    /// The campaign file, for messages.
     pub origin: String,
+    /// The jobs, parents before children.
     pub jobs: Vec<Job>,
 }
 
@@ -510,6 +523,7 @@ impl Plan {
         })
     }
 
+    /// Index of the job named `name`.
     pub fn index(&self, name: &str) -> Option<usize> {
         self.jobs.iter().position(|j| j.name == name)
     }

@@ -29,17 +29,23 @@ pub enum Action {
 /// How a job ended in this sitting.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
+    /// Finished in an earlier sitting with the same identity.
     AlreadyDone,
+    /// Ran to its end in this sitting.
     Finished {
+        /// Wall seconds of this sitting.
         seconds: f64,
+        /// Steps of the job since its start.
         steps: u64,
     },
+    /// Stopped by an error, in words.
     Failed(String),
     /// Not run: a job it branches from failed.
     Skipped(String),
 }
 
 impl Outcome {
+    /// Whether the jobs below this one may run.
     pub fn ok(&self) -> bool {
         matches!(self, Outcome::AlreadyDone | Outcome::Finished { .. })
     }
@@ -47,9 +53,11 @@ impl Outcome {
 
 /// Hooks for a live display; called from the worker threads.
 pub trait Observer: Sync {
+    /// Job `k` started on `threads` threads, from its checkpoint when `resumed`.
     fn started(&self, _k: usize, _job: &Job, _threads: usize, _resumed: bool) {}
     /// After every check of the stop criteria of a running job.
     fn progress(&self, _k: usize, _job: &Job, _run: &Run, _job_steps: u64) {}
+    /// Job `k` ended (or was skipped) with `outcome`.
     fn ended(&self, _k: usize, _job: &Job, _outcome: &Outcome) {}
 }
 

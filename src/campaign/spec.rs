@@ -23,8 +23,11 @@ pub enum Level {
 /// One more matrix axis over any scenario field, by dotted path.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
+    /// Dotted path of the scenario field, e.g. `triaxial.strain_rate`.
     pub path: String,
+    /// Where the axis splits the job tree.
     pub level: Level,
+    /// Its values, in file order.
     pub values: Vec<Value>,
 }
 
@@ -42,17 +45,20 @@ impl Axis {
 /// The triaxial test matrix.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Matrix {
+    /// Density names, in file order.
     pub density: Vec<String>,
     /// Confining stresses (Pa), in file order.
     pub sigma3: Vec<f64>,
     /// Suctions (Pa), in file order.
     pub suction: Vec<f64>,
+    /// More axes over any scenario field.
     pub axes: Vec<Axis>,
 }
 
 /// The desaturation test the campaign asks for (model.md §5.3): one density, at a net stress.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesatSpec {
+    /// Density preset of the sample.
     pub density: String,
     /// Net stress (Pa): also the consolidation pressure it starts from.
     pub net_stress: f64,
@@ -61,24 +67,32 @@ pub struct DesatSpec {
 /// Stage fields shared by every job of a kind.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Templates {
+    /// `prepare` stage fields.
     pub prepare: Table,
+    /// `consolidate` stage fields.
     pub consolidate: Table,
+    /// `triaxial` stage fields.
     pub triaxial: Table,
+    /// `desaturation` stage fields.
     pub desaturation: Table,
 }
 
 /// A parsed, checked campaign file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CampaignSpec {
+    /// Campaign name (the file stem without a `name` key).
     pub name: String,
     /// The file, for messages.
     pub origin: String,
     /// Scenario sections every job starts from (no `stages`, no `name`).
     pub base: Table,
+    /// Stage fields shared by every job of a kind.
     pub templates: Templates,
     /// Density presets (prepare-stage fields), built-in `dense` and `loose` included.
     pub densities: Vec<(String, Table)>,
+    /// The triaxial test matrix, if any.
     pub matrix: Option<Matrix>,
+    /// The desaturation test, if any.
     pub desaturation: Option<DesatSpec>,
 }
 
@@ -246,6 +260,7 @@ impl CampaignSpec {
         })
     }
 
+    /// The preset of density `name`.
     pub fn density(&self, name: &str) -> Option<&Table> {
         self.densities
             .iter()

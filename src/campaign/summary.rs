@@ -16,33 +16,49 @@ use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use std::path::Path;
 
+/// File name of the job tree in a campaign folder.
 pub const PLAN: &str = "plan.json";
 
 /// A job as `plan.json` lists it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlannedJob {
+    /// Job name.
     pub name: String,
+    /// The one stage it runs.
     pub kind: JobKind,
+    /// Depth in the job tree (1, 2, 3).
     pub level: usize,
+    /// Name of the job it branches from.
     pub parent: Option<String>,
+    /// Density preset of its sample.
     pub density: String,
+    /// Tags of the extra matrix axes.
     pub variant: String,
     /// Consolidation pressure, σ3, or net stress (Pa).
     pub pressure: Option<f64>,
+    /// Suction of a triaxial test (Pa).
     pub suction: Option<f64>,
+    /// Identity of the job.
     pub identity: String,
 }
 
+/// `plan.json`: the job tree and its estimate, written before any job runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlanFile {
+    /// Campaign name.
     pub campaign: String,
+    /// Program version that planned it.
     pub version: String,
+    /// The campaign file.
     pub origin: String,
+    /// The jobs, parents before children.
     pub jobs: Vec<PlannedJob>,
+    /// The cost estimate, where one was made.
     pub estimate: Option<Estimate>,
 }
 
 impl PlanFile {
+    /// The file of a plan.
     pub fn new(plan: &Plan, estimate: Option<Estimate>) -> Self {
         PlanFile {
             campaign: plan.name.clone(),
@@ -67,12 +83,14 @@ impl PlanFile {
         }
     }
 
+    /// Write `dir/plan.json` atomically.
     pub fn write(&self, dir: &Path) -> Result<(), CampaignError> {
         let path = dir.join(PLAN);
         let text = serde_json::to_string_pretty(self).expect("plan serialises");
         write_atomic(&path, text.as_bytes()).map_err(CampaignError::io(&path))
     }
 
+    /// Read `dir/plan.json`.
     pub fn read(dir: &Path) -> Result<PlanFile, CampaignError> {
         let path = dir.join(PLAN);
         let text = std::fs::read_to_string(&path).map_err(CampaignError::io(&path))?;
@@ -86,13 +104,18 @@ impl PlanFile {
 /// How a job stands, from its folder.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct JobState {
+    /// Job name.
     pub name: String,
     /// `finished`, `failed`, `running` (interrupted), `not run`, or `changed` (its folder holds another
     /// scenario or program version than the plan).
     pub status: String,
+    /// Why it failed, if it did.
     pub error: Option<String>,
+    /// Wall seconds over all its sittings, where known.
     pub wall_seconds: Option<f64>,
+    /// Steps it ran, where known.
     pub steps: Option<u64>,
+    /// The summary of its stage, when finished.
     pub stage: Option<Value>,
 }
 
@@ -109,6 +132,7 @@ fn folder_identity(dir: &Path, version: &str, parent_identity: Option<&str>) -> 
     Some(job_identity(version, &s.to_toml(), parent_identity))
 }
 
+/// How job `k` of a plan stands, from its folder under `dir`.
 pub fn job_state(dir: &Path, plan: &PlanFile, k: usize) -> JobState {
     let job = &plan.jobs[k];
     let jd = job_dir(dir, &job.name);
@@ -175,7 +199,9 @@ fn field(stage: Option<&Value>, name: &str) -> Option<f64> {
 /// missing or non-finite number is an empty cell.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct TestRow {
+    /// Job name.
     pub job: String,
+    /// Density preset of its sample.
     pub density: String,
     /// Cell pressure σ3 (Pa).
     #[serde(serialize_with = "plain_if_finite")]
@@ -186,27 +212,39 @@ pub struct TestRow {
     /// Void ratio at the start of shear.
     #[serde(serialize_with = "plain_if_finite")]
     pub e0: Option<f64>,
+    /// Deviatoric stress q at the peak (Pa).
     #[serde(serialize_with = "plain_if_finite")]
     pub peak_q: Option<f64>,
+    /// Axial strain at the peak.
     #[serde(serialize_with = "plain_if_finite")]
     pub peak_axial_strain: Option<f64>,
+    /// q at the residual state (Pa).
     #[serde(serialize_with = "plain_if_finite")]
     pub residual_q: Option<f64>,
+    /// Mean stress p at the peak (Pa).
     #[serde(serialize_with = "plain_if_finite")]
     pub p_peak: Option<f64>,
+    /// p at the residual state (Pa).
     #[serde(serialize_with = "plain_if_finite")]
     pub p_residual: Option<f64>,
+    /// Coordination number Z at the residual state.
     #[serde(serialize_with = "plain_if_finite")]
     pub z_residual: Option<f64>,
+    /// χ at the start of shear.
     #[serde(serialize_with = "plain_if_finite")]
     pub chi_start: Option<f64>,
+    /// Degree of saturation Sr at the start of shear.
     #[serde(serialize_with = "plain_if_finite")]
     pub sr_start: Option<f64>,
+    /// χ at the residual state.
     #[serde(serialize_with = "plain_if_finite")]
     pub chi_residual: Option<f64>,
+    /// Sr at the residual state.
     #[serde(serialize_with = "plain_if_finite")]
     pub sr_residual: Option<f64>,
+    /// Tags of the extra matrix axes.
     pub variant: String,
+    /// How the job stands (`JobState::status`).
     pub status: String,
 }
 
@@ -435,10 +473,15 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
 /// What `collect` wrote.
 #[derive(Debug, Clone)]
 pub struct Collected {
+    /// One row per triaxial test.
     pub rows: Vec<TestRow>,
+    /// The state of every job.
     pub states: Vec<JobState>,
+    /// Path of campaign.csv.
     pub csv: std::path::PathBuf,
+    /// Path of campaign.json.
     pub json: std::path::PathBuf,
+    /// Path of report.html.
     pub report: std::path::PathBuf,
 }
 

@@ -87,25 +87,7 @@ pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
         return Err(refuse(format!("--abort-job {job}: no such job")));
     }
     if let Some(ex) = &a.export {
-        if ex[0] != "slurm" {
-            return Err(refuse(format!(
-                "--export {}: unknown kind (only `slurm`)",
-                ex[0]
-            )));
-        }
-        let per_task = threads.unwrap_or(2);
-        let est = estimate(&plan, per_task, 1)?;
-        let dir = PathBuf::from(&ex[1]);
-        let script = campaign::export_slurm(&plan, &est, &dir, per_task, a.force).map_err(lift)?;
-        eprintln!(
-            "{}: {}; wrote jobs/<job>/job.toml and {}\nsubmit with `bash {}`, then `unsatdem campaign --collect {}`",
-            plan.name,
-            campaign::describe(&plan),
-            script.display(),
-            script.display(),
-            dir.display()
-        );
-        return Ok(());
+        return export(&plan, ex, threads.unwrap_or(2), a.force);
     }
     let per_job = (cores / slots).max(1);
     if a.estimate {
@@ -116,7 +98,42 @@ pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
     let Some(out) = a.out.clone() else {
         return Err(refuse("--out DIR is needed to run a campaign"));
     };
-    let actions = campaign::actions(&plan, &out, a.force).map_err(lift)?;
+    run_jobs(&a, &file, &plan, &out, cores, slots)
+}
+
+/// `--export slurm DIR`: the job folders and the Slurm script, `per_task` threads per task.
+fn export(plan: &Plan, ex: &[String], per_task: usize, force: bool) -> Result<()> {
+    if ex[0] != "slurm" {
+        return Err(refuse(format!(
+            "--export {}: unknown kind (only `slurm`)",
+            ex[0]
+        )));
+    }
+    let est = estimate(plan, per_task, 1)?;
+    let dir = PathBuf::from(&ex[1]);
+    let script = campaign::export_slurm(plan, &est, &dir, per_task, force).map_err(lift)?;
+    eprintln!(
+        "{}: {}; wrote jobs/<job>/job.toml and {}\nsubmit with `bash {}`, then `unsatdem campaign --collect {}`",
+        plan.name,
+        campaign::describe(plan),
+        script.display(),
+        script.display(),
+        dir.display()
+    );
+    Ok(())
+}
+
+/// Run the jobs of `plan` that need it in `out`, `slots` at a time on `cores` threads, then collect.
+fn run_jobs(
+    a: &Args,
+    file: &Path,
+    plan: &Plan,
+    out: &Path,
+    cores: usize,
+    slots: usize,
+) -> Result<()> {
+    let per_job = (cores / slots).max(1);
+    let actions = campaign::actions(plan, out, a.force).map_err(lift)?;
     let todo = actions.iter().filter(|x| **x != Action::Skip).count();
     if todo == 0 {
         eprintln!(
@@ -126,34 +143,34 @@ pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
             out.display()
         );
         if !out.join("campaign.csv").is_file() {
-            return collect(&out);
+            return collect(out);
         }
         return Ok(());
     }
-    let est = estimate(&plan, per_job, slots)?;
-    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
-    let text = std::fs::read(&file).with_context(|| format!("reading {}", file.display()))?;
+    let est = estimate(plan, per_job, slots)?;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let text = std::fs::read(file).with_context(|| format!("reading {}", file.display()))?;
     unsatdem::atomic::write_atomic(&out.join("campaign.toml"), &text)?;
-    campaign::PlanFile::new(&plan, Some(est.clone()))
-        .write(&out)
+    campaign::PlanFile::new(plan, Some(est.clone()))
+        .write(out)
         .map_err(lift)?;
     let resumes = actions.iter().filter(|x| **x == Action::Resume).count();
-    print_estimate(&plan, &est, cores, slots, per_job);
+    print_estimate(plan, &est, cores, slots, per_job);
     eprintln!(
         "to run: {todo} job(s) ({resumes} resumed), {} already finished",
         plan.jobs.len() - todo
     );
     let secs: Vec<f64> = est.jobs.iter().map(|j| j.2).collect();
-    let rank = campaign::critical_paths(&plan, &secs);
+    let rank = campaign::critical_paths(plan, &secs);
     let opts = Options {
         slots,
         cores,
         abort: a.abort_job.clone().zip(a.abort_at_step),
     };
-    let overview = Overview::new(&plan, &est, &actions, slots);
-    let outcomes = campaign::run_plan(&plan, &out, &actions, &rank, &opts, &overview);
+    let overview = Overview::new(plan, &est, &actions, slots);
+    let outcomes = campaign::run_plan(plan, out, &actions, &rank, &opts, &overview);
     overview.finish();
-    let summary = campaign::collect(&out).map_err(lift)?;
+    let summary = campaign::collect(out).map_err(lift)?;
     let failed: Vec<String> = outcomes
         .iter()
         .zip(&plan.jobs)

@@ -7,7 +7,7 @@ use glam::DVec3;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use unsatdem::atomic::write_atomic;
-use unsatdem::geometry::{Aabb, read_packing};
+use unsatdem::geometry::{Aabb, Packing, read_packing};
 use unsatdem::pore::{
     Access, FACES, Opening, PhaseImage, PmCurve, PmError, PmOptions, PmStep, Walls, drainage_curve,
     memory_estimate,
@@ -170,12 +170,9 @@ fn phase_image_path(out: &Path, suction: f64) -> PathBuf {
     out.with_file_name(format!("{stem}_phase_{suction}Pa.vti"))
 }
 
-pub fn run(args: Args) -> Result<()> {
-    let args = *args.inner;
-    // Everything is parsed and checked before any work.
-    let packing = read_packing(&args.packing)
-        .map_err(|e| bad("--packing", &args.packing.display().to_string(), e))?;
-    let bounds = match &args.bounds {
+/// `--box`, or the packing's `# box` line.
+fn sample_box(args: &PmArgs, packing: &Packing) -> Result<Aabb> {
+    Ok(match &args.bounds {
         Some(text) => {
             let v = parse_list::<Length>("--box", text, Length::si)?;
             if v.len() != 6 {
@@ -194,8 +191,12 @@ pub fn run(args: Args) -> Result<()> {
                 "the packing has no `# box` line; give --box",
             )
         })?,
-    };
-    let voxel = match &args.voxel {
+    })
+}
+
+/// `--voxel`, or the default for the packing.
+fn voxel_size(args: &PmArgs, packing: &Packing) -> Result<f64> {
+    Ok(match &args.voxel {
         Some(text) => {
             let h = quantity::<Length>("--voxel", text, Length::si)?;
             if !(h.is_finite() && h > 0.0) {
@@ -203,8 +204,56 @@ pub fn run(args: Args) -> Result<()> {
             }
             h
         }
-        None => PmOptions::default_voxel(&packing),
-    };
+        None => PmOptions::default_voxel(packing),
+    })
+}
+
+/// Refuse an output whose folder does not exist.
+fn check_folders(paths: &[&PathBuf]) -> Result<()> {
+    for p in paths {
+        let dir = p
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        if !dir.is_dir() {
+            return Err(bad(
+                "--out",
+                &p.display().to_string(),
+                "its folder does not exist",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `--vti`: the phase images to write, at suctions among `--suctions`.
+fn phase_images(args: &PmArgs, suctions: &[f64]) -> Result<Vec<PhaseImage>> {
+    let mut images = Vec::new();
+    if let Some(text) = &args.vti {
+        for s in parse_list::<Pressure>("--vti", text, Pressure::si)? {
+            if !suctions.contains(&s) {
+                return Err(bad(
+                    "--vti",
+                    text,
+                    format!("{s} Pa is not one of --suctions"),
+                ));
+            }
+            images.push(PhaseImage {
+                suction: s,
+                path: phase_image_path(&args.out, s),
+            });
+        }
+    }
+    Ok(images)
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let args = *args.inner;
+    // Everything is parsed and checked before any work.
+    let packing = read_packing(&args.packing)
+        .map_err(|e| bad("--packing", &args.packing.display().to_string(), e))?;
+    let bounds = sample_box(&args, &packing)?;
+    let voxel = voxel_size(&args, &packing)?;
     let suctions = parse_list::<Pressure>("--suctions", &args.suctions, Pressure::si)?;
     if let Some(s) = suctions.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
         return Err(bad(
@@ -239,35 +288,8 @@ pub fn run(args: Args) -> Result<()> {
         .json
         .clone()
         .unwrap_or_else(|| args.out.with_extension("json"));
-    for p in [&args.out, &json_path] {
-        let dir = p
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        if !dir.is_dir() {
-            return Err(bad(
-                "--out",
-                &p.display().to_string(),
-                "its folder does not exist",
-            ));
-        }
-    }
-    let mut images = Vec::new();
-    if let Some(text) = &args.vti {
-        for s in parse_list::<Pressure>("--vti", text, Pressure::si)? {
-            if !suctions.contains(&s) {
-                return Err(bad(
-                    "--vti",
-                    text,
-                    format!("{s} Pa is not one of --suctions"),
-                ));
-            }
-            images.push(PhaseImage {
-                suction: s,
-                path: phase_image_path(&args.out, s),
-            });
-        }
-    }
+    check_folders(&[&args.out, &json_path])?;
+    let images = phase_images(&args, &suctions)?;
     let limit = match &args.max_memory {
         Some(t) => Some(parse_bytes(t)?),
         None => available_memory(),
