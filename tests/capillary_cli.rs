@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use unsatdem::capillary::{CapillaryModel, CapillaryOptions, NoToroidalRoot};
-use unsatdem::geometry::read_packing;
+use unsatdem::capillary::{CapillaryModel, CapillaryOptions, CapillaryResult, NoToroidalRoot};
+use unsatdem::geometry::{Packing, read_packing};
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -41,38 +41,9 @@ fn rows(path: &Path) -> (String, Vec<Vec<String>>) {
     )
 }
 
-#[test]
-fn tables_round_trip_the_library_result() {
-    let dir = scratch_dir("ok");
-    let (out, br) = (dir.join("forces.csv"), dir.join("bridges.csv"));
-    let packing = data("packing400.csv");
-    let o = run(&[
-        "--packing",
-        packing.to_str().unwrap(),
-        "--suction",
-        "100 kPa",
-        "--no-toroidal-root",
-        "hemisphere",
-        "--line-cap",
-        "nearest",
-        "--out",
-        out.to_str().unwrap(),
-        "--bridges",
-        br.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let p = read_packing(&packing).unwrap();
-    let opts = CapillaryOptions {
-        no_toroidal_root: NoToroidalRoot::Hemisphere,
-        line_cap: unsatdem::capillary::LineCap::Nearest,
-        ..Default::default()
-    };
-    let res = CapillaryModel::new(opts)
-        .unwrap()
-        .compute(&p.centres, &p.radii, 1e5)
-        .unwrap();
-
-    let (h, f) = rows(&out);
+/// The per-particle table holds the library's result, every f64 round-tripping.
+fn check_forces(out: &Path, p: &Packing, res: &CapillaryResult) {
+    let (h, f) = rows(out);
     assert_eq!(
         h,
         "particle,Fx,Fy,Fz,Fpx,Fpy,Fpz,Ftx,Fty,Ftz,Tx,Ty,Tz,area,line_length,n_caps,n_inside,n_line"
@@ -107,8 +78,11 @@ fn tables_round_trip_the_library_result() {
             ]
         );
     }
+}
 
-    let (h, b) = rows(&br);
+/// The per-bridge table holds the library's bridges, in their order.
+fn check_bridges(br: &Path, res: &CapillaryResult) {
+    let (h, b) = rows(br);
     assert_eq!(h, "i,j,gap,isolated,model,theta_i,theta_j,r1,r2");
     assert_eq!(b.len(), res.bridges.len());
     assert!(b.iter().any(|r| r[4] == "hemisphere_fallback"));
@@ -128,6 +102,41 @@ fn tables_round_trip_the_library_result() {
             .collect();
         assert_eq!(v, vec![br.gap, br.theta_i, br.theta_j, br.r1, br.r2]);
     }
+}
+
+#[test]
+fn tables_round_trip_the_library_result() {
+    let dir = scratch_dir("ok");
+    let (out, br) = (dir.join("forces.csv"), dir.join("bridges.csv"));
+    let packing = data("packing400.csv");
+    let o = run(&[
+        "--packing",
+        packing.to_str().unwrap(),
+        "--suction",
+        "100 kPa",
+        "--no-toroidal-root",
+        "hemisphere",
+        "--line-cap",
+        "nearest",
+        "--out",
+        out.to_str().unwrap(),
+        "--bridges",
+        br.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let p = read_packing(&packing).unwrap();
+    let opts = CapillaryOptions {
+        no_toroidal_root: NoToroidalRoot::Hemisphere,
+        line_cap: unsatdem::capillary::LineCap::Nearest,
+        ..Default::default()
+    };
+    let res = CapillaryModel::new(opts)
+        .unwrap()
+        .compute(&p.centres, &p.radii, 1e5)
+        .unwrap();
+
+    check_forces(&out, &p, &res);
+    check_bridges(&br, &res);
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(
         stdout.contains("bridges") && stdout.contains("net capillary force"),

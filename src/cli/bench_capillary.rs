@@ -6,7 +6,7 @@ use anyhow::Context;
 use std::path::Path;
 use std::time::Instant;
 use unsatdem::capillary::{CapillaryModel, CapillaryOptions, interfaces};
-use unsatdem::geometry::read_packing;
+use unsatdem::geometry::{Packing, read_packing};
 
 /// Timed repetitions per case (after one untimed warm-up); the median is reported.
 const REPEATS: usize = 7;
@@ -36,6 +36,79 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
+/// The timings of the repeated updates of one case.
+struct Timings {
+    /// Seconds of each update.
+    total: Vec<f64>,
+    /// Seconds of the interfaces and of the lattice part of each update.
+    split: Vec<(f64, f64)>,
+    /// Process CPU seconds of each update, where the platform tells them.
+    cpu: Vec<f64>,
+    /// Caps in all, the most caps of one particle, and the bridges.
+    caps: (usize, usize, usize),
+}
+
+/// Time `REPEATS` full updates at `suction` (after one untimed warm-up) in the current rayon pool.
+fn time_updates(model: &CapillaryModel, pk: &Packing, suction: f64) -> anyhow::Result<Timings> {
+    let opts = model.options();
+    let gamma = opts.surface_tension;
+    let (c, r) = (&pk.centres[..], &pk.radii[..]);
+    let (mut total, mut split, mut cpu) = (Vec::new(), Vec::new(), Vec::new());
+    let mut caps = (0usize, 0usize, 0usize);
+    for rep in 0..=REPEATS {
+        let c0 = process_cpu_seconds();
+        let t0 = Instant::now();
+        let ifs = interfaces(c, r, suction, gamma, opts.no_toroidal_root)?;
+        let t1 = Instant::now();
+        let parts = model.integrate(&ifs, r, suction)?;
+        let t2 = Instant::now();
+        let c2 = process_cpu_seconds();
+        if rep == 0 {
+            let max = parts.iter().map(|p| p.n_caps as usize).max().unwrap_or(0);
+            caps = (ifs.total_caps(), max, ifs.bridges.len());
+            continue;
+        }
+        if let (Some(a), Some(b)) = (c0, c2) {
+            cpu.push(b - a);
+        }
+        total.push((t2 - t0).as_secs_f64());
+        split.push(((t1 - t0).as_secs_f64(), (t2 - t1).as_secs_f64()));
+    }
+    Ok(Timings {
+        total,
+        split,
+        cpu,
+        caps,
+    })
+}
+
+impl Timings {
+    /// One line of the text table; `secs` is the median update.
+    fn print(&mut self, suction: f64, t: usize, lattice: usize, particles: usize, secs: f64) {
+        let mut a: Vec<f64> = self.split.iter().map(|x| x.0).collect();
+        let mut b: Vec<f64> = self.split.iter().map(|x| x.1).collect();
+        let cpu_text = if self.cpu.is_empty() {
+            String::new()
+        } else {
+            format!(", CPU {:.4} s", median(&mut self.cpu))
+        };
+        let caps = self.caps;
+        println!(
+            "suction {:>7.0} Pa  threads {t}  P {lattice}  particles {}: {:.4} s per update \
+             (median of {REPEATS}; interfaces {:.4} s, lattice {:.4} s{cpu_text}); bridges {}, \
+             caps per particle mean {:.2} max {}",
+            suction,
+            particles,
+            secs,
+            median(&mut a),
+            median(&mut b),
+            caps.2,
+            caps.0 as f64 / particles.max(1) as f64,
+            caps.1,
+        );
+    }
+}
+
 /// Time one full update of the packing at `packing` for every suction (Pa) × thread count, on a lattice of
 /// `lattice` points; print a text table, or with `json` an array of objects.
 pub fn run(
@@ -61,64 +134,20 @@ pub fn run(
     if threads.contains(&0) {
         return Err(crate::cli::refuse("threads: 0 is not a thread count"));
     }
-    let gamma = opts.surface_tension;
-    let (c, r) = (&pk.centres[..], &pk.radii[..]);
     let mut cases = Vec::new();
-    for &s in suctions {
+    for &suction in suctions {
         for &t in threads {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build()?;
-            let (mut total, mut split, mut cpu) = (Vec::new(), Vec::new(), Vec::new());
-            let mut caps = (0usize, 0usize, 0usize);
-            pool.install(|| -> anyhow::Result<()> {
-                for rep in 0..=REPEATS {
-                    let c0 = process_cpu_seconds();
-                    let t0 = Instant::now();
-                    let ifs = interfaces(c, r, s, gamma, opts.no_toroidal_root)?;
-                    let t1 = Instant::now();
-                    let parts = model.integrate(&ifs, r, s)?;
-                    let t2 = Instant::now();
-                    let c2 = process_cpu_seconds();
-                    if rep == 0 {
-                        let max = parts.iter().map(|p| p.n_caps as usize).max().unwrap_or(0);
-                        caps = (ifs.total_caps(), max, ifs.bridges.len());
-                        continue;
-                    }
-                    if let (Some(a), Some(b)) = (c0, c2) {
-                        cpu.push(b - a);
-                    }
-                    total.push((t2 - t0).as_secs_f64());
-                    split.push(((t1 - t0).as_secs_f64(), (t2 - t1).as_secs_f64()));
-                }
-                Ok(())
-            })?;
-            let secs = median(&mut total);
-            let mut a: Vec<f64> = split.iter().map(|x| x.0).collect();
-            let mut b: Vec<f64> = split.iter().map(|x| x.1).collect();
+            let mut times = pool.install(|| time_updates(&model, &pk, suction))?;
+            let secs = median(&mut times.total);
             if !json {
-                let cpu_text = if cpu.is_empty() {
-                    String::new()
-                } else {
-                    format!(", CPU {:.4} s", median(&mut cpu))
-                };
-                println!(
-                    "suction {:>7.0} Pa  threads {t}  P {lattice}  particles {}: {:.4} s per update \
-                     (median of {REPEATS}; interfaces {:.4} s, lattice {:.4} s{cpu_text}); bridges {}, \
-                     caps per particle mean {:.2} max {}",
-                    s,
-                    r.len(),
-                    secs,
-                    median(&mut a),
-                    median(&mut b),
-                    caps.2,
-                    caps.0 as f64 / r.len().max(1) as f64,
-                    caps.1,
-                );
+                times.print(suction, t, lattice, pk.radii.len(), secs);
             }
             cases.push(Case {
-                suction_pa: s,
+                suction_pa: suction,
                 threads: t,
                 lattice,
-                particles: r.len(),
+                particles: pk.radii.len(),
                 seconds_per_update: secs,
             });
         }

@@ -168,26 +168,23 @@ fn build_world(p: &Packing, bounds: Aabb, peers: bool) -> Result<World> {
     Ok(w)
 }
 
-pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
-    if a.capillary {
-        let cache = a.cache.clone().unwrap_or_else(default_cache);
-        let path = match &a.packing {
-            Some(p) => p.clone(),
-            None => {
-                default_packing(&cache)?;
-                default_packing_file(&cache)
-            }
-        };
-        let suctions: Vec<f64> = a.suctions.iter().map(|p| p.0).collect();
-        let threads = threads.map_or_else(|| vec![1, 2], |t| vec![t]);
-        return super::bench_capillary::run(&path, &suctions, &threads, a.lattice, a.json);
-    }
-    let packing = match &a.packing {
-        Some(f) => {
-            read_packing(f).map_err(|e| refuse(format!("--packing {}: {e}", f.display())))?
+/// `bench --capillary`: the capillary update timings (bench_capillary.rs).
+fn capillary(a: &Args, threads: Option<usize>) -> Result<()> {
+    let cache = a.cache.clone().unwrap_or_else(default_cache);
+    let path = match &a.packing {
+        Some(p) => p.clone(),
+        None => {
+            default_packing(&cache)?;
+            default_packing_file(&cache)
         }
-        None => default_packing(&a.cache.clone().unwrap_or_else(default_cache))?,
     };
+    let suctions: Vec<f64> = a.suctions.iter().map(|p| p.0).collect();
+    let threads = threads.map_or_else(|| vec![1, 2], |t| vec![t]);
+    super::bench_capillary::run(&path, &suctions, &threads, a.lattice, a.json)
+}
+
+/// The sample walls: `--box`, the packing's `# box` line, or the peers preset's box.
+fn walls_box(a: &Args, packing: &Packing) -> Result<Aabb> {
     let bounds = match (&a.r#box, packing.bounds) {
         (Some(b), _) => Aabb::new(DVec3::new(b[0], b[1], b[2]), DVec3::new(b[3], b[4], b[5])),
         (None, Some(b)) => b,
@@ -201,6 +198,20 @@ pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
     if !bounds.is_valid() {
         return Err(refuse("--box: needs x1 > x0, y1 > y0, z1 > z0"));
     }
+    Ok(bounds)
+}
+
+pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
+    if a.capillary {
+        return capillary(&a, threads);
+    }
+    let packing = match &a.packing {
+        Some(f) => {
+            read_packing(f).map_err(|e| refuse(format!("--packing {}: {e}", f.display())))?
+        }
+        None => default_packing(&a.cache.clone().unwrap_or_else(default_cache))?,
+    };
+    let bounds = walls_box(&a, &packing)?;
     let steps = a.steps.unwrap_or(peers::STEPS);
     let settle = a.settle.unwrap_or(peers::SETTLE);
     let thread_counts = match threads {
