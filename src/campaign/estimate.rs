@@ -89,44 +89,44 @@ fn mean_sphere_volume(psd: &[(f64, f64)]) -> f64 {
     if number > 0.0 { mass / number } else { 0.0 }
 }
 
-fn particles(s: &Scenario) -> usize {
-    if let Some(p) = &s.sample.packing
+fn particles(scenario: &Scenario) -> usize {
+    if let Some(p) = &scenario.sample.packing
         && let Ok(pk) = crate::geometry::read_packing(Path::new(p))
     {
         return pk.radii.len();
     }
-    s.sample.n
+    scenario.sample.n
 }
 
 /// Steps between capillary updates.
-fn interval(s: &Scenario) -> f64 {
-    match s.capillary.update {
-        UpdateMode::Interval => s.capillary.update_interval as f64,
+fn interval(scenario: &Scenario) -> f64 {
+    match scenario.capillary.update {
+        UpdateMode::Interval => scenario.capillary.update_interval as f64,
         UpdateMode::Adaptive => ADAPTIVE_INTERVAL_GUESS,
     }
 }
 
 /// The work of a job from its one stage.
 pub fn job_cost(job: &Job) -> JobCost {
-    let s = &job.scenario;
-    let n = particles(s);
-    let psd: Vec<(f64, f64)> = s.sample.psd.iter().map(|(d, p)| (d.0, *p)).collect();
+    let scenario = &job.scenario;
+    let n = particles(scenario);
+    let psd: Vec<(f64, f64)> = scenario.sample.psd.iter().map(|(d, p)| (d.0, *p)).collect();
     let (r_min, r_max) = (psd[0].0 / 2.0, psd[psd.len() - 1].0 / 2.0);
-    let dt = timestep(s, r_min, r_max);
+    let dt = timestep(scenario, r_min, r_max);
     let box_volume = n as f64 * mean_sphere_volume(&psd) / SOLID_FRACTION;
-    let voxel = s.pm.voxel.map_or(r_min / 6.0, |v| v.0);
-    let pm_voxels = if s.pm.enabled {
+    let voxel = scenario.pm.voxel.map_or(r_min / 6.0, |v| v.0);
+    let pm_voxels = if scenario.pm.enabled {
         box_volume / voxel.powi(3)
     } else {
         0.0
     };
-    let per_level = UPDATES_PER_SUCTION_LEVEL * interval(s);
+    let per_level = UPDATES_PER_SUCTION_LEVEL * interval(scenario);
     let mut c = JobCost {
         particles: n,
         pm_voxels,
         ..Default::default()
     };
-    match &s.stages[0] {
+    match &scenario.stages[0] {
         Stage::Prepare(p) => {
             c.steps =
                 PREPARE_STEPS_PER_CBRT_N * (n as f64).cbrt() * (1.0 + p.friction_prep.min(1.0))
@@ -151,7 +151,8 @@ pub fn job_cost(job: &Job) -> JobCost {
             let shear = t.target_axial_strain / per_step;
             c.steps = path_steps + shear;
             if wet {
-                c.capillary_updates = levels * UPDATES_PER_SUCTION_LEVEL + shear / interval(s);
+                c.capillary_updates =
+                    levels * UPDATES_PER_SUCTION_LEVEL + shear / interval(scenario);
                 c.pm_evaluations = 2.0;
             }
         }

@@ -314,10 +314,10 @@ impl Builder<'_> {
 }
 
 /// The resolved scenario without its name (which holds the job name).
-fn unnamed(s: &Scenario) -> String {
-    let mut s = s.clone();
-    s.name.clear();
-    s.to_toml()
+fn unnamed(scenario: &Scenario) -> String {
+    let mut scenario = scenario.clone();
+    scenario.name.clear();
+    scenario.to_toml()
 }
 
 fn joined(parts: &[&str]) -> String {
@@ -437,12 +437,12 @@ impl Builder<'_> {
             && m.density.contains(&d)
             && m.sigma3.contains(&s3)
         {
-            for &s in &m.suction {
+            for &suction in &m.suction {
                 for tc in combinations(self.axes, &self.axes_at(Level::Test)) {
                     let ttags = self.tags(&tc);
                     let mut stage = spec.templates.triaxial.clone();
                     stage.insert("sigma3".into(), float(s3));
-                    stage.insert("suction".into(), float(s));
+                    stage.insert("suction".into(), float(suction));
                     let choices = [cchoices.clone(), tc].concat();
                     self.add(
                         joined(&[
@@ -451,7 +451,7 @@ impl Builder<'_> {
                             &ptags,
                             &kpa(s3),
                             &ctags,
-                            &format!("s{}", kpa(s)),
+                            &format!("s{}", kpa(suction)),
                             &ttags,
                         ]),
                         JobKind::Triaxial,
@@ -459,7 +459,7 @@ impl Builder<'_> {
                         &d,
                         joined(&[&cvariant, &ttags]),
                         Some(s3),
-                        Some(s),
+                        Some(suction),
                         choices,
                         stage,
                     )?;

@@ -157,11 +157,11 @@ fn fresh_run(plan: &Plan, out: &Path, job: &Job, dir: &Path) -> Result<Run, Stri
         std::fs::remove_dir_all(dir).map_err(io_err(dir))?;
     }
     std::fs::create_dir_all(dir).map_err(io_err(dir))?;
-    let s = job.scenario.clone();
+    let scenario = job.scenario.clone();
     match job.parent {
         None => {
-            let world = initial_world(&s, dir).map_err(|e| e.to_string())?;
-            Ok(Run::new(s, world))
+            let world = initial_world(&scenario, dir).map_err(|e| e.to_string())?;
+            Ok(Run::new(scenario, world))
         }
         Some(p) => {
             let pdir = job_dir(out, &plan.jobs[p].name);
@@ -174,7 +174,7 @@ fn fresh_run(plan: &Plan, out: &Path, job: &Job, dir: &Path) -> Result<Run, Stri
             if !previous.finished {
                 return Err(format!("{}: that run has not finished", pdir.display()));
             }
-            Ok(Run::branch(s, previous))
+            Ok(Run::branch(scenario, previous))
         }
     }
 }

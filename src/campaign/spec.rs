@@ -336,8 +336,8 @@ fn check_base(base: &mut Table, origin: &str, base_dir: &Path) -> Result<(), Cam
         );
     }
     if let Some(v) = get_path(base, "capillary.suction") {
-        let s = pressure(origin, "base capillary.suction", v)?;
-        if s != 0.0 {
+        let suction = pressure(origin, "base capillary.suction", v)?;
+        if suction != 0.0 {
             return Err(invalid(
                 origin,
                 format!(

@@ -128,8 +128,8 @@ fn read_json(path: &Path) -> Option<Value> {
 /// The identity of what a job folder holds: its resolved scenario and the version that ran it.
 fn folder_identity(dir: &Path, version: &str, parent_identity: Option<&str>) -> Option<String> {
     let text = std::fs::read_to_string(dir.join("scenario.toml")).ok()?;
-    let s = Scenario::from_toml(&text, "scenario.toml").ok()?;
-    Some(job_identity(version, &s.to_toml(), parent_identity))
+    let scenario = Scenario::from_toml(&text, "scenario.toml").ok()?;
+    Some(job_identity(version, &scenario.to_toml(), parent_identity))
 }
 
 /// How job `k` of a plan stands, from its folder under `dir`.

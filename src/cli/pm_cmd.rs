@@ -230,17 +230,17 @@ fn check_folders(paths: &[&PathBuf]) -> Result<()> {
 fn phase_images(args: &PmArgs, suctions: &[f64]) -> Result<Vec<PhaseImage>> {
     let mut images = Vec::new();
     if let Some(text) = &args.vti {
-        for s in parse_list::<Pressure>("--vti", text, Pressure::si)? {
-            if !suctions.contains(&s) {
+        for suction in parse_list::<Pressure>("--vti", text, Pressure::si)? {
+            if !suctions.contains(&suction) {
                 return Err(bad(
                     "--vti",
                     text,
-                    format!("{s} Pa is not one of --suctions"),
+                    format!("{suction} Pa is not one of --suctions"),
                 ));
             }
             images.push(PhaseImage {
-                suction: s,
-                path: phase_image_path(&args.out, s),
+                suction,
+                path: phase_image_path(&args.out, suction),
             });
         }
     }
