@@ -29,15 +29,20 @@ const SOLID_FRACTION: f64 = 0.6;
 /// The work of one job.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct JobCost {
+    /// Particles of the sample.
     pub particles: usize,
+    /// DEM steps (estimated).
     pub steps: f64,
+    /// Capillary updates (estimated).
     pub capillary_updates: f64,
     /// Pore-morphology evaluations and the voxels of each.
     pub pm_evaluations: f64,
+    /// Voxels of each pore-morphology evaluation.
     pub pm_voxels: f64,
 }
 
 impl JobCost {
+    /// Particles × steps: the measure of DEM work.
     pub fn particle_steps(&self) -> f64 {
         self.particles as f64 * self.steps
     }
@@ -46,9 +51,13 @@ impl JobCost {
 /// This machine's speed, measured on a small sample.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Calibration {
+    /// Threads the calibration ran on.
     pub threads: usize,
+    /// Particles of the calibration sample.
     pub particles: usize,
+    /// Steps of the calibration run.
     pub steps: u64,
+    /// Wall seconds per particle and step.
     pub seconds_per_particle_step: f64,
     /// One capillary update, per particle (at 40 kPa).
     pub seconds_per_particle_update: f64,
@@ -59,6 +68,7 @@ pub struct Calibration {
 }
 
 impl Calibration {
+    /// Estimated wall seconds of a job of cost `c` on this machine.
     pub fn seconds(&self, c: &JobCost) -> f64 {
         c.particle_steps() * self.seconds_per_particle_step
             + c.particles as f64 * c.capillary_updates * self.seconds_per_particle_update
@@ -79,44 +89,44 @@ fn mean_sphere_volume(psd: &[(f64, f64)]) -> f64 {
     if number > 0.0 { mass / number } else { 0.0 }
 }
 
-fn particles(s: &Scenario) -> usize {
-    if let Some(p) = &s.sample.packing
+fn particles(scenario: &Scenario) -> usize {
+    if let Some(p) = &scenario.sample.packing
         && let Ok(pk) = crate::geometry::read_packing(Path::new(p))
     {
         return pk.radii.len();
     }
-    s.sample.n
+    scenario.sample.n
 }
 
 /// Steps between capillary updates.
-fn interval(s: &Scenario) -> f64 {
-    match s.capillary.update {
-        UpdateMode::Interval => s.capillary.update_interval as f64,
+fn interval(scenario: &Scenario) -> f64 {
+    match scenario.capillary.update {
+        UpdateMode::Interval => scenario.capillary.update_interval as f64,
         UpdateMode::Adaptive => ADAPTIVE_INTERVAL_GUESS,
     }
 }
 
 /// The work of a job from its one stage.
 pub fn job_cost(job: &Job) -> JobCost {
-    let s = &job.scenario;
-    let n = particles(s);
-    let psd: Vec<(f64, f64)> = s.sample.psd.iter().map(|(d, p)| (d.0, *p)).collect();
+    let scenario = &job.scenario;
+    let n = particles(scenario);
+    let psd: Vec<(f64, f64)> = scenario.sample.psd.iter().map(|(d, p)| (d.0, *p)).collect();
     let (r_min, r_max) = (psd[0].0 / 2.0, psd[psd.len() - 1].0 / 2.0);
-    let dt = timestep(s, r_min, r_max);
+    let dt = timestep(scenario, r_min, r_max);
     let box_volume = n as f64 * mean_sphere_volume(&psd) / SOLID_FRACTION;
-    let voxel = s.pm.voxel.map_or(r_min / 6.0, |v| v.0);
-    let pm_voxels = if s.pm.enabled {
+    let voxel = scenario.pm.voxel.map_or(r_min / 6.0, |v| v.0);
+    let pm_voxels = if scenario.pm.enabled {
         box_volume / voxel.powi(3)
     } else {
         0.0
     };
-    let per_level = UPDATES_PER_SUCTION_LEVEL * interval(s);
+    let per_level = UPDATES_PER_SUCTION_LEVEL * interval(scenario);
     let mut c = JobCost {
         particles: n,
         pm_voxels,
         ..Default::default()
     };
-    match &s.stages[0] {
+    match &scenario.stages[0] {
         Stage::Prepare(p) => {
             c.steps =
                 PREPARE_STEPS_PER_CBRT_N * (n as f64).cbrt() * (1.0 + p.friction_prep.min(1.0))
@@ -141,7 +151,8 @@ pub fn job_cost(job: &Job) -> JobCost {
             let shear = t.target_axial_strain / per_step;
             c.steps = path_steps + shear;
             if wet {
-                c.capillary_updates = levels * UPDATES_PER_SUCTION_LEVEL + shear / interval(s);
+                c.capillary_updates =
+                    levels * UPDATES_PER_SUCTION_LEVEL + shear / interval(scenario);
                 c.pm_evaluations = 2.0;
             }
         }
@@ -221,13 +232,17 @@ pub fn calibrate(base: &Scenario, threads: usize) -> Result<Calibration, Campaig
 /// The cost of a campaign: per job and in total, with a projected wall time.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
+    /// Per job: its name, its cost and its estimated seconds.
     pub jobs: Vec<(String, JobCost, f64)>,
+    /// Σ particles × steps over the jobs.
     pub particle_steps: f64,
     /// Σ job seconds (as if one job at a time).
     pub serial_seconds: f64,
     /// With `slots` jobs at a time along the job tree.
     pub projected_seconds: f64,
+    /// Jobs at a time the projection assumes.
     pub slots: usize,
+    /// The speed of this machine, where measured (without it, no seconds).
     pub calibration: Option<Calibration>,
 }
 
@@ -277,6 +292,7 @@ pub fn critical_paths(plan: &Plan, secs: &[f64]) -> Vec<f64> {
     rank
 }
 
+/// The cost of every job of a plan and, with a calibration, its seconds and the projected wall time.
 pub fn estimate(plan: &Plan, calibration: Option<Calibration>, slots: usize) -> Estimate {
     let costs: Vec<JobCost> = plan.jobs.iter().map(job_cost).collect();
     let secs: Vec<f64> = costs

@@ -16,33 +16,49 @@ use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use std::path::Path;
 
+/// File name of the job tree in a campaign folder.
 pub const PLAN: &str = "plan.json";
 
 /// A job as `plan.json` lists it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlannedJob {
+    /// Job name.
     pub name: String,
+    /// The one stage it runs.
     pub kind: JobKind,
+    /// Depth in the job tree (1, 2, 3).
     pub level: usize,
+    /// Name of the job it branches from.
     pub parent: Option<String>,
+    /// Density preset of its sample.
     pub density: String,
+    /// Tags of the extra matrix axes.
     pub variant: String,
     /// Consolidation pressure, σ3, or net stress (Pa).
     pub pressure: Option<f64>,
+    /// Suction of a triaxial test (Pa).
     pub suction: Option<f64>,
+    /// Identity of the job.
     pub identity: String,
 }
 
+/// `plan.json`: the job tree and its estimate, written before any job runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlanFile {
+    /// Campaign name.
     pub campaign: String,
+    /// Program version that planned it.
     pub version: String,
+    /// The campaign file.
     pub origin: String,
+    /// The jobs, parents before children.
     pub jobs: Vec<PlannedJob>,
+    /// The cost estimate, where one was made.
     pub estimate: Option<Estimate>,
 }
 
 impl PlanFile {
+    /// The file of a plan.
     pub fn new(plan: &Plan, estimate: Option<Estimate>) -> Self {
         PlanFile {
             campaign: plan.name.clone(),
@@ -67,12 +83,14 @@ impl PlanFile {
         }
     }
 
+    /// Write `dir/plan.json` atomically.
     pub fn write(&self, dir: &Path) -> Result<(), CampaignError> {
         let path = dir.join(PLAN);
         let text = serde_json::to_string_pretty(self).expect("plan serialises");
         write_atomic(&path, text.as_bytes()).map_err(CampaignError::io(&path))
     }
 
+    /// Read `dir/plan.json`.
     pub fn read(dir: &Path) -> Result<PlanFile, CampaignError> {
         let path = dir.join(PLAN);
         let text = std::fs::read_to_string(&path).map_err(CampaignError::io(&path))?;
@@ -86,13 +104,18 @@ impl PlanFile {
 /// How a job stands, from its folder.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct JobState {
+    /// Job name.
     pub name: String,
     /// `finished`, `failed`, `running` (interrupted), `not run`, or `changed` (its folder holds another
     /// scenario or program version than the plan).
     pub status: String,
+    /// Why it failed, if it did.
     pub error: Option<String>,
+    /// Wall seconds over all its sittings, where known.
     pub wall_seconds: Option<f64>,
+    /// Steps it ran, where known.
     pub steps: Option<u64>,
+    /// The summary of its stage, when finished.
     pub stage: Option<Value>,
 }
 
@@ -105,10 +128,11 @@ fn read_json(path: &Path) -> Option<Value> {
 /// The identity of what a job folder holds: its resolved scenario and the version that ran it.
 fn folder_identity(dir: &Path, version: &str, parent_identity: Option<&str>) -> Option<String> {
     let text = std::fs::read_to_string(dir.join("scenario.toml")).ok()?;
-    let s = Scenario::from_toml(&text, "scenario.toml").ok()?;
-    Some(job_identity(version, &s.to_toml(), parent_identity))
+    let scenario = Scenario::from_toml(&text, "scenario.toml").ok()?;
+    Some(job_identity(version, &scenario.to_toml(), parent_identity))
 }
 
+/// How job `k` of a plan stands, from its folder under `dir`.
 pub fn job_state(dir: &Path, plan: &PlanFile, k: usize) -> JobState {
     let job = &plan.jobs[k];
     let jd = job_dir(dir, &job.name);
@@ -175,7 +199,9 @@ fn field(stage: Option<&Value>, name: &str) -> Option<f64> {
 /// missing or non-finite number is an empty cell.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct TestRow {
+    /// Job name.
     pub job: String,
+    /// Density preset of its sample.
     pub density: String,
     /// Cell pressure σ3 (Pa).
     #[serde(serialize_with = "plain_if_finite")]
@@ -186,27 +212,39 @@ pub struct TestRow {
     /// Void ratio at the start of shear.
     #[serde(serialize_with = "plain_if_finite")]
     pub e0: Option<f64>,
+    /// Deviatoric stress q at the peak (Pa).
     #[serde(serialize_with = "plain_if_finite")]
     pub peak_q: Option<f64>,
+    /// Axial strain at the peak.
     #[serde(serialize_with = "plain_if_finite")]
     pub peak_axial_strain: Option<f64>,
+    /// q at the residual state (Pa).
     #[serde(serialize_with = "plain_if_finite")]
     pub residual_q: Option<f64>,
+    /// Mean stress p at the peak (Pa).
     #[serde(serialize_with = "plain_if_finite")]
     pub p_peak: Option<f64>,
+    /// p at the residual state (Pa).
     #[serde(serialize_with = "plain_if_finite")]
     pub p_residual: Option<f64>,
+    /// Coordination number Z at the residual state.
     #[serde(serialize_with = "plain_if_finite")]
     pub z_residual: Option<f64>,
+    /// χ at the start of shear.
     #[serde(serialize_with = "plain_if_finite")]
     pub chi_start: Option<f64>,
+    /// Degree of saturation Sr at the start of shear.
     #[serde(serialize_with = "plain_if_finite")]
     pub sr_start: Option<f64>,
+    /// χ at the residual state.
     #[serde(serialize_with = "plain_if_finite")]
     pub chi_residual: Option<f64>,
+    /// Sr at the residual state.
     #[serde(serialize_with = "plain_if_finite")]
     pub sr_residual: Option<f64>,
+    /// Tags of the extra matrix axes.
     pub variant: String,
+    /// How the job stands (`JobState::status`).
     pub status: String,
 }
 
@@ -264,34 +302,22 @@ fn campaign_csv(rows: &[TestRow]) -> Result<Vec<u8>, CampaignError> {
     table.finish().map_err(io)
 }
 
-/// Build `campaign.csv`, `campaign.json` and `report.html` in a campaign folder (one that `unsatdem
-/// campaign` ran or one exported for a cluster, its job folders back in `jobs/`).
-pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
-    let plan = PlanFile::read(dir)?;
-    let states: Vec<JobState> = (0..plan.jobs.len())
-        .map(|k| job_state(dir, &plan, k))
-        .collect();
-    let rows: Vec<TestRow> = plan
-        .jobs
-        .iter()
-        .zip(&states)
-        .filter(|(j, _)| j.kind == JobKind::Triaxial)
-        .map(|(j, st)| TestRow::new(j, st))
-        .collect();
-    let bytes = campaign_csv(&rows)?;
-    let csv_path = dir.join("campaign.csv");
-    write_atomic(&csv_path, &bytes).map_err(CampaignError::io(&csv_path))?;
-
-    // model.md §6 envelopes per density (and variant) at peak and residual states.
+/// The (density, variant) groups of the rows, in row order.
+fn groups(rows: &[TestRow]) -> Vec<(String, String)> {
     let mut groups: Vec<(String, String)> = Vec::new();
-    for r in &rows {
+    for r in rows {
         let g = (r.density.clone(), r.variant.clone());
         if !groups.contains(&g) {
             groups.push(g);
         }
     }
+    groups
+}
+
+/// model.md §6 envelopes per density (and variant) at peak and residual states.
+fn envelopes(rows: &[TestRow], groups: &[(String, String)]) -> Vec<Value> {
     let mut envelopes = Vec::new();
-    for (d, v) in &groups {
+    for (d, v) in groups {
         for (state, p_q) in [
             ("peak", TestRow::peak as fn(&TestRow) -> _),
             ("residual", TestRow::residual),
@@ -311,8 +337,13 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
             }));
         }
     }
+    envelopes
+}
+
+/// Z at the residual state against suction, per group and σ3, by increasing suction.
+fn z_curves(rows: &[TestRow], groups: &[(String, String)]) -> Vec<Value> {
     let mut z_curves = Vec::new();
-    for (d, v) in &groups {
+    for (d, v) in groups {
         let mut s3s: Vec<f64> = Vec::new();
         for r in rows.iter().filter(|r| &r.density == d && &r.variant == v) {
             if !s3s.contains(&r.sigma3) {
@@ -331,8 +362,12 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
             }));
         }
     }
-    let chi: Vec<Value> = rows
-        .iter()
+    z_curves
+}
+
+/// χ against Sr at the start of shear and at the residual state, per finished test.
+fn chi_points(rows: &[TestRow]) -> Vec<Value> {
+    rows.iter()
         .filter(|r| r.status == "finished")
         .map(|r| {
             json!({
@@ -341,21 +376,26 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
                 "sr_residual": r.sr_residual, "chi_residual": r.chi_residual,
             })
         })
-        .collect();
-    let estimated = |k: usize| {
-        plan.estimate
-            .as_ref()
-            .and_then(|e| e.jobs.get(k))
-            .filter(|(n, _, _)| *n == plan.jobs[k].name)
-            .map(|(_, c, s)| (c.steps, *s))
-    };
-    let jobs: Vec<Value> = plan
-        .jobs
+        .collect()
+}
+
+/// The estimate of job `k` (steps, seconds), where the plan holds one for it.
+fn estimated(plan: &PlanFile, k: usize) -> Option<(f64, f64)> {
+    plan.estimate
+        .as_ref()
+        .and_then(|e| e.jobs.get(k))
+        .filter(|(n, _, _)| *n == plan.jobs[k].name)
+        .map(|(_, c, s)| (c.steps, *s))
+}
+
+/// Each job of the plan with its state and estimate, for campaign.json.
+fn job_entries(plan: &PlanFile, states: &[JobState]) -> Vec<Value> {
+    plan.jobs
         .iter()
         .enumerate()
         .map(|(k, j)| {
             let st = &states[k];
-            let est = estimated(k);
+            let est = estimated(plan, k);
             json!({
                 "name": j.name, "kind": j.kind, "parent": j.parent, "density": j.density,
                 "variant": j.variant, "pressure": j.pressure, "suction": j.suction,
@@ -364,10 +404,35 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
                 "estimated_steps": est.map(|e| e.0), "estimated_seconds": est.map(|e| e.1),
             })
         })
+        .collect()
+}
+
+/// Build `campaign.csv`, `campaign.json` and `report.html` in a campaign folder (one that `unsatdem
+/// campaign` ran or one exported for a cluster, its job folders back in `jobs/`).
+pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
+    let plan = PlanFile::read(dir)?;
+    let states: Vec<JobState> = (0..plan.jobs.len())
+        .map(|k| job_state(dir, &plan, k))
         .collect();
+    let rows: Vec<TestRow> = plan
+        .jobs
+        .iter()
+        .zip(&states)
+        .filter(|(j, _)| j.kind == JobKind::Triaxial)
+        .map(|(j, st)| TestRow::new(j, st))
+        .collect();
+    let bytes = campaign_csv(&rows)?;
+    let csv_path = dir.join("campaign.csv");
+    write_atomic(&csv_path, &bytes).map_err(CampaignError::io(&csv_path))?;
+
+    let groups = groups(&rows);
+    let envelopes = envelopes(&rows, &groups);
+    let z_curves = z_curves(&rows, &groups);
+    let chi = chi_points(&rows);
+    let jobs = job_entries(&plan, &states);
     let count = |s: &str| states.iter().filter(|x| x.status == s).count();
     let measured: Vec<(f64, f64)> = (0..plan.jobs.len())
-        .filter_map(|k| Some((estimated(k)?.1, states[k].wall_seconds?)))
+        .filter_map(|k| Some((estimated(&plan, k)?.1, states[k].wall_seconds?)))
         .collect();
     let doc = json!({
         "program": "unsatdem",
@@ -408,10 +473,15 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
 /// What `collect` wrote.
 #[derive(Debug, Clone)]
 pub struct Collected {
+    /// One row per triaxial test.
     pub rows: Vec<TestRow>,
+    /// The state of every job.
     pub states: Vec<JobState>,
+    /// Path of campaign.csv.
     pub csv: std::path::PathBuf,
+    /// Path of campaign.json.
     pub json: std::path::PathBuf,
+    /// Path of report.html.
     pub report: std::path::PathBuf,
 }
 
