@@ -189,6 +189,7 @@ impl Lattice {
         self.x.len()
     }
 
+    /// Whether the lattice has no points.
     pub fn is_empty(&self) -> bool {
         self.x.is_empty()
     }
