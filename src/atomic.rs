@@ -28,6 +28,7 @@ pub struct AtomicFile {
 }
 
 impl AtomicFile {
+    /// Opens a buffered temporary sibling of `path` to write into.
     pub fn create(path: &Path) -> io::Result<Self> {
         let temp = temp_path(path);
         let file = File::create(&temp)?;
@@ -38,6 +39,7 @@ impl AtomicFile {
         })
     }
 
+    /// Flushes and fsyncs the temporary file and renames it to its path.
     pub fn commit(mut self) -> io::Result<()> {
         let w = self.writer.take().expect("writer present until commit");
         let file = w.into_inner().map_err(|e| e.into_error())?;

@@ -12,7 +12,9 @@ pub type WallId = u8;
 /// An inter-particle contact (overlap δ > 0), seen from particle `i` (i < j).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ContactRecord {
+    /// Index of the first particle (the smaller index).
     pub i: u32,
+    /// Index of the second particle.
     pub j: u32,
     /// Branch vector x_j − x_i (m).
     pub branch: DVec3,
@@ -27,6 +29,7 @@ pub struct ContactRecord {
 }
 
 impl ContactRecord {
+    /// Unit contact normal from i to j.
     pub fn normal(&self) -> DVec3 {
         self.branch.normalize()
     }
@@ -35,18 +38,22 @@ impl ContactRecord {
 /// A particle–wall contact.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WallContactRecord {
+    /// Index of the particle.
     pub particle: u32,
+    /// The wall touched.
     pub wall: WallId,
     /// Contact point on the wall plane (m).
     pub point: DVec3,
     /// Force that the particle exerts on the wall (N): towards the wall.
     pub force: DVec3,
+    /// Overlap of the particle with the wall plane (m), > 0.
     pub overlap: f64,
 }
 
 /// The state at one step. Stresses are positive in compression.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {
+    /// Time step number.
     pub step: u64,
     /// Simulated time (s).
     pub time: f64,
@@ -54,15 +61,21 @@ pub struct Snapshot {
     pub bounds: Aabb,
     /// Loading axis (0 = x, 1 = y, 2 = z) from which angular distributions measure θ.
     pub loading_axis: usize,
+    /// Particle centres (m).
     pub positions: Vec<DVec3>,
+    /// Particle radii (m).
     pub radii: Vec<f64>,
+    /// Particle velocities (m/s).
     pub velocities: Vec<DVec3>,
+    /// Particle angular velocities (rad/s).
     pub angular_velocities: Vec<DVec3>,
     /// Displacement since the reference state of the current test (m).
     pub displacements: Vec<DVec3>,
     /// Capillary force held by the DEM on each particle (N); zeros when dry.
     pub capillary_forces: Vec<DVec3>,
+    /// Inter-particle contacts.
     pub contacts: Vec<ContactRecord>,
+    /// Particle–wall contacts.
     pub wall_contacts: Vec<WallContactRecord>,
     /// Normal stress on each wall (force / current area, Pa), indexed by [`WallId`].
     pub wall_stress: [f64; 6],

@@ -7,15 +7,25 @@ use std::fmt;
 /// What a number measures; each dimension has its own list of accepted unit spellings.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Dimension {
+    /// A pure number (a bare number or a percentage).
     Dimensionless,
+    /// Metres.
     Length,
+    /// Pascals (stresses and suctions).
     Pressure,
+    /// Kilograms per cubic metre.
     Density,
+    /// Newtons per metre.
     SurfaceTension,
+    /// Metres per second.
     Velocity,
+    /// Seconds.
     Time,
+    /// Per second (strain rates).
     Rate,
+    /// Newtons.
     Force,
+    /// Newtons per metre (spring stiffnesses).
     Stiffness,
 }
 
@@ -56,6 +66,7 @@ impl Dimension {
         }
     }
 
+    /// The SI unit's spelling ("" for a pure number).
     pub fn si_unit(self) -> &'static str {
         match self {
             Dimension::Dimensionless => "",
@@ -72,14 +83,23 @@ impl Dimension {
     }
 }
 
+/// A quantity that does not parse.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum UnitError {
+    /// The text does not start with a number.
     #[error("`{text}` is not a number with a unit")]
-    NotANumber { text: String },
+    NotANumber {
+        /// The text given.
+        text: String,
+    },
+    /// The unit is not one the dimension accepts.
     #[error("unknown unit `{unit}` in `{text}` (expected one of: {expected})")]
     UnknownUnit {
+        /// The text given.
         text: String,
+        /// The unit found in it.
         unit: String,
+        /// The units the dimension accepts, comma-separated.
         expected: String,
     },
 }
@@ -135,7 +155,9 @@ macro_rules! quantity {
         pub struct $name(pub f64);
 
         impl $name {
+            /// What the quantity measures.
             pub const DIMENSION: Dimension = $dim;
+            /// The value in SI units.
             pub fn si(self) -> f64 {
                 self.0
             }

@@ -6,18 +6,24 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+/// A set of orientations summarised by its anisotropy coefficients and θ density (docs/analysis.md).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AngularDistribution {
     /// Number of orientations used.
     pub n: usize,
     /// Effective sample size (Σw)²/Σw² (= n when number-weighted).
     pub n_effective: f64,
+    /// Axial anisotropy coefficient a20 = 5·⟨P2(cos θ)⟩ (docs/analysis.md).
     pub a20: f64,
+    /// Coefficient a22 = 5/4·⟨sin²θ·cos 2β⟩.
     pub a22: f64,
+    /// Coefficient b22 = 5/4·⟨sin²θ·sin 2β⟩.
     pub b22: f64,
-    /// Standard errors of the three coefficients (from the weighted sample variances).
+    /// Standard error of a20 (from the weighted sample variance).
     pub se_a20: f64,
+    /// Standard error of a22.
     pub se_a22: f64,
+    /// Standard error of b22.
     pub se_b22: f64,
     /// Weighted density per unit solid angle in equal θ bins over [0°, 180°] (n and −n both counted),
     /// normalised so that an isotropic set gives 1/(4π) in every bin.

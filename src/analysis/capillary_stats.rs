@@ -3,12 +3,18 @@
 use crate::capillary::{BridgeModel, CapillaryResult};
 use serde::{Deserialize, Serialize};
 
+/// Bridge and interface counts of one capillary result.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct CapillaryCounts {
+    /// Bridges in all (gap < 2r), ruptured ones included.
     pub n_bridges: usize,
+    /// Bridges with hemisphere caps (not pendular).
     pub n_hemisphere: usize,
+    /// Pendular bridges with toroidal caps.
     pub n_toroidal: usize,
+    /// Pendular bridges without a toroidal root, dropped.
     pub n_ruptured: usize,
+    /// Pendular bridges without a toroidal root that kept hemisphere caps.
     pub n_hemisphere_fallback: usize,
     /// Particles with n_caps > 0 whose caps cover the sphere (model.md §3.6).
     pub n_fully_wetted: usize,
@@ -20,6 +26,7 @@ pub struct CapillaryCounts {
     pub mean_caps: f64,
 }
 
+/// Counts over the bridges and particle interfaces of `r`.
 pub fn capillary_counts(r: &CapillaryResult) -> CapillaryCounts {
     let mut c = CapillaryCounts {
         n_bridges: r.bridges.len(),

@@ -4,11 +4,14 @@
 use crate::snapshot::Snapshot;
 use serde::{Deserialize, Serialize};
 
+/// Contact counts and coordination numbers of a snapshot (model.md §6).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Coordination {
+    /// Number of particles.
     pub n_particles: usize,
     /// Inter-particle contacts with δ > 0.
     pub n_contacts: usize,
+    /// Particle–wall contacts with δ > 0.
     pub n_wall_contacts: usize,
     /// Z = 2·N_c/N_p.
     pub z: f64,
@@ -40,6 +43,7 @@ pub fn contact_counts(snap: &Snapshot) -> (Vec<u32>, Vec<u32>) {
     (inter, wall)
 }
 
+/// The coordination numbers of `snap`.
 pub fn coordination(snap: &Snapshot) -> Coordination {
     let n = snap.positions.len();
     let active: Vec<(usize, usize)> = snap

@@ -17,8 +17,10 @@ pub struct LineFit {
     pub phi_deg: Option<f64>,
 }
 
+/// The two least-squares envelopes through a set of (p, q) points.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct EnvelopeFit {
+    /// Number of points.
     pub n: usize,
     /// q = M·p; None without a point of p ≠ 0.
     pub through_origin: Option<LineFit>,
@@ -72,13 +74,17 @@ pub fn fit(points: &[(f64, f64)]) -> EnvelopeFit {
 /// Peak and residual state of one triaxial test (model.md §6).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StrengthPoint {
-    /// Maximum q over the test (Pa) and the axial strain and p at that row.
+    /// Maximum q over the test (Pa).
     pub peak_q: f64,
+    /// Axial strain at the peak row.
     pub peak_axial_strain: f64,
+    /// p at the peak row (Pa).
     pub p_peak: f64,
-    /// Means of q and p over the rows within the last 2 % axial strain.
+    /// Mean q over the rows within the last 2 % axial strain (Pa).
     pub residual_q: f64,
+    /// Mean p over those rows (Pa).
     pub p_residual: f64,
+    /// Number of those rows.
     pub residual_rows: usize,
 }
 

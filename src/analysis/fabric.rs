@@ -4,6 +4,7 @@ use super::Tensor3;
 use crate::snapshot::Snapshot;
 use serde::{Deserialize, Serialize};
 
+/// The fabric tensor of the contact normals (model.md §6).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Fabric {
     /// Number of inter-particle contacts (δ > 0) averaged.
@@ -16,6 +17,7 @@ pub struct Fabric {
     pub axial_minus_lateral: f64,
 }
 
+/// The fabric of `snap`, with the axial-minus-lateral measure about `loading_axis`.
 pub fn fabric(snap: &Snapshot, loading_axis: usize) -> Fabric {
     let mut t = Tensor3::ZERO;
     let mut n = 0usize;

@@ -5,16 +5,20 @@ use serde::{Deserialize, Serialize};
 /// Bins beyond this many are folded into `overflow`, so a runaway force cannot allocate without bound.
 pub const MAX_BINS: usize = 100_000;
 
+/// Magnitudes in bins of equal width from 0.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Histogram {
     /// Bin width (N); bin k holds values in [k·w, (k+1)·w).
     pub bin_width: f64,
+    /// Count per bin.
     pub counts: Vec<u64>,
     /// Values at or beyond MAX_BINS·w.
     pub overflow: u64,
+    /// Number of values.
     pub n: usize,
     /// Mean magnitude (N); 0 when empty.
     pub mean: f64,
+    /// Largest magnitude (N); 0 when empty.
     pub max: f64,
 }
 

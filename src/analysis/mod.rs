@@ -66,19 +66,27 @@ pub struct Anisotropy {
 /// Everything [`analyse`] reports for one snapshot. Stresses in Pa (compression positive), forces in N.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Analysis {
+    /// Time step of the snapshot.
     pub step: u64,
+    /// Simulated time (s).
     pub time: f64,
+    /// Matric suction (Pa).
     pub suction: f64,
     /// Volume inside the walls (m³).
     pub volume: f64,
+    /// Axis from which angular distributions measure θ (0 = x, 1 = y, 2 = z).
     pub loading_axis: usize,
+    /// Stress tensors and their invariants (model.md §6).
     pub stress: StressAnalysis,
+    /// Coordination numbers.
     pub coordination: Coordination,
+    /// Fabric tensors.
     pub fabric: Fabric,
     /// |f| of inter-particle contacts (δ > 0).
     pub contact_force_histogram: Histogram,
     /// |F_cap| of wetted particles (n_caps > 0; without interface data, particles with F_cap ≠ 0).
     pub capillary_force_histogram: Histogram,
+    /// Angular distributions and their anisotropy coefficients.
     pub anisotropy: Anisotropy,
     /// Bridge and interface counts when the snapshot carries a capillary result.
     pub capillary: Option<CapillaryCounts>,

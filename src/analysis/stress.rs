@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 /// A stress tensor (Pa, compression positive) with its invariants.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StressSummary {
+    /// The tensor (Pa).
     pub tensor: Tensor3,
     /// Mean stress tr/3 (Pa).
     pub mean: f64,
@@ -19,6 +20,7 @@ pub struct StressSummary {
 }
 
 impl StressSummary {
+    /// The tensor with its mean, deviator and q.
     pub fn of(tensor: Tensor3) -> Self {
         Self {
             tensor,
@@ -56,13 +58,16 @@ pub struct WallStress {
     pub pair_imbalance: [Option<f64>; 3],
 }
 
+/// The stresses of one snapshot (Pa, compression positive) and their balance (model.md §6).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StressAnalysis {
     /// Average contact stress, inter-particle and wall contacts (model.md §6, paper eq. 16).
     pub contact: StressSummary,
     /// Inter-particle contacts only (falls short of the wall stress by ≈ 2·R̄/L).
     pub inter_particle: StressSummary,
+    /// Stress of the held capillary forces.
     pub capillary: CapillaryStress,
+    /// Boundary stress from the walls.
     pub wall: WallStress,
     /// σ_wall − σ^c − sym(σ^cap): zero for a state in equilibrium (Pa).
     pub balance_residual: Tensor3,
@@ -166,19 +171,20 @@ pub fn wall_stress(snap: &Snapshot) -> WallStress {
     }
 }
 
+/// The stresses of `snap` (model.md §6).
 pub fn analyse_stress(snap: &Snapshot) -> StressAnalysis {
     let (all, inter) = contact_stress(snap);
     let cap = capillary_stress(snap);
     let wall = wall_stress(snap);
     let residual = wall.tensor.sub(&all).sub(&cap.symmetric.tensor);
     let scale = wall.tensor.max_abs();
-    let s = snap.suction;
+    let suction = snap.suction;
     let contact = StressSummary::of(all);
     // model.md §6, paper eq. 18: χ from the contact stress; χ_cap from the capillary stress.
-    let (chi, chi_cap) = if s > 0.0 {
+    let (chi, chi_cap) = if suction > 0.0 {
         (
-            Some((contact.mean - wall.mean) / s),
-            Some(-cap.tensor.trace() / (3.0 * s)),
+            Some((contact.mean - wall.mean) / suction),
+            Some(-cap.tensor.trace() / (3.0 * suction)),
         )
     } else {
         (None, None)

@@ -8,9 +8,11 @@ use serde::{Deserialize, Serialize};
 pub struct SwccSummary {
     /// α (1/Pa).
     pub alpha: f64,
+    /// n (> 1).
     pub n: f64,
     /// m = 1 − 1/n.
     pub m: f64,
+    /// Coefficient of determination of the fit.
     pub r2: f64,
     /// Air-entry value (Pa).
     pub air_entry: f64,
@@ -19,8 +21,8 @@ pub struct SwccSummary {
 }
 
 impl SwccSummary {
-    /// Sr at suction `s` (Pa) on the fitted curve.
-    pub fn sr(&self, s: f64) -> f64 {
-        crate::pore::vg_saturation(s.max(0.0), self.alpha, self.n)
+    /// Sr at suction `suction` (Pa) on the fitted curve.
+    pub fn sr(&self, suction: f64) -> f64 {
+        crate::pore::vg_saturation(suction.max(0.0), self.alpha, self.n)
     }
 }

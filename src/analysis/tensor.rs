@@ -3,17 +3,21 @@
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+/// A 3×3 tensor, row-major: `.0[i][j]` is the ij component.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(transparent)]
 pub struct Tensor3(pub [[f64; 3]; 3]);
 
 impl Tensor3 {
+    /// The zero tensor.
     pub const ZERO: Tensor3 = Tensor3([[0.0; 3]; 3]);
 
+    /// The identity I.
     pub fn identity() -> Self {
         Self::diagonal([1.0; 3])
     }
 
+    /// The diagonal tensor with diagonal `d`.
     pub fn diagonal(d: [f64; 3]) -> Self {
         let mut t = Self::ZERO;
         for (k, v) in d.into_iter().enumerate() {
@@ -41,10 +45,12 @@ impl Tensor3 {
         }
     }
 
+    /// Component ij.
     pub fn get(&self, i: usize, j: usize) -> f64 {
         self.0[i][j]
     }
 
+    /// Trace t_11 + t_22 + t_33.
     pub fn trace(&self) -> f64 {
         self.0[0][0] + self.0[1][1] + self.0[2][2]
     }
@@ -54,6 +60,7 @@ impl Tensor3 {
         self.trace() / 3.0
     }
 
+    /// The transpose.
     pub fn transpose(&self) -> Self {
         let mut t = Self::ZERO;
         for i in 0..3 {
@@ -64,10 +71,12 @@ impl Tensor3 {
         t
     }
 
+    /// Every component times `k`.
     pub fn scale(&self, k: f64) -> Self {
         self.map(|v| v * k)
     }
 
+    /// `f` applied to every component.
     pub fn map(&self, f: impl Fn(f64) -> f64) -> Self {
         let mut t = *self;
         for row in &mut t.0 {
@@ -78,6 +87,7 @@ impl Tensor3 {
         t
     }
 
+    /// Component-wise sum.
     pub fn add(&self, o: &Self) -> Self {
         let mut t = *self;
         for i in 0..3 {
@@ -88,14 +98,17 @@ impl Tensor3 {
         t
     }
 
+    /// Component-wise difference self − o.
     pub fn sub(&self, o: &Self) -> Self {
         self.add(&o.scale(-1.0))
     }
 
+    /// Symmetric part (t + tᵀ)/2.
     pub fn symmetric(&self) -> Self {
         self.add(&self.transpose()).scale(0.5)
     }
 
+    /// Antisymmetric part (t − tᵀ)/2.
     pub fn antisymmetric(&self) -> Self {
         self.sub(&self.transpose()).scale(0.5)
     }
@@ -116,6 +129,7 @@ impl Tensor3 {
         s
     }
 
+    /// Frobenius norm √(t:t).
     pub fn frobenius(&self) -> f64 {
         self.ddot(self).sqrt()
     }
@@ -127,6 +141,7 @@ impl Tensor3 {
         (1.5 * s.ddot(&s)).sqrt()
     }
 
+    /// The diagonal components.
     pub fn diag(&self) -> [f64; 3] {
         [self.0[0][0], self.0[1][1], self.0[2][2]]
     }

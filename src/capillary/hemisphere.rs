@@ -7,9 +7,13 @@ use super::triangle::triangle_angles;
 /// r2 = h(r1) − r1 (m; negative for hemisphere geometry whose meniscus centre lies below r1 over the axis).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BridgeGeometry {
+    /// Cap half-angle on A (rad).
     pub theta_a: f64,
+    /// Cap half-angle on B (rad).
     pub theta_b: f64,
+    /// Meridian radius r1 (m).
     pub r1: f64,
+    /// Neck radius r2 = h(r1) − r1 (m).
     pub r2: f64,
 }
 

@@ -59,10 +59,12 @@ impl CapillaryModel {
         })
     }
 
+    /// The options the model was built with.
     pub fn options(&self) -> &CapillaryOptions {
         &self.opts
     }
 
+    /// The surface lattice of the model (model.md §3.4).
     pub fn lattice(&self) -> &Lattice {
         &self.lattice
     }

@@ -54,9 +54,13 @@ pub struct CapillaryOptions {
     pub surface_tension: f64,
     /// Number of lattice points P = 2N + 1 (odd, ≥ 101).
     pub lattice: usize,
+    /// Exact arc integration or the surface lattice (model.md §3.4–3.5).
     pub integration: Integration,
+    /// What becomes of a pendular bridge without a toroidal root.
     pub no_toroidal_root: NoToroidalRoot,
+    /// Which cap's tangent a contact-line point in the rim band of several caps takes.
     pub line_cap: LineCap,
+    /// Whether the lattice torque is applied to the particles or only reported.
     pub torque: TorqueMode,
 }
 

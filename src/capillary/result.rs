@@ -16,6 +16,7 @@ pub struct ParticleInterface {
     pub area: f64,
     /// Contact-line length (m).
     pub line_length: f64,
+    /// Number of wetted caps on the particle.
     pub n_caps: u32,
     /// Lattice points inside the wetted interface (0 in exact mode).
     pub n_inside: u32,
@@ -40,6 +41,7 @@ pub enum BridgeModel {
 }
 
 impl BridgeModel {
+    /// The model's name as written in tables and JSON.
     pub fn name(self) -> &'static str {
         match self {
             BridgeModel::Hemisphere => "hemisphere",
@@ -53,16 +55,20 @@ impl BridgeModel {
 /// One liquid bridge between particles `i < j` (model.md §3.1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Bridge {
+    /// Index of the first particle (the smaller index).
     pub i: u32,
+    /// Index of the second particle.
     pub j: u32,
     /// Surface gap d − R_i − R_j (m), negative for overlapping particles.
     pub gap: f64,
     /// Both hemisphere caps isolated (model.md §3.2).
     pub isolated: bool,
+    /// How the bridge's caps were computed.
     pub model: BridgeModel,
-    /// Cap half-angles on i and on j (rad): the toroidal ones for a toroidal bridge, otherwise the
-    /// hemisphere ones (a ruptured bridge keeps them for the record but wets nothing).
+    /// Cap half-angle on i (rad): the toroidal one for a toroidal bridge, otherwise the hemisphere one
+    /// (a ruptured bridge keeps it for the record but wets nothing).
     pub theta_i: f64,
+    /// Cap half-angle on j (rad), as `theta_i`.
     pub theta_j: f64,
     /// Meridian radius (m): the toroidal r1, or r = 2γ/s for hemisphere geometry.
     pub r1: f64,

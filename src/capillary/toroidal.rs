@@ -10,6 +10,7 @@ pub struct ToroidalRoots {
     /// The interval (r1_lo, r1_hi) where h(r1) > 2·r1, i.e. s > 0 (the paper's A.7/A.8); r1_lo ≤ 0 for
     /// touching or overlapping spheres, where the real lower bound is 0.
     pub r1_lo: f64,
+    /// Upper end of that interval (m).
     pub r1_hi: f64,
     /// Largest suction with a root, γ·max κ (Pa); infinite for touching or overlapping spheres.
     pub s_max: f64,

@@ -4,24 +4,30 @@ use serde::{Deserialize, Serialize};
 /// An axis-aligned box `[lo, hi]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Aabb {
+    /// Lower corner (m).
     pub lo: DVec3,
+    /// Upper corner (m).
     pub hi: DVec3,
 }
 
 impl Aabb {
+    /// The box with corners `lo` and `hi`.
     pub fn new(lo: DVec3, hi: DVec3) -> Self {
         Self { lo, hi }
     }
 
+    /// Edge lengths hi − lo (m).
     pub fn size(&self) -> DVec3 {
         self.hi - self.lo
     }
 
+    /// Volume (m³).
     pub fn volume(&self) -> f64 {
         let s = self.size();
         s.x * s.y * s.z
     }
 
+    /// Centre point (m).
     pub fn centre(&self) -> DVec3 {
         0.5 * (self.lo + self.hi)
     }
@@ -34,10 +40,12 @@ impl Aabb {
         }
     }
 
+    /// Whether hi > lo on every axis (a box of positive volume).
     pub fn is_valid(&self) -> bool {
         self.hi.x > self.lo.x && self.hi.y > self.lo.y && self.hi.z > self.lo.z
     }
 
+    /// Whether `p` lies in the closed box.
     pub fn contains(&self, p: DVec3) -> bool {
         p.cmpge(self.lo).all() && p.cmple(self.hi).all()
     }

@@ -78,10 +78,12 @@ impl CellGrid {
         grid
     }
 
+    /// Edge length of a cell (m).
     pub fn cell_size(&self) -> f64 {
         1.0 / self.inv_cell
     }
 
+    /// Number of cells along x, y and z.
     pub fn dims(&self) -> [usize; 3] {
         self.dims
     }
@@ -134,23 +136,29 @@ impl CellGrid {
 /// Half pair list in compressed rows: row `i` holds the partners `j > i`, ascending.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct PairList {
+    /// Row starts: the partners of i are `partners[starts[i]..starts[i + 1]]`; one more than the rows.
     pub starts: Vec<u32>,
+    /// Partner indices of all rows, concatenated.
     pub partners: Vec<u32>,
 }
 
 impl PairList {
+    /// Number of rows (particles).
     pub fn rows(&self) -> usize {
         self.starts.len().saturating_sub(1)
     }
 
+    /// Number of pairs.
     pub fn len(&self) -> usize {
         self.partners.len()
     }
 
+    /// Whether there is no pair.
     pub fn is_empty(&self) -> bool {
         self.partners.is_empty()
     }
 
+    /// The partners of `i`, ascending.
     pub fn row(&self, i: usize) -> &[u32] {
         &self.partners[self.starts[i] as usize..self.starts[i + 1] as usize]
     }

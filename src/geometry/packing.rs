@@ -5,13 +5,16 @@ use serde::{Deserialize, Serialize};
 /// A set of spheres (centres and radii, metres), optionally with the box that bounds the sample.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Packing {
+    /// Sphere centres (m).
     pub centres: Vec<DVec3>,
+    /// Sphere radii (m).
     pub radii: Vec<f64>,
     /// The walls of the sample when known (written as a `# box` comment in the CSV).
     pub bounds: Option<Aabb>,
 }
 
 impl Packing {
+    /// Spheres without a box; panics when the lengths differ.
     pub fn new(centres: Vec<DVec3>, radii: Vec<f64>) -> Self {
         assert_eq!(centres.len(), radii.len());
         Self {
@@ -21,10 +24,12 @@ impl Packing {
         }
     }
 
+    /// Number of spheres.
     pub fn len(&self) -> usize {
         self.radii.len()
     }
 
+    /// Whether there is no sphere.
     pub fn is_empty(&self) -> bool {
         self.radii.is_empty()
     }

@@ -6,29 +6,48 @@ use glam::DVec3;
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// A packing file that cannot be read or does not describe a valid packing.
 #[derive(Debug, thiserror::Error)]
 pub enum PackingError {
+    /// The file cannot be read.
     #[error("{path}: {source}")]
     Io {
+        /// The file's path.
         path: String,
+        /// What the system said.
         source: std::io::Error,
     },
+    /// A line that is not a valid sphere row.
     #[error("line {line}: {reason}")]
-    Line { line: usize, reason: String },
+    Line {
+        /// Line number (from 1).
+        line: usize,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// No header line before the first row of numbers.
     #[error("no header line `x,y,z,radius` found")]
     NoHeader,
+    /// The header lacks this column.
     #[error("header lacks column `{0}` (expected x,y,z,radius)")]
     MissingColumn(&'static str),
+    /// A header but no sphere row.
     #[error("no spheres")]
     Empty,
+    /// Two spheres one inside the other.
     #[error(
         "line {line_a} and line {line_b}: one sphere lies inside the other (centre distance {d:e} m, radii {ra:e} m and {rb:e} m)"
     )]
     Nested {
+        /// Line of the first sphere.
         line_a: usize,
+        /// Line of the second sphere.
         line_b: usize,
+        /// Centre distance (m).
         d: f64,
+        /// Radius of the first sphere (m).
         ra: f64,
+        /// Radius of the second sphere (m).
         rb: f64,
     },
 }

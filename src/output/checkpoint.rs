@@ -6,27 +6,49 @@ use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"UNSATCK1";
 
+/// A checkpoint that could not be written or read back.
 #[derive(Debug, thiserror::Error)]
 pub enum CheckpointError {
+    /// The file could not be written or read.
     #[error("{path}: {source}")]
     Io {
+        /// The file's path.
         path: String,
+        /// What the system said.
         source: std::io::Error,
     },
+    /// The file does not start with a checkpoint header.
     #[error("{path}: not a checkpoint of this program (bad header)")]
-    BadHeader { path: String },
+    BadHeader {
+        /// The file's path.
+        path: String,
+    },
+    /// The checkpoint was written by another build.
     #[error(
         "{path}: written by unsatdem {found}, this is {expected}: resume with the build that wrote it"
     )]
     Version {
+        /// The file's path.
         path: String,
+        /// The build that wrote it.
         found: String,
+        /// This build.
         expected: String,
     },
+    /// The payload's length or checksum does not match the header.
     #[error("{path}: damaged (length or checksum mismatch)")]
-    Damaged { path: String },
+    Damaged {
+        /// The file's path.
+        path: String,
+    },
+    /// The payload does not decode as the state.
     #[error("{path}: cannot decode: {message}")]
-    Decode { path: String, message: String },
+    Decode {
+        /// The file's path.
+        path: String,
+        /// What the decoder said.
+        message: String,
+    },
 }
 
 /// The build a checkpoint belongs to: the program version and commit. The binary layout follows the code,

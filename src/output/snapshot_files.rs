@@ -15,7 +15,9 @@ use std::path::{Path, PathBuf};
 /// Where a snapshot's files went.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SnapshotFiles {
+    /// The snapshot's folder.
     pub folder: PathBuf,
+    /// The files written in it.
     pub files: Vec<PathBuf>,
 }
 

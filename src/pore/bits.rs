@@ -28,13 +28,17 @@ fn pack<T>(c: &[T], keep: &impl Fn(&T) -> bool) -> u64 {
     x
 }
 
+/// A set of voxels of a grid, 64 to a word along z (see the module doc for the layout).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct BitGrid {
+    /// Words per z-line, ⌈nz/64⌉.
     pub words: usize,
+    /// The words, line by line.
     pub data: Vec<u64>,
 }
 
 impl BitGrid {
+    /// The empty set on `grid`.
     pub fn empty(grid: &Grid) -> Self {
         let words = grid.dims[2].div_ceil(64);
         Self {

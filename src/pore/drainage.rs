@@ -11,7 +11,10 @@ use super::thickness::paint_levels;
 use super::van_genuchten::{fit_van_genuchten, vg_saturation};
 use super::voxel::{SOLID, voxelize};
 use super::vti::{PHASE_GAS, PHASE_LIQUID, PHASE_SOLID, write_phase_vti};
-use super::{Access, FaceBoundary, Opening, PmCurve, PmError, PmOptions, PmStep, memory_estimate};
+use super::{
+    Access, FaceBoundary, MemoryEstimate, Opening, PmCurve, PmError, PmOptions, PmStep, VgFit,
+    memory_estimate,
+};
 use crate::geometry::{Aabb, Packing};
 use rayon::prelude::*;
 use std::time::Instant;
@@ -128,9 +131,9 @@ fn validate_packing(packing: &Packing, bounds: &Aabb, h: f64) -> Result<(), PmEr
 }
 
 /// Meniscus radius r = 2γ/s (model.md §4), infinite at s = 0.
-fn meniscus_radius(s: f64, gamma: f64) -> f64 {
-    if s > 0.0 {
-        2.0 * gamma / s
+fn meniscus_radius(suction: f64, gamma: f64) -> f64 {
+    if suction > 0.0 {
+        2.0 * gamma / suction
     } else {
         f64::INFINITY
     }
@@ -148,34 +151,14 @@ pub fn drainage_curve(
     let t0 = Instant::now();
     validate(packing, bounds, suctions, gamma, opts)?;
     let h = opts.voxel;
-    let memory = memory_estimate(packing, bounds, suctions.len() + SUPPORT, opts);
-    if let Some(limit) = opts.memory_limit
-        && memory.bytes > limit
-    {
-        return Err(PmError::TooLarge {
-            dims: memory.dims,
-            voxels: memory.voxels,
-            bytes: memory.bytes,
-            limit,
-            suggested_voxel: memory.suggested_voxel(h, limit),
-        });
-    }
-    let grid = Grid::over(bounds, h);
-    if grid.len() > u32::MAX as usize {
-        return Err(invalid("voxel", h, "more than 2³² voxels"));
-    }
-    // Gas enters through the inlet faces, so they are open even between solid walls.
-    let mut walls = [opts.walls == FaceBoundary::Solid; 6];
-    if let Access::Faces(f) = opts.access {
-        for (w, inlet) in walls.iter_mut().zip(f) {
-            *w &= !inlet;
-        }
-    }
-    let (centres, radii) = (&packing.centres, &packing.radii);
-    let mut map = voxelize(&grid, centres, radii);
-    let d2 = edt_sq(&map, &grid, walls);
-    let samples = sample_surfaces(&grid, &map, bounds, centres, radii, opts.sample_spacing * h);
-    let surface = SurfaceIndex::build(&map, &grid);
+    let Voxels {
+        memory,
+        grid,
+        mut map,
+        d2,
+        samples,
+        surface,
+    } = voxelised(packing, bounds, suctions.len(), opts)?;
     let d2_max = d2.par_iter().copied().max().unwrap_or(0);
     let max_pore_radius = (d2_max as f64).sqrt() * h;
     let levels = suction_levels(suctions, gamma, h, d2_max);
@@ -202,62 +185,21 @@ pub fn drainage_curve(
 
     let pore = surface.pore;
     let face_area = h * h;
+    let radii = &packing.radii;
     let point_area: Vec<f64> = (0..radii.len())
         .map(|sphere| samples.point_area(sphere, radii[sphere]))
         .collect();
-    let resolved = |s: f64| meniscus_radius(s, gamma) >= 2.0 * h;
-    let sr_voxel = |c: &StepCounts| {
-        if pore == 0 {
-            0.0
-        } else {
-            c.liquid as f64 / pore as f64
-        }
-    };
     let fit_points: Vec<(f64, f64)> = levels
         .iter()
         .zip(&counts)
-        .filter(|(s, _)| **s > 0.0 && resolved(**s))
-        .map(|(&s, c)| (s, sr_voxel(c)))
+        .filter(|(s, _)| **s > 0.0 && resolved(**s, gamma, h))
+        .map(|(&s, c)| (s, sr_voxel(c, pore)))
         .collect();
     let (fit, fit_error) = match fit_van_genuchten(&fit_points) {
         Ok(f) => (Some(f), None),
         Err(e) => (None, Some(e.to_string())),
     };
-    let steps = suctions
-        .iter()
-        .map(|&suction| {
-            let k = levels
-                .iter()
-                .position(|&l| l == suction)
-                .expect("every suction is a level");
-            let c = &counts[k];
-            let particle_area: Vec<f64> = c
-                .wet
-                .iter()
-                .zip(&point_area)
-                .map(|(&w, &a)| w as f64 * a)
-                .collect();
-            let extrapolated = !resolved(suction);
-            let srv = sr_voxel(c);
-            let sr = if !extrapolated {
-                srv
-            } else {
-                fit.map_or(f64::NAN, |f| vg_saturation(suction, f.alpha, f.n))
-            };
-            PmStep {
-                suction,
-                radius: meniscus_radius(suction, gamma),
-                sr,
-                sr_voxel: srv,
-                extrapolated,
-                liquid_voxels: c.liquid,
-                interface_area: particle_area.iter().sum(),
-                interface_area_faces: c.faces as f64 * face_area,
-                particle_area,
-                seconds: step_seconds[k],
-            }
-        })
-        .collect();
+    let steps = stepper.curve_steps(suctions, (&counts, &step_seconds), &point_area, fit, gamma);
     let solid_area: f64 = (0..radii.len())
         .map(|sphere| samples.points(sphere) as f64 * point_area[sphere])
         .sum();
@@ -279,6 +221,79 @@ pub fn drainage_curve(
         seconds: t0.elapsed().as_secs_f64(),
         memory,
     })
+}
+
+/// The voxel images of a packing and what is derived from them once for every step.
+struct Voxels {
+    memory: MemoryEstimate,
+    grid: Grid,
+    /// Phase (solid or pore) per voxel; the local-thickness opening writes drainage levels into it.
+    map: Vec<u8>,
+    /// Squared distance to the solid per voxel (voxels²).
+    d2: Vec<i32>,
+    samples: Samples,
+    surface: SurfaceIndex,
+}
+
+/// Voxelises the packing for a curve of `n_suctions` suctions, refusing a grid over the memory limit or
+/// of more than 2³² voxels.
+fn voxelised(
+    packing: &Packing,
+    bounds: &Aabb,
+    n_suctions: usize,
+    opts: &PmOptions,
+) -> Result<Voxels, PmError> {
+    let h = opts.voxel;
+    let memory = memory_estimate(packing, bounds, n_suctions + SUPPORT, opts);
+    if let Some(limit) = opts.memory_limit
+        && memory.bytes > limit
+    {
+        return Err(PmError::TooLarge {
+            dims: memory.dims,
+            voxels: memory.voxels,
+            bytes: memory.bytes,
+            limit,
+            suggested_voxel: memory.suggested_voxel(h, limit),
+        });
+    }
+    let grid = Grid::over(bounds, h);
+    if grid.len() > u32::MAX as usize {
+        return Err(invalid("voxel", h, "more than 2³² voxels"));
+    }
+    // Gas enters through the inlet faces, so they are open even between solid walls.
+    let mut walls = [opts.walls == FaceBoundary::Solid; 6];
+    if let Access::Faces(f) = opts.access {
+        for (w, inlet) in walls.iter_mut().zip(f) {
+            *w &= !inlet;
+        }
+    }
+    let (centres, radii) = (&packing.centres, &packing.radii);
+    let map = voxelize(&grid, centres, radii);
+    let d2 = edt_sq(&map, &grid, walls);
+    let samples = sample_surfaces(&grid, &map, bounds, centres, radii, opts.sample_spacing * h);
+    let surface = SurfaceIndex::build(&map, &grid);
+    Ok(Voxels {
+        memory,
+        grid,
+        map,
+        d2,
+        samples,
+        surface,
+    })
+}
+
+/// Whether the grid of voxel size `h` resolves suction `suction`: r = 2γ/s ≥ 2h (model.md §4).
+fn resolved(suction: f64, gamma: f64, h: f64) -> bool {
+    meniscus_radius(suction, gamma) >= 2.0 * h
+}
+
+/// Liquid voxels / pore voxels of a step (0 without pore).
+fn sr_voxel(c: &StepCounts, pore: u64) -> f64 {
+    if pore == 0 {
+        0.0
+    } else {
+        c.liquid as f64 / pore as f64
+    }
 }
 
 /// The suction levels of the steps: the distinct suctions ascending (radii descending), with support points
@@ -363,6 +378,55 @@ impl Stepper<'_> {
             })?;
         }
         Ok((rows, secs))
+    }
+
+    /// The curve's steps at the requested `suctions` from the counts and seconds per level; Sr from the
+    /// van Genuchten `fit` where the grid does not resolve the suction.
+    fn curve_steps(
+        &self,
+        suctions: &[f64],
+        (counts, step_seconds): (&[StepCounts], &[f64]),
+        point_area: &[f64],
+        fit: Option<VgFit>,
+        gamma: f64,
+    ) -> Vec<PmStep> {
+        let (h, pore) = (self.opts.voxel, self.surface.pore);
+        suctions
+            .iter()
+            .map(|&suction| {
+                let k = self
+                    .levels
+                    .iter()
+                    .position(|&l| l == suction)
+                    .expect("every suction is a level");
+                let c = &counts[k];
+                let particle_area: Vec<f64> = c
+                    .wet
+                    .iter()
+                    .zip(point_area)
+                    .map(|(&w, &a)| w as f64 * a)
+                    .collect();
+                let extrapolated = !resolved(suction, gamma, h);
+                let srv = sr_voxel(c, pore);
+                let sr = if !extrapolated {
+                    srv
+                } else {
+                    fit.map_or(f64::NAN, |f| vg_saturation(suction, f.alpha, f.n))
+                };
+                PmStep {
+                    suction,
+                    radius: meniscus_radius(suction, gamma),
+                    sr,
+                    sr_voxel: srv,
+                    extrapolated,
+                    liquid_voxels: c.liquid,
+                    interface_area: particle_area.iter().sum(),
+                    interface_area_faces: c.faces as f64 * (h * h),
+                    particle_area,
+                    seconds: step_seconds[k],
+                }
+            })
+            .collect()
     }
 
     /// The steps by opening the pore with balls at each level, gas entering through `inlets` if given.

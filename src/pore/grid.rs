@@ -8,8 +8,11 @@ use glam::DVec3;
 /// Geometry of a voxel grid. `origin` is the corner of voxel (0, 0, 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Grid {
+    /// Voxels along x, y and z.
     pub dims: [usize; 3],
+    /// Corner of voxel (0, 0, 0) (m).
     pub origin: DVec3,
+    /// Voxel size (m).
     pub h: f64,
 }
 
@@ -39,10 +42,12 @@ impl Grid {
             .checked_mul(self.dims[2])
     }
 
+    /// Number of voxels.
     pub fn len(&self) -> usize {
         self.dims[0] * self.dims[1] * self.dims[2]
     }
 
+    /// Whether the grid has no voxel.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
@@ -52,11 +57,13 @@ impl Grid {
         self.dims[1] * self.dims[2]
     }
 
+    /// Storage index of voxel (i, j, k).
     #[inline]
     pub fn index(&self, i: usize, j: usize, k: usize) -> usize {
         (i * self.dims[1] + j) * self.dims[2] + k
     }
 
+    /// Voxel (i, j, k) of a storage index.
     #[inline]
     pub fn coords(&self, idx: usize) -> [usize; 3] {
         let k = idx % self.dims[2];

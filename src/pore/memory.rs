@@ -10,9 +10,13 @@ use serde::Serialize;
 /// separable dilation) and four voxel bit sets; plus the surface samples and the surface index.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct MemoryEstimate {
+    /// Voxels along x, y and z.
     pub dims: [usize; 3],
+    /// Number of voxels.
     pub voxels: u64,
+    /// Number of surface samples (upper bound).
     pub surface_samples: u64,
+    /// Estimated memory (bytes).
     pub bytes: u64,
 }
 

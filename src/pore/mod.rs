@@ -56,7 +56,8 @@ use std::path::PathBuf;
 /// Box faces in the order used by every `[bool; 6]` of this module.
 pub const FACES: [&str; 6] = ["x-", "x+", "y-", "y+", "z-", "z+"];
 
-/// What lies outside the box faces for the distance transform.
+/// What lies outside the box faces for the distance transform: closed walls (a layer of solid) or open
+/// faces (nothing), which decides whether pores along a face are bounded by it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FaceBoundary {
@@ -98,6 +99,7 @@ pub enum Opening {
 pub struct PhaseImage {
     /// Suction (Pa); must be one of the curve's suctions.
     pub suction: f64,
+    /// Where to write the image (.vti).
     pub path: PathBuf,
 }
 
@@ -106,8 +108,11 @@ pub struct PhaseImage {
 pub struct PmOptions {
     /// Voxel size h (m).
     pub voxel: f64,
+    /// What lies outside the box faces (closed walls or open).
     pub walls: FaceBoundary,
+    /// Where gas may enter.
     pub access: Access,
+    /// How the gas of a step is built.
     pub opening: Opening,
     /// Spacing of the surface samples as a fraction of h (default 1).
     pub sample_spacing: f64,
@@ -140,6 +145,7 @@ impl PmOptions {
 /// One suction step of a curve. SI units.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PmStep {
+    /// Suction s (Pa).
     pub suction: f64,
     /// Meniscus radius r = 2γ/s (m); infinite at s = 0.
     pub radius: f64,
@@ -150,6 +156,7 @@ pub struct PmStep {
     pub sr_voxel: f64,
     /// r < 2h: the grid does not resolve this suction (model.md §4).
     pub extrapolated: bool,
+    /// Pore voxels holding liquid.
     pub liquid_voxels: u64,
     /// Liquid–solid interface area on the spheres by surface sampling (m²).
     pub interface_area: f64,
@@ -166,10 +173,13 @@ pub struct PmStep {
 pub struct PmCurve {
     /// One per requested suction, in the order given.
     pub steps: Vec<PmStep>,
+    /// Voxels along x, y and z.
     pub dims: [usize; 3],
     /// Corner of voxel (0, 0, 0) (m).
     pub origin: [f64; 3],
+    /// Voxel size h (m).
     pub voxel: f64,
+    /// Voxels outside every sphere.
     pub pore_voxels: u64,
     /// Pore voxels / voxels.
     pub porosity: f64,
@@ -184,6 +194,7 @@ pub struct PmCurve {
     pub surface_samples: u64,
     /// Van Genuchten fit of the resolved points (requested and support), if one could be made.
     pub fit: Option<VgFit>,
+    /// Why no van Genuchten fit could be made, if none was.
     pub fit_error: Option<String>,
     /// The (suction, Sr) points fitted; 8 support points (radii from the largest pore to 2h) are added
     /// when a requested suction is extrapolated and fewer than 6 requested suctions are resolved.
@@ -192,32 +203,47 @@ pub struct PmCurve {
     pub setup_seconds: f64,
     /// Whole curve (s).
     pub seconds: f64,
+    /// The memory the computation was estimated to need.
     pub memory: MemoryEstimate,
 }
 
+/// Why a drainage curve was not computed.
 #[derive(Debug, thiserror::Error)]
 pub enum PmError {
+    /// An input out of its range, found before any work.
     #[error("{field} = {value}: {reason}")]
     Invalid {
+        /// The input's name.
         field: &'static str,
+        /// Its value as given.
         value: String,
+        /// What it must be.
         reason: String,
     },
+    /// The grid would need more memory than [`PmOptions::memory_limit`].
     #[error(
         "the grid {dims:?} ({voxels} voxels) needs about {:.2} GB, more than the limit of {:.2} GB; try a voxel size of {suggested_voxel:e} m or more",
         *bytes as f64 / 1e9,
         *limit as f64 / 1e9
     )]
     TooLarge {
+        /// Voxels along x, y and z.
         dims: [usize; 3],
+        /// Number of voxels.
         voxels: u64,
+        /// Estimated memory (bytes).
         bytes: u64,
+        /// The limit (bytes).
         limit: u64,
+        /// A voxel size that fits the limit (m).
         suggested_voxel: f64,
     },
+    /// A phase image could not be written.
     #[error("writing {path}: {source}")]
     Io {
+        /// The image's path.
         path: String,
+        /// What the system said.
         source: std::io::Error,
     },
 }

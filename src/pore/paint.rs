@@ -19,6 +19,7 @@ pub struct BallRows {
     /// w of (dx, dy) at [(dx + reach)·(2·reach + 1) + dy + reach], where dx² + dy² ≤ max_d2.
     widths: Vec<usize>,
     max_d2: i64,
+    /// Largest |dx|, |dy| or |dz| of the ball, ⌊√max_d2⌋ (voxels).
     pub reach: usize,
 }
 
@@ -35,6 +36,7 @@ fn isqrt(n: i64) -> i64 {
 }
 
 impl BallRows {
+    /// The rows of the ball of squared radius `max_d2` (voxels²).
     pub fn new(max_d2: i64) -> Self {
         let reach = isqrt(max_d2);
         let mut rows = Vec::new();

@@ -7,8 +7,11 @@ use serde::{Deserialize, Serialize};
 /// A fitted curve. Suctions in Pa, α in 1/Pa.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct VgFit {
+    /// α (1/Pa).
     pub alpha: f64,
+    /// n (> 1).
     pub n: f64,
+    /// m = 1 − 1/n.
     pub m: f64,
     /// Coefficient of determination over the fitted points.
     pub r2: f64,
@@ -22,23 +25,27 @@ pub struct VgFit {
     pub points: usize,
 }
 
+/// Why a van Genuchten fit was not made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FitError {
+    /// Fewer than three points with s > 0 (the number given).
     #[error("van Genuchten fit needs at least 3 points with s > 0, got {0}")]
     TooFewPoints(usize),
+    /// Every point has the same Sr (that value).
     #[error("van Genuchten fit needs points with different Sr (all equal {0})")]
     NoVariation(f64),
+    /// A point (s, Sr) that is not finite.
     #[error("van Genuchten fit: non-finite point ({0}, {1})")]
     NotFinite(f64, f64),
 }
 
 /// Sr(s) of the van Genuchten curve (model.md §4), m = 1 − 1/n.
-pub fn vg_saturation(s: f64, alpha: f64, n: f64) -> f64 {
-    if s <= 0.0 {
+pub fn vg_saturation(suction: f64, alpha: f64, n: f64) -> f64 {
+    if suction <= 0.0 {
         return 1.0;
     }
     let m = 1.0 - 1.0 / n;
-    (-m * softplus(n * (alpha * s).ln())).exp()
+    (-m * softplus(n * (alpha * suction).ln())).exp()
 }
 
 /// ln(1 + e^x) without overflow.
@@ -84,9 +91,9 @@ fn sse(pts: &[(f64, f64)], a: f64, b: f64) -> f64 {
 
 /// Least-squares van Genuchten fit of `(suction Pa, Sr)` points (points with s ≤ 0 are ignored).
 pub fn fit_van_genuchten(points: &[(f64, f64)]) -> Result<VgFit, FitError> {
-    for &(s, sr) in points {
-        if !s.is_finite() || !sr.is_finite() {
-            return Err(FitError::NotFinite(s, sr));
+    for &(suction, sr) in points {
+        if !suction.is_finite() || !sr.is_finite() {
+            return Err(FitError::NotFinite(suction, sr));
         }
     }
     // Work in ln s.

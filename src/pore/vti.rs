@@ -6,9 +6,11 @@ use crate::atomic::AtomicFile;
 use std::io::{self, Write};
 use std::path::Path;
 
-/// Cell values of the image.
+/// Cell values of the image: a solid voxel.
 pub const PHASE_SOLID: u8 = 0;
+/// Pore voxel holding liquid.
 pub const PHASE_LIQUID: u8 = 1;
+/// Pore voxel holding gas.
 pub const PHASE_GAS: u8 = 2;
 
 /// Write the phases `phase(v)` (one of the `PHASE_*` values) of every voxel to `path`, atomically.

@@ -74,6 +74,7 @@ pub struct Workspace {
 }
 
 impl Workspace {
+    /// An empty workspace; it grows to the largest particle it has served.
     pub fn new() -> Self {
         Self::default()
     }

@@ -8,11 +8,14 @@ use std::f64::consts::PI;
 /// One labelled curve of (x, y) points in SI units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Curve {
+    /// Legend label.
     pub label: String,
+    /// The points (x, y) in SI units.
     pub points: Vec<(f64, f64)>,
 }
 
 impl Curve {
+    /// A curve `label` through `points`.
     pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
         Self {
             label: label.into(),
@@ -264,8 +267,11 @@ pub fn rose(ad: &AngularDistribution, what: &str) -> Chart {
 /// One set of strength points (p, q) in Pa with its fit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvelopeGroup {
+    /// Legend label of the group.
     pub label: String,
+    /// Strength points (p, q) (Pa).
     pub points: Vec<(f64, f64)>,
+    /// The envelopes fitted through the points.
     pub fit: EnvelopeFit,
 }
 

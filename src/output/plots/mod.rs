@@ -15,6 +15,7 @@ pub use chart::{BarsChart, Chart, RoseChart, Series, Style, XyChart};
 pub use figures::Curve;
 pub use render::{PlotError, render_png, render_svg, write_png, write_svg};
 
-/// Default figure size in pixels.
+/// Default figure width in pixels.
 pub const WIDTH: u32 = 900;
+/// Default figure height in pixels.
 pub const HEIGHT: u32 = 600;

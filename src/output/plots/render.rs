@@ -6,15 +6,26 @@ use crate::atomic::write_atomic;
 use plotters::prelude::*;
 use std::path::Path;
 
+/// A chart that could not be drawn, encoded or written.
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
+    /// The drawing backend failed.
     #[error("drawing {title:?}: {reason}")]
-    Draw { title: String, reason: String },
+    Draw {
+        /// The chart's title.
+        title: String,
+        /// What the backend said.
+        reason: String,
+    },
+    /// The PNG encoder failed.
     #[error("encoding PNG: {0}")]
     Png(#[from] png::EncodingError),
+    /// The file could not be written.
     #[error("writing {path}: {source}")]
     Io {
+        /// The file's path.
         path: String,
+        /// What the system said.
         source: std::io::Error,
     },
 }

@@ -9,8 +9,11 @@ use std::path::{Path, PathBuf};
 /// A CSV table: header and rows of raw fields, columns looked up by name.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
+    /// The file read.
     pub path: PathBuf,
+    /// Column names of the header.
     pub columns: Vec<String>,
+    /// Fields of each row, as written.
     pub rows: Vec<Vec<String>>,
 }
 
@@ -46,6 +49,7 @@ impl Table {
         }))
     }
 
+    /// Whether the table has column `name`.
     pub fn has(&self, name: &str) -> bool {
         self.columns.iter().any(|c| c == name)
     }
@@ -117,16 +121,21 @@ fn parse_number(s: &str) -> Result<Option<f64>, ()> {
 /// DIR/summary.json.
 #[derive(Debug, Clone, Deserialize)]
 pub struct Summary {
+    /// Version of the program that wrote the folder.
     #[serde(default)]
     pub version: Option<serde_json::Value>,
+    /// The resolved scenario.
     #[serde(default)]
     pub scenario: Option<serde_json::Value>,
+    /// Final values of the run by name (SI units).
     #[serde(default, rename = "final")]
     pub final_values: Option<serde_json::Map<String, serde_json::Value>>,
+    /// Van Genuchten fit of the desaturation test.
     #[serde(default)]
     pub swcc_fit: Option<SwccSummary>,
 }
 
+/// DIR/summary.json, or None where there is none.
 pub fn read_summary(dir: &Path) -> Result<Option<Summary>, ReportError> {
     let path = dir.join("summary.json");
     if !path.is_file() {
@@ -147,7 +156,9 @@ pub fn read_summary(dir: &Path) -> Result<Option<Summary>, ReportError> {
 /// One snapshot's analysis.json with its label (the folder name).
 #[derive(Debug, Clone)]
 pub struct SnapshotAnalysis {
+    /// The snapshot's label (its folder's name).
     pub label: String,
+    /// Its analysis.
     pub analysis: Analysis,
 }
 

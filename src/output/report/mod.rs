@@ -15,17 +15,29 @@ use html::{escape, num};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
+/// Why a report was not made.
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
+    /// The path given is not a folder.
     #[error("{0}: not a folder")]
     NotAFolder(PathBuf),
+    /// A file of the folder does not parse.
     #[error("{file}: {reason}")]
-    Parse { file: PathBuf, reason: String },
+    Parse {
+        /// The file.
+        file: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {
+        /// The file's path.
         path: PathBuf,
+        /// What the system said.
         source: std::io::Error,
     },
+    /// A figure could not be drawn or written.
     #[error(transparent)]
     Plot(#[from] PlotError),
 }
@@ -40,15 +52,20 @@ impl ReportError {
 /// One figure of the report: `id` names its files and its HTML anchor (`fig-<id>`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReportFigure {
+    /// Names the figure's files and its anchor.
     pub id: String,
+    /// Caption under the figure.
     pub caption: String,
+    /// The chart drawn.
     pub chart: Chart,
 }
 
 /// What [`build_report`] made: the page and its figures in page order.
 #[derive(Debug, Clone)]
 pub struct Report {
+    /// The whole HTML page.
     pub html: String,
+    /// The figures, in page order.
     pub figures: Vec<ReportFigure>,
 }
 

@@ -12,7 +12,9 @@ pub const CAP_ARRAYS: [&str; 4] = ["particle", "partner", "theta", "model"];
 /// Resolution of one cap: `segments` around the axis, `rings` from the pole to the rim.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CapMesh {
+    /// Points around the axis per ring.
     pub segments: usize,
+    /// Rings from the pole to the rim.
     pub rings: usize,
 }
 
@@ -26,9 +28,11 @@ impl Default for CapMesh {
 }
 
 impl CapMesh {
+    /// Points of one cap mesh: the pole and every ring.
     pub fn points_per_cap(&self) -> usize {
         1 + self.rings * self.segments
     }
+    /// Triangles of one cap mesh.
     pub fn triangles_per_cap(&self) -> usize {
         self.segments * (2 * self.rings - 1)
     }

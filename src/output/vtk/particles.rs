@@ -30,6 +30,7 @@ fn field(v: &[DVec3], n: usize) -> Vec<DVec3> {
     }
 }
 
+/// particles.vtp of `snap`: one vertex per particle with its arrays (`PARTICLE_ARRAYS`).
 pub fn particles_polydata(snap: &Snapshot) -> PolyData {
     let n = snap.positions.len();
     let mut pd = PolyData {

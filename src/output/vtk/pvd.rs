@@ -9,7 +9,9 @@ use std::path::Path;
 /// One dataset of a collection: `file` is relative to the .pvd's folder.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PvdEntry {
+    /// Simulated time of the dataset (s).
     pub timestep: f64,
+    /// The dataset's file, relative to the .pvd's folder.
     pub file: String,
 }
 
@@ -54,6 +56,7 @@ fn unescape(s: &str) -> String {
         .replace("&amp;", "&")
 }
 
+/// The XML text of a collection of `entries`.
 pub fn pvd_xml(entries: &[PvdEntry]) -> String {
     let mut s = String::from(
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n",
@@ -69,6 +72,7 @@ pub fn pvd_xml(entries: &[PvdEntry]) -> String {
     s
 }
 
+/// Writes the collection of `entries` to `path`, atomically.
 pub fn write_pvd(path: &Path, entries: &[PvdEntry]) -> io::Result<()> {
     write_atomic(path, pvd_xml(entries).as_bytes())
 }

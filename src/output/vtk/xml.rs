@@ -8,9 +8,13 @@ use std::fmt::Write;
 
 /// Values of one data array.
 pub enum Values {
+    /// 64-bit floats (Float64).
     F64(Vec<f64>),
+    /// 64-bit integers (Int64).
     I64(Vec<i64>),
+    /// 32-bit integers (Int32).
     I32(Vec<i32>),
+    /// Bytes (UInt8).
     U8(Vec<u8>),
 }
 
@@ -45,12 +49,16 @@ impl Values {
 
 /// A named array with `components` values per tuple.
 pub struct Array {
+    /// The array's name in the file.
     pub name: String,
+    /// Values per tuple (1 for scalars, 3 for vectors).
     pub components: usize,
+    /// The values, tuple by tuple.
     pub values: Values,
 }
 
 impl Array {
+    /// A scalar array of floats.
     pub fn scalars_f64(name: &str, v: Vec<f64>) -> Self {
         Self {
             name: name.into(),
@@ -59,6 +67,7 @@ impl Array {
         }
     }
 
+    /// A 3-component array of vectors.
     pub fn vectors(name: &str, v: &[glam::DVec3]) -> Self {
         Self {
             name: name.into(),
@@ -67,6 +76,7 @@ impl Array {
         }
     }
 
+    /// A scalar array of 32-bit integers.
     pub fn scalars_i32(name: &str, v: Vec<i32>) -> Self {
         Self {
             name: name.into(),
@@ -75,6 +85,7 @@ impl Array {
         }
     }
 
+    /// A scalar array of 64-bit integers.
     pub fn scalars_i64(name: &str, v: Vec<i64>) -> Self {
         Self {
             name: name.into(),
@@ -83,6 +94,7 @@ impl Array {
         }
     }
 
+    /// A scalar array of bytes.
     pub fn scalars_u8(name: &str, v: Vec<u8>) -> Self {
         Self {
             name: name.into(),
@@ -115,20 +127,25 @@ impl Array {
 /// Cells of one kind (verts, lines or polys) as VTK's connectivity + offsets.
 #[derive(Default)]
 pub struct Cells {
+    /// Point ids of all cells, concatenated.
     pub connectivity: Vec<i64>,
+    /// End of each cell in `connectivity`.
     pub offsets: Vec<i64>,
 }
 
 impl Cells {
+    /// Appends a cell through the points `ids`.
     pub fn push(&mut self, ids: &[i64]) {
         self.connectivity.extend_from_slice(ids);
         self.offsets.push(self.connectivity.len() as i64);
     }
 
+    /// Number of cells.
     pub fn len(&self) -> usize {
         self.offsets.len()
     }
 
+    /// Whether there is no cell.
     pub fn is_empty(&self) -> bool {
         self.offsets.is_empty()
     }
@@ -137,11 +154,17 @@ impl Cells {
 /// One PolyData piece. Cell data covers verts, then lines, then polys (VTK's order).
 #[derive(Default)]
 pub struct PolyData {
+    /// Point coordinates (m).
     pub points: Vec<glam::DVec3>,
+    /// Vertex cells.
     pub verts: Cells,
+    /// Line cells.
     pub lines: Cells,
+    /// Polygon cells.
     pub polys: Cells,
+    /// Arrays with one tuple per point.
     pub point_data: Vec<Array>,
+    /// Arrays with one tuple per cell (verts, then lines, then polys).
     pub cell_data: Vec<Array>,
 }
 
