@@ -76,12 +76,17 @@ pub fn lattice_interface(
 
 /// One particle's problem: its caps and the physical constants.
 #[derive(Clone, Copy)]
-struct ParticleProblem<'a> {
-    caps: &'a [Cap],
-    radius: f64,
-    suction: f64,
-    gamma: f64,
-    line_cap: LineCap,
+pub(crate) struct ParticleProblem<'a> {
+    /// The particle's caps (unit axes, half-angles).
+    pub caps: &'a [Cap],
+    /// The particle's radius (m).
+    pub radius: f64,
+    /// The suction (Pa).
+    pub suction: f64,
+    /// The surface tension (N/m).
+    pub gamma: f64,
+    /// The rule for contact-line points that several caps reach.
+    pub line_cap: LineCap,
 }
 
 /// The wetted interface of a particle of radius `radius` with caps `caps` (cap axes are unit vectors),
@@ -103,7 +108,18 @@ pub fn lattice_interface_in(
         gamma,
         line_cap,
     };
-    Build::best().run(LatticePass {
+    lattice_interface_on(Build::best(), scratch, lattice, problem)
+}
+
+/// One particle's lattice integration with the kernels of `build`, which a whole update chooses once
+/// (`CapillaryModel::integrate`); the entry compiles the pass for the build's instruction set.
+pub(crate) fn lattice_interface_on(
+    build: Build,
+    scratch: &mut LatticeScratch,
+    lattice: &Lattice,
+    problem: ParticleProblem<'_>,
+) -> ParticleInterface {
+    build.run(LatticePass {
         scratch,
         lattice,
         problem,

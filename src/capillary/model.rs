@@ -2,8 +2,9 @@
 //! particles with no shared accumulation (bitwise the same for any thread count).
 
 use super::error::CapillaryError;
-use super::integrate::{LatticeScratch, MAX_CAPS, lattice_interface_in};
+use super::integrate::{LatticeScratch, MAX_CAPS, ParticleProblem, lattice_interface_on};
 use super::interfaces::{Interfaces, interfaces_valid, validate};
+use super::kernels::Build;
 use super::lattice::Lattice;
 use super::{CapillaryOptions, CapillaryResult, Integration, ParticleInterface};
 use glam::DVec3;
@@ -110,21 +111,22 @@ impl CapillaryModel {
                     });
                 }
                 let line_cap = self.opts.line_cap;
+                // The instruction set is chosen once for the whole update.
+                let build = Build::best();
                 Ok((0..radii.len())
                     .into_par_iter()
                     .with_min_len(64)
                     .map_init(
                         || LatticeScratch::new(&self.lattice),
                         |scratch, p| {
-                            lattice_interface_in(
-                                scratch,
-                                &self.lattice,
-                                ifs.caps(p),
-                                radii[p],
+                            let problem = ParticleProblem {
+                                caps: ifs.caps(p),
+                                radius: radii[p],
                                 suction,
                                 gamma,
                                 line_cap,
-                            )
+                            };
+                            lattice_interface_on(build, scratch, &self.lattice, problem)
                         },
                     )
                     .collect())

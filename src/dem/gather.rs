@@ -3,8 +3,9 @@
 //! local damping and is integrated (leapfrog); the chunk's monitors are summed locally.
 
 use super::contacts::{PairOut, RowSum};
+use super::laws::WallLaw;
 use super::walls::WallLoad;
-use super::world::{PARTICLE_CHUNK, WallLaw};
+use super::world::PARTICLE_CHUNK;
 use glam::DVec3;
 
 /// One chunk's share of the step's global sums, combined in chunk order by the step.

@@ -7,9 +7,7 @@
 use super::blocks::{BlockSchedule, StepData, run_step};
 use super::contacts::Contacts;
 use super::gather::{ChunkSums, ReadOnlyParticles, StepParams};
-// The gather reads the wall law from here.
-pub(crate) use super::laws::WallLaw;
-use super::laws::{ContactLaw, Law, PairLaw, WithLaw};
+use super::laws::{ContactLaw, Law, PairLaw, WallLaw, WithLaw};
 use super::particles::Particles;
 use super::walls::Walls;
 use serde::{Deserialize, Serialize};
