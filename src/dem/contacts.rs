@@ -10,7 +10,9 @@ use serde::{Deserialize, Serialize};
 /// Persistent state of one Verlet pair i < j.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PairState {
+    /// The first particle of the pair (the lower index).
     pub i: u32,
+    /// The second particle of the pair (the higher index).
     pub j: u32,
     /// Tangential spring force on j (on i it is the opposite), perpendicular to `normal`; zero when open.
     pub shear: DVec3,
@@ -31,18 +33,24 @@ pub struct PairOut {
 /// What the pair pass sums for particle i over its own row (partners j > i, ascending).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct RowSum {
+    /// Σ of the row's contact forces on i (N).
     pub force: DVec3,
+    /// Σ of the row's contact torques on i (N·m).
     pub torque: DVec3,
     /// Σ |f_c| over the row's contacts and their number (monitor steps only).
     pub contact_force: f64,
+    /// The number of the row's contacts with δ > 0 (monitor steps only).
     pub contacts: u32,
 }
 
 /// Bit of the second index in `Contacts::ends` set while a pair may hold a history or a non-zero output.
 pub(crate) const TOUCHED: u32 = 1 << 31;
 
+/// The Verlet list of pairs within the skin, with their tangential histories (model.md §2.2, §2.5), in
+/// rows by first particle, and the pair pass's outputs transposed for the gather.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Contacts {
+    /// Every Verlet pair i < j with its history, row by row (ascending i, then j).
     pub pairs: Vec<PairState>,
     /// Row starts into `pairs`, one per particle plus one.
     pub row_start: Vec<u32>,
@@ -54,8 +62,10 @@ pub struct Contacts {
     /// ascending i, at `incoming_start[j]..incoming_start[j + 1]` (the transpose of the rows).
     #[serde(skip)]
     pub out: Vec<PairOut>,
+    /// Per particle, the sums of its own row (filled by the pair pass).
     #[serde(skip)]
     pub rows: Vec<RowSum>,
+    /// Starts into `out` of each particle's incoming pairs, one per particle plus one.
     #[serde(skip)]
     pub incoming_start: Vec<u32>,
     /// Each pair's place in `out`: a permutation of 0..pairs.len().
@@ -75,6 +85,7 @@ pub struct Contacts {
 }
 
 impl Contacts {
+    /// An empty list with Verlet skin `skin` (m), to be built by the first step.
     pub fn new(skin: f64) -> Self {
         Self {
             skin,
@@ -174,6 +185,7 @@ impl Contacts {
         self.incoming_start = counts;
     }
 
+    /// True when the rows and the gather index are built for `n` particles and the current pairs.
     pub fn is_indexed(&self, n: usize) -> bool {
         let m = self.pairs.len();
         self.row_start.len() == n + 1

@@ -4,6 +4,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+/// Every particle's state and fixed properties, one array per quantity (structure of arrays).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Particles {
     /// Centre x^n (m).
@@ -12,14 +13,17 @@ pub struct Particles {
     pub vel: Vec<DVec3>,
     /// Half-step angular velocity ω^{n−1/2} (rad/s).
     pub omega: Vec<DVec3>,
+    /// Radius (m).
     pub radius: Vec<f64>,
     /// Mass with density scaling (kg).
     pub mass: Vec<f64>,
+    /// 1 / mass (1/kg).
     pub inv_mass: Vec<f64>,
     /// 1 / (2/5·m·R²).
     pub inv_inertia: Vec<f64>,
     /// Held external force (capillary, model.md §3.7) and torque; constant between updates.
     pub ext_force: Vec<DVec3>,
+    /// Held external torque (model.md §3.7; zero unless `torque = "lattice"`) (N·m).
     pub ext_torque: Vec<DVec3>,
 }
 
@@ -52,18 +56,22 @@ impl Particles {
         }
     }
 
+    /// The number of particles.
     pub fn len(&self) -> usize {
         self.pos.len()
     }
 
+    /// True without particles.
     pub fn is_empty(&self) -> bool {
         self.pos.is_empty()
     }
 
+    /// The smallest radius (m); infinite without particles.
     pub fn r_min(&self) -> f64 {
         self.radius.iter().cloned().fold(f64::INFINITY, f64::min)
     }
 
+    /// The largest radius (m); zero without particles.
     pub fn r_max(&self) -> f64 {
         self.radius.iter().cloned().fold(0.0, f64::max)
     }

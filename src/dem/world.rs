@@ -18,12 +18,17 @@ pub const PARTICLE_CHUNK: usize = 256;
 /// Refusal bound of the time-step factor c (model.md §2.4).
 pub const MAX_TIMESTEP_FACTOR: f64 = 0.5;
 
+/// What stops a DEM run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error, Serialize, Deserialize)]
 pub enum DemError {
+    /// A particle's state became non-finite or moved too far in one step (model.md §2.4).
     #[error("step {step}: particle {particle} {what}")]
     Runaway {
+        /// The step at which it was detected.
         step: u64,
+        /// The particle's index.
         particle: usize,
+        /// What went wrong (e.g. "has a non-finite position").
         what: String,
     },
 }
@@ -35,7 +40,9 @@ pub struct StepStats {
     pub sum_net_force: f64,
     /// Σ_c |f_c| over inter-particle contacts with δ > 0.
     pub sum_contact_force: f64,
+    /// The number of inter-particle contacts with δ > 0.
     pub contacts: u64,
+    /// The number of particle–wall contacts.
     pub wall_contacts: u64,
     /// Translational and rotational kinetic energy at the half step (J).
     pub kinetic_energy: f64,
@@ -53,10 +60,14 @@ impl StepStats {
     }
 }
 
+/// The DEM state: particles, contacts, walls, the laws and the clock (model.md §2), advanced by `step`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct World {
+    /// The particles' state and properties.
     pub particles: Particles,
+    /// The Verlet pairs with their tangential histories.
     pub contacts: Contacts,
+    /// The six walls and their controls.
     pub walls: Walls,
     /// The contact law between particles.
     pub law: ContactLaw,
@@ -66,11 +77,15 @@ pub struct World {
     pub dt: f64,
     /// Local damping α (model.md §2.4).
     pub damping: f64,
+    /// Steps taken since the world was made.
     pub step: u64,
+    /// Simulated time (s).
     pub time: f64,
     /// Smallest radius (for the runaway test).
     pub r_min: f64,
+    /// Rebuild the Verlet list before the next step (a particle moved more than half the skin).
     pub needs_rebuild: bool,
+    /// Verlet rebuilds so far.
     pub rebuilds: u64,
     /// Monitors of the last monitored step (see `monitor`).
     pub stats: StepStats,
@@ -121,10 +136,12 @@ impl World {
         }
     }
 
+    /// The number of particles.
     pub fn len(&self) -> usize {
         self.particles.len()
     }
 
+    /// True without particles.
     pub fn is_empty(&self) -> bool {
         self.particles.is_empty()
     }
