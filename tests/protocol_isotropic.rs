@@ -3,7 +3,7 @@
 
 use glam::DMat3;
 use unsatdem::lab::setup::initial_world;
-use unsatdem::lab::{NoFiles, Run};
+use unsatdem::lab::{NoFiles, Run, RunError, RunIo, StopAt};
 use unsatdem::scenario::Scenario;
 use unsatdem::snapshot::Snapshot;
 
@@ -14,7 +14,7 @@ fn prepare(friction_prep: f64) -> Run {
     let s = Scenario::from_toml(&text, "test").unwrap();
     let world = initial_world(&s, std::path::Path::new(".")).unwrap();
     let mut run = Run::new(s, world);
-    run.run_to_end(&mut NoFiles, None).unwrap();
+    run.run_to_end(&mut NoFiles).unwrap();
     run
 }
 
@@ -77,7 +77,7 @@ fn consolidated(pressure_kpa: f64) -> Run {
     let s = Scenario::from_toml(&text, "test").unwrap();
     let world = initial_world(&s, std::path::Path::new(".")).unwrap();
     let mut run = Run::new(s, world);
-    run.run_to_end(&mut NoFiles, None).unwrap();
+    run.run_to_end(&mut NoFiles).unwrap();
     run
 }
 
@@ -144,7 +144,7 @@ fn target_void_ratio_is_reached_by_bisection_on_the_preparation_friction() {
     let s = Scenario::from_toml(text, "test").unwrap();
     let world = initial_world(&s, std::path::Path::new(".")).unwrap();
     let mut run = Run::new(s, world);
-    run.run_to_end(&mut NoFiles, None).unwrap();
+    run.run_to_end(&mut NoFiles).unwrap();
     let summary = run.summaries.last().unwrap();
     let trials = &summary.friction_prep_trials;
     eprintln!("trials {trials:?}");
@@ -162,4 +162,40 @@ fn target_void_ratio_is_reached_by_bisection_on_the_preparation_friction() {
         "the kept state is the closest trial"
     );
     assert!(closest <= 0.005 || trials.len() == 10, "{trials:?}");
+}
+
+/// Keeps every checkpoint in memory.
+#[derive(Default)]
+struct Checkpoints(Vec<Run>);
+
+impl RunIo for Checkpoints {
+    fn checkpoint(&mut self, run: &Run) -> Result<(), RunError> {
+        self.0.push(run.clone());
+        Ok(())
+    }
+    fn stage_end(&mut self, _: &Run, _: usize) -> Result<(), RunError> {
+        Ok(())
+    }
+}
+
+#[test]
+fn a_run_stopped_by_its_io_returns_and_resumes_bitwise() {
+    let text = "[sample]\nn = 200\nseed = 9\ninitial_porosity = 0.8\n[output]\ncheckpoint_every = 1000\n[[stages]]\ntype = \"prepare\"\npressure = \"10 kPa\"\n";
+    let s = Scenario::from_toml(text, "test").unwrap();
+    let world = initial_world(&s, std::path::Path::new(".")).unwrap();
+    let mut whole = Run::new(s.clone(), world.clone());
+    whole.run_to_end(&mut NoFiles).unwrap();
+    assert!(whole.world.step > 2000, "{} steps", whole.world.step);
+    let mut io = StopAt {
+        io: Checkpoints::default(),
+        step: 1234,
+    };
+    let err = Run::new(s, world).run_to_end(&mut io).unwrap_err();
+    assert!(matches!(err, RunError::Stopped { step: 1234 }), "{err}");
+    let mut resumed = io.io.0.pop().expect("a checkpoint before the stop");
+    assert_eq!(resumed.world.step, 1000);
+    resumed.run_to_end(&mut NoFiles).unwrap();
+    assert_eq!(resumed.world.step, whole.world.step);
+    assert_eq!(resumed.world.particles.pos, whole.world.particles.pos);
+    assert_eq!(resumed.series, whole.series);
 }

@@ -2,9 +2,11 @@
 //! suction strengthens, χ agrees with χ_cap at equilibrium, drying lowers Sr and the fully wetted count.
 
 use std::sync::OnceLock;
+use unsatdem::analysis::Analysis;
 use unsatdem::lab::setup::initial_world;
-use unsatdem::lab::{NoFiles, Run};
+use unsatdem::lab::{NoFiles, Run, RunError, RunIo};
 use unsatdem::scenario::Scenario;
+use unsatdem::snapshot::Snapshot;
 
 const PREPARE: &str = r#"
 [sample]
@@ -26,7 +28,7 @@ fn prepared() -> &'static Run {
         let s = Scenario::from_toml(PREPARE, "prepare").unwrap();
         let world = initial_world(&s, std::path::Path::new(".")).unwrap();
         let mut run = Run::new(s, world);
-        run.run_to_end(&mut NoFiles, None).unwrap();
+        run.run_to_end(&mut NoFiles).unwrap();
         run
     })
 }
@@ -34,7 +36,7 @@ fn prepared() -> &'static Run {
 fn branch(stages_and_options: &str) -> Run {
     let s = Scenario::from_toml(stages_and_options, "branch").unwrap();
     let mut run = Run::branch(s, prepared().clone());
-    run.run_to_end(&mut NoFiles, None).unwrap();
+    run.run_to_end(&mut NoFiles).unwrap();
     run
 }
 
@@ -153,6 +155,9 @@ fn drying_lowers_saturation_and_the_fully_wetted_count() {
         );
     }
     assert_eq!(rows[0].sr, Some(1.0));
+    // At s = 0 the sample is saturated: every grain under water, none dry (docs/outputs.md).
+    assert_eq!(rows[0].n_dry, 0);
+    assert_eq!(rows[0].n_fully_wetted, run.world.len());
     let wetted = |s: f64| rows.iter().find(|r| r.suction == s).unwrap().n_fully_wetted;
     assert!(
         wetted(100e3) < wetted(20e3),
@@ -167,5 +172,57 @@ fn drying_lowers_saturation_and_the_fully_wetted_count() {
             "s = {}: χ = {chi}, χ_cap = {chi_cap}",
             r.suction
         );
+    }
+}
+
+/// Records the loading axis of every snapshot and its analysis.
+#[derive(Default)]
+struct Axes(Vec<(String, usize, usize)>);
+
+impl RunIo for Axes {
+    fn checkpoint(&mut self, _: &Run) -> Result<(), RunError> {
+        Ok(())
+    }
+    fn stage_end(&mut self, _: &Run, _: usize) -> Result<(), RunError> {
+        Ok(())
+    }
+    fn snapshot(
+        &mut self,
+        _: &Run,
+        label: &str,
+        snap: &Snapshot,
+        a: &Analysis,
+    ) -> Result<(), RunError> {
+        self.0
+            .push((label.to_string(), snap.loading_axis, a.loading_axis));
+        Ok(())
+    }
+}
+
+#[test]
+fn snapshots_of_a_triaxial_test_follow_its_own_axis() {
+    let s = Scenario::from_toml(
+        r#"
+        [output]
+        series_every = 500
+        [[stages]]
+        type = "triaxial"
+        sigma3 = "10 kPa"
+        axis = "x"
+        strain_per_step = 4e-6
+        target_axial_strain = 0.004
+        snapshots = [0.0, 0.004]
+        ufr_tolerance = 5e-3
+        "#,
+        "axis",
+    )
+    .unwrap();
+    assert_eq!(s.dem.loading_axis.index(), 1);
+    let mut run = Run::branch(s, prepared().clone());
+    let mut io = Axes::default();
+    run.run_to_end(&mut io).unwrap();
+    assert_eq!(io.0.len(), 2, "{:?}", io.0);
+    for (label, snap_axis, analysis_axis) in &io.0 {
+        assert_eq!((*snap_axis, *analysis_axis), (0, 0), "{label}");
     }
 }

@@ -122,3 +122,45 @@ fn default_snapshots_stop_at_the_end_of_a_shorter_test() {
             .to_string();
     assert!(err.contains("stages[0].snapshots[1]"), "{err}");
 }
+
+#[test]
+fn an_error_inside_a_stage_carries_its_field_path_as_a_field() {
+    let cases = [
+        (
+            "[[stages]]\ntype = \"triaxial\"\naxis = \"w\"\n",
+            "stages[0].axis",
+            "unknown variant `w`, expected one of `x`, `y`, `z`\nin `axis`\n",
+        ),
+        (
+            "[[stages]]\ntype = \"prepare\"\n[[stages]]\ntype = \"bogus\"\n",
+            "stages[1].type",
+            "unknown stage type `bogus` (one of prepare, consolidate, desaturation, triaxial)",
+        ),
+        (
+            "[[stages]]\ntype = 3\n",
+            "stages[0].type",
+            "`type` must be a string (one of prepare, consolidate, desaturation, triaxial)",
+        ),
+    ];
+    for (text, want_field, want_message) in cases {
+        let err = parse(text).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            format!("test.toml: field `{want_field}`: {want_message}")
+        );
+        match err {
+            ScenarioError::Field { field, message, .. } => {
+                assert_eq!(field, want_field);
+                assert_eq!(message, want_message);
+            }
+            other => panic!("not a field error: {other:?}"),
+        }
+    }
+    // An error at the stage itself (no `type`) names the stage.
+    let err = parse("[[stages]]\npressure = \"1 kPa\"\n").unwrap_err();
+    assert!(
+        matches!(&err, ScenarioError::Field { field, .. } if field == "stages[0]"),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("missing field `type`"), "{err}");
+}

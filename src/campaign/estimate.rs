@@ -129,7 +129,7 @@ pub fn job_cost(job: &Job) -> JobCost {
             c.pm_evaluations = wet;
         }
         Stage::Triaxial(t) => {
-            let path = crate::lab::stage::suction_path(0.0, t.suction.0, t.suction_path);
+            let path = crate::lab::protocol::suction_path(0.0, t.suction.0, t.suction_path);
             let wet = t.suction.0 > 0.0;
             let levels = if wet { path.len() as f64 } else { 1.0 };
             let path_steps = if wet {
@@ -178,7 +178,7 @@ pub fn calibrate(base: &Scenario, threads: usize) -> Result<Calibration, Campaig
     pool.install(|| {
         let world = initial_world(&s, Path::new(".")).map_err(|e| fail(e.to_string()))?;
         let mut run = Run::new(s.clone(), world);
-        run.run_to_end(&mut NoFiles, None)
+        run.run_to_end(&mut NoFiles)
             .map_err(|e| fail(e.to_string()))?;
         let n = run.world.len();
         run.world.monitor = false;

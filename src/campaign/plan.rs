@@ -6,36 +6,18 @@ use super::CampaignError;
 use super::identity::job_identity;
 use super::spec::{Axis, CampaignSpec, Level};
 use super::toml_path::{merge, set_path};
-use crate::scenario::Scenario;
-use serde::{Deserialize, Serialize};
+use crate::scenario::{Scenario, StageKind};
 use toml::{Table, Value};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum JobKind {
-    Prepare,
-    Consolidate,
-    Triaxial,
-    Desaturation,
-}
+/// A job runs one stage: its kind is the stage's.
+pub type JobKind = StageKind;
 
-impl JobKind {
-    pub fn name(self) -> &'static str {
-        match self {
-            JobKind::Prepare => "prepare",
-            JobKind::Consolidate => "consolidate",
-            JobKind::Triaxial => "triaxial",
-            JobKind::Desaturation => "desaturation",
-        }
-    }
-
-    /// Depth in the job tree: preparation 1, consolidation 2, tests 3.
-    pub fn level(self) -> usize {
-        match self {
-            JobKind::Prepare => 1,
-            JobKind::Consolidate => 2,
-            JobKind::Triaxial | JobKind::Desaturation => 3,
-        }
+/// Depth of a job in the job tree: preparation 1, consolidation 2, tests 3.
+pub fn level(kind: JobKind) -> usize {
+    match kind {
+        JobKind::Prepare => 1,
+        JobKind::Consolidate => 2,
+        JobKind::Triaxial | JobKind::Desaturation => 3,
     }
 }
 
@@ -183,8 +165,8 @@ impl Builder<'_> {
             let axis = &self.axes[a];
             let value = axis.values[v].clone();
             match axis.stage() {
-                Some(k) if k == kind.name() => {
-                    let field = &axis.path[k.len() + 1..];
+                Some(k) if k == kind => {
+                    let field = &axis.path[k.as_str().len() + 1..];
                     set_path(&mut stage, field, value);
                 }
                 Some(_) => {}
@@ -201,7 +183,7 @@ impl Builder<'_> {
                 Value::String(format!("../{}", self.jobs[p].name)),
             );
         }
-        stage.insert("type".into(), Value::String(kind.name().into()));
+        stage.insert("type".into(), Value::String(kind.as_str().into()));
         t.insert("stages".into(), Value::Array(vec![Value::Table(stage)]));
         let text = toml::to_string(&t).map_err(|e| CampaignError::Other(e.to_string()))?;
         let origin = format!("{}: job {name}", spec.origin);
@@ -211,8 +193,8 @@ impl Builder<'_> {
                 "job {name}: {}",
                 e.to_string()
                     .replace(&format!("{origin}: "), "")
-                    .replace("stages[0].", &format!("{}.", kind.name()))
-                    .replace("stages[0]", kind.name())
+                    .replace("stages[0].", &format!("{}.", kind.as_str()))
+                    .replace("stages[0]", kind.as_str())
             ),
         })?;
         let toml = scenario.to_toml();
@@ -316,7 +298,7 @@ impl Plan {
                 let mut stage = spec.templates.prepare.clone();
                 merge(&mut stage, spec.density(d).expect("checked in the spec"));
                 let k = b.add(
-                    joined(&["prepare", d, &tags]),
+                    joined(&[JobKind::Prepare.as_str(), d, &tags]),
                     JobKind::Prepare,
                     None,
                     d,
@@ -353,7 +335,7 @@ impl Plan {
                     stage.insert("pressure".into(), float(s3));
                     let choices = [pc.clone(), cc].concat();
                     let k = b.add(
-                        joined(&["consolidate", &d, &ptags, &kpa(s3), &ctags]),
+                        joined(&[JobKind::Consolidate.as_str(), &d, &ptags, &kpa(s3), &ctags]),
                         JobKind::Consolidate,
                         Some(p),
                         &d,
@@ -399,7 +381,7 @@ impl Plan {
                         let choices = [cchoices.clone(), tc].concat();
                         b.add(
                             joined(&[
-                                "triaxial",
+                                JobKind::Triaxial.as_str(),
                                 &d,
                                 &ptags,
                                 &kpa(s3),
@@ -426,7 +408,7 @@ impl Plan {
                 let mut stage = spec.templates.desaturation.clone();
                 stage.insert("net_stress".into(), float(s3));
                 b.add(
-                    joined(&["desaturation", &d, &ptags, &kpa(s3), &ctags]),
+                    joined(&[JobKind::Desaturation.as_str(), &d, &ptags, &kpa(s3), &ctags]),
                     JobKind::Desaturation,
                     Some(c),
                     &d,
@@ -471,7 +453,7 @@ impl Plan {
     pub fn levels(&self) -> Vec<Vec<usize>> {
         let mut out = vec![Vec::new(); 3];
         for (k, j) in self.jobs.iter().enumerate() {
-            out[j.kind.level() - 1].push(k);
+            out[level(j.kind) - 1].push(k);
         }
         out.retain(|l| !l.is_empty());
         out

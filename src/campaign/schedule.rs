@@ -8,7 +8,7 @@
 use super::CampaignError;
 use super::identity::{JobRecord, JobStatus, RECORD, read_record, write_record};
 use super::plan::{Job, JobKind, Plan};
-use crate::lab::run::{Run, WithProgress};
+use crate::lab::run::{Run, RunError, StopAt, WithProgress};
 use crate::lab::setup::initial_world;
 use crate::output::run_dir::{CHECKPOINT, RunDir};
 use std::path::{Path, PathBuf};
@@ -35,6 +35,10 @@ pub enum Outcome {
         steps: u64,
     },
     Failed(String),
+    /// Stopped after this step as `Options::abort` asked; its record still says running, as if killed.
+    Stopped {
+        step: u64,
+    },
     /// Not run: a job it branches from failed.
     Skipped(String),
 }
@@ -60,7 +64,7 @@ pub struct Options {
     pub slots: usize,
     /// Threads in all.
     pub cores: usize,
-    /// Testing aid: exit the process abruptly when this job has run this many of its own steps.
+    /// Testing aid: stop this job, as if killed, when it has run this many of its own steps.
     pub abort: Option<(String, u64)>,
 }
 
@@ -217,14 +221,17 @@ fn run_job(
     observer.started(k, job, threads, was_resumed);
     let started = Instant::now();
     let start_step = record.start_step;
-    let mut io = WithProgress {
-        io: RunDir::open(&dir),
-        on_progress: |r: &Run| observer.progress(k, job, r, r.world.step - start_step),
+    let mut io = StopAt {
+        io: WithProgress {
+            io: RunDir::open(&dir),
+            on_progress: |r: &Run| observer.progress(k, job, r, r.world.step - start_step),
+        },
+        step: abort.map_or(u64::MAX, |a| start_step + a),
     };
     let result = if run.finished {
         Ok(())
     } else {
-        run.run_to_end(&mut io, abort.map(|a| record.start_step + a))
+        run.run_to_end(&mut io)
     };
     let seconds = started.elapsed().as_secs_f64();
     record.wall_seconds += seconds;
@@ -236,6 +243,7 @@ fn run_job(
             write_record(&dir, &record).map_err(|e| e.to_string())?;
             Ok(Outcome::Finished { seconds, steps })
         }
+        Err(RunError::Stopped { step }) => Ok(Outcome::Stopped { step }),
         Err(e) => {
             let msg = format!("{e}");
             record.status = JobStatus::Failed;

@@ -107,7 +107,7 @@ pub fn script(plan: &Plan, estimate: &Estimate, threads: usize) -> String {
         let _ = writeln!(
             s,
             "# Level {level}: {}.",
-            names[plan.jobs[jobs[0]].kind.level() - 1]
+            names[super::plan::level(plan.jobs[jobs[0]].kind) - 1]
         );
         let _ = writeln!(
             s,

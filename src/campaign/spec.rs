@@ -3,7 +3,7 @@
 
 use super::CampaignError;
 use super::toml_path::{get_path, merge, set_path};
-use crate::scenario::{Desaturation, Scenario};
+use crate::scenario::{Desaturation, Scenario, StageKind};
 use crate::units::{Dimension, parse_quantity};
 use std::path::{Path, PathBuf};
 use toml::{Table, Value};
@@ -31,11 +31,9 @@ pub struct Axis {
 impl Axis {
     /// The stage kind the path addresses (`prepare`, `consolidate`, `triaxial`), or None for a scenario
     /// section.
-    pub fn stage(&self) -> Option<&str> {
+    pub fn stage(&self) -> Option<StageKind> {
         let first = self.path.split('.').next().unwrap_or_default();
-        ["prepare", "consolidate", "triaxial"]
-            .into_iter()
-            .find(|k| *k == first)
+        MATRIX_STAGES.into_iter().find(|k| k.as_str() == first)
     }
 }
 
@@ -82,13 +80,20 @@ pub struct CampaignSpec {
     pub desaturation: Option<DesatSpec>,
 }
 
+/// The stages whose fields a campaign's templates and matrix axes set.
+const MATRIX_STAGES: [StageKind; 3] = [
+    StageKind::Prepare,
+    StageKind::Consolidate,
+    StageKind::Triaxial,
+];
+
 const TOP_KEYS: [&str; 8] = [
     "name",
     "base",
-    "prepare",
-    "consolidate",
-    "triaxial",
-    "desaturation",
+    StageKind::Prepare.as_str(),
+    StageKind::Consolidate.as_str(),
+    StageKind::Triaxial.as_str(),
+    StageKind::Desaturation.as_str(),
     "densities",
     "matrix",
 ];
@@ -99,11 +104,11 @@ const SECTIONS: [(&str, Level); 9] = [
     ("material", Level::Prepare),
     ("dem", Level::Prepare),
     ("output", Level::Prepare),
-    ("prepare", Level::Prepare),
-    ("consolidate", Level::Consolidate),
+    (StageKind::Prepare.as_str(), Level::Prepare),
+    (StageKind::Consolidate.as_str(), Level::Consolidate),
     ("capillary", Level::Test),
     ("pm", Level::Test),
-    ("triaxial", Level::Test),
+    (StageKind::Triaxial.as_str(), Level::Test),
 ];
 
 /// Fields the campaign sets itself, with the key that sets them.
@@ -215,10 +220,11 @@ impl CampaignSpec {
             let mut seen = Vec::new();
             for (k, st) in list.iter().enumerate() {
                 let mut st = table(origin, &format!("base stages[{k}]"), st)?.clone();
+                // The base was read as a scenario above: every stage has a known `type`.
                 let kind = st
                     .remove("type")
-                    .and_then(|v| v.as_str().map(str::to_string))
-                    .unwrap_or_default();
+                    .and_then(|v| v.as_str().and_then(StageKind::from_name))
+                    .ok_or_else(|| invalid(origin, format!("base stages[{k}]: no known `type`")))?;
                 if seen.contains(&kind) {
                     return Err(invalid(
                         origin,
@@ -227,8 +233,8 @@ impl CampaignSpec {
                         ),
                     ));
                 }
-                seen.push(kind.clone());
-                *templates.slot(&kind) = st;
+                seen.push(kind);
+                *templates.slot(kind) = st;
             }
         }
         if let Some(v) = get_path(&base, "sample.from") {
@@ -259,19 +265,21 @@ impl CampaignSpec {
             }
         }
 
-        for kind in ["prepare", "consolidate", "triaxial"] {
+        for stage in MATRIX_STAGES {
+            let kind = stage.as_str();
             if let Some(v) = top.get(kind) {
                 let t = table(origin, kind, v)?;
                 for k in t.keys() {
                     check_generated(origin, &format!("{kind}.{k}"), &format!("{kind}.{k}"))?;
                 }
-                merge(templates.slot(kind), t);
+                merge(templates.slot(stage), t);
             }
         }
 
         let mut desaturation = None;
-        if let Some(v) = top.get("desaturation") {
-            let mut t = table(origin, "desaturation", v)?.clone();
+        let desat_key = StageKind::Desaturation.as_str();
+        if let Some(v) = top.get(desat_key) {
+            let mut t = table(origin, desat_key, v)?.clone();
             let density = match t.remove("density") {
                 None => "dense".to_string(),
                 Some(Value::String(s)) => s,
@@ -374,12 +382,12 @@ impl CampaignSpec {
 }
 
 impl Templates {
-    fn slot(&mut self, kind: &str) -> &mut Table {
+    fn slot(&mut self, kind: StageKind) -> &mut Table {
         match kind {
-            "prepare" => &mut self.prepare,
-            "consolidate" => &mut self.consolidate,
-            "triaxial" => &mut self.triaxial,
-            _ => &mut self.desaturation,
+            StageKind::Prepare => &mut self.prepare,
+            StageKind::Consolidate => &mut self.consolidate,
+            StageKind::Triaxial => &mut self.triaxial,
+            StageKind::Desaturation => &mut self.desaturation,
         }
     }
 }
@@ -509,7 +517,7 @@ fn parse_matrix(
         let first = path.split('.').next().unwrap_or_default();
         let level = match SECTIONS.iter().find(|(s, _)| *s == first) {
             Some((_, l)) => *l,
-            None if first == "desaturation" => {
+            None if first == StageKind::Desaturation.as_str() => {
                 return Err(invalid(
                     origin,
                     format!(

@@ -53,7 +53,7 @@ impl PlanFile {
                 .map(|j| PlannedJob {
                     name: j.name.clone(),
                     kind: j.kind,
-                    level: j.kind.level(),
+                    level: super::plan::level(j.kind),
                     parent: j.parent.map(|p| plan.jobs[p].name.clone()),
                     density: j.density.clone(),
                     variant: j.variant.clone(),

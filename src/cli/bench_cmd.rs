@@ -125,7 +125,7 @@ fn default_packing(cache: &Path) -> Result<Packing> {
     )?;
     let world = initial_world(&s, Path::new("."))?;
     let mut run = Run::new(s, world);
-    run.run_to_end(&mut NoFiles, None)?;
+    run.run_to_end(&mut NoFiles)?;
     let w = &run.world;
     let p = Packing {
         centres: w.particles.pos.clone(),

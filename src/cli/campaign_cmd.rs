@@ -12,7 +12,6 @@ use unsatdem::campaign::{
     Plan,
 };
 use unsatdem::lab::Run;
-use unsatdem::lab::stage::StageState;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -153,6 +152,13 @@ pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
     let overview = Overview::new(&plan, &est, &actions, slots);
     let outcomes = campaign::run_plan(&plan, &out, &actions, &rank, &opts, &overview);
     overview.finish();
+    if outcomes
+        .iter()
+        .any(|o| matches!(o, Outcome::Stopped { .. }))
+    {
+        // --abort-at-step: end as if killed, before anything is collected.
+        std::process::exit(137);
+    }
     let summary = campaign::collect(&out).map_err(lift)?;
     let failed: Vec<String> = outcomes
         .iter()
@@ -342,10 +348,10 @@ impl Observer for Overview {
         }
         t.last[k] = Instant::now();
         t.fraction[k] = (steps as f64 / self.est_steps[k].max(1.0)).min(0.99);
-        let detail = match &run.state {
-            StageState::TriaxialShear(sh) => format!(
+        let detail = match run.axial_strain() {
+            Some(strain) => format!(
                 "shear ε_a = {:.2} %, q = {:.1} kPa",
-                100.0 * (1.0 - run.world.walls.size()[sh.axis] / sh.length0),
+                100.0 * strain,
                 run.series.last().and_then(|r| r.q).unwrap_or(0.0) / 1e3
             ),
             _ if run.coupling.suction > 0.0 => {
@@ -390,6 +396,7 @@ impl Observer for Overview {
                 t.failed += 1;
                 Some(format!("skipped {}: {e}", job.name))
             }
+            Outcome::Stopped { step } => Some(format!("stopped {} after step {step}", job.name)),
         };
         if !t.done[k] {
             t.done[k] = true;

@@ -46,11 +46,10 @@ impl Progress {
             .scenario
             .stages
             .get(run.stage)
-            .map_or("done", |s| s.kind());
-        let detail = match &run.state {
-            unsatdem::lab::stage::StageState::TriaxialShear(sh) => format!(
-                " ε_a = {:.4}, q = {:.3e} Pa",
-                1.0 - w.walls.size()[sh.axis] / sh.length0,
+            .map_or("done", |s| s.kind().as_str());
+        let detail = match run.axial_strain() {
+            Some(strain) => format!(
+                " ε_a = {strain:.4}, q = {:.3e} Pa",
                 run.series.last().and_then(|r| r.q).unwrap_or(0.0)
             ),
             _ if run.coupling.suction > 0.0 => {

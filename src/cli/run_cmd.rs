@@ -5,7 +5,7 @@ use super::refuse;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 use unsatdem::lab::setup::initial_world;
-use unsatdem::lab::{Run, WithProgress};
+use unsatdem::lab::{Run, RunError, StopAt, WithProgress};
 use unsatdem::output::run_dir::{CHECKPOINT, RunDir};
 use unsatdem::scenario::Scenario;
 
@@ -144,12 +144,19 @@ pub fn resume(a: ResumeArgs) -> Result<()> {
 fn drive(run: &mut Run, dir: RunDir, abort: Option<u64>) -> Result<()> {
     let path = dir.path.clone();
     let mut bar = Progress::new(run);
-    let mut io = WithProgress {
-        io: dir,
-        on_progress: |r: &Run| bar.show(r),
+    let mut io = StopAt {
+        io: WithProgress {
+            io: dir,
+            on_progress: |r: &Run| bar.show(r),
+        },
+        step: abort.unwrap_or(u64::MAX),
     };
-    let result = run.run_to_end(&mut io, abort);
+    let result = run.run_to_end(&mut io);
     drop(io);
+    if let Err(RunError::Stopped { .. }) = result {
+        // --abort-at-step: end as if killed there; the folder holds what the last checkpoint wrote.
+        std::process::exit(137);
+    }
     bar.finish();
     result.with_context(|| format!("run in {}", path.display()))?;
     let s = run.summaries.last();

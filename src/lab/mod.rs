@@ -1,12 +1,16 @@
-//! Laboratory protocols (model.md §5): sample generation, isotropic compression, desaturation, triaxial tests
-//! and campaigns, as small state machines over the DEM world.
+//! Laboratory protocols (model.md §5): sample generation, and the stages of a run (preparation,
+//! consolidation, desaturation, triaxial tests) as protocol types over the DEM world.
 
 pub mod coupling;
 pub mod generate;
+pub mod protocol;
 pub mod record;
 pub mod run;
 pub mod series;
 pub mod setup;
-pub mod stage;
+pub mod summary;
+pub mod table;
 
-pub use run::{NoFiles, Run, RunError, RunIo, WithProgress};
+pub use protocol::{ActiveStage, Flow};
+pub use run::{Control, NoFiles, Run, RunError, RunIo, StopAt, WithProgress};
+pub use summary::StageSummary;

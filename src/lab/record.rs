@@ -1,15 +1,16 @@
 //! What a run records beyond the cheap monitors: the snapshot with its capillary interfaces, the model.md §6
 //! analysis of it, the degree of saturation from the pore-morphology method, and the rows built from them.
 
+use super::protocol::shared::Frame;
 use super::run::{Run, RunError};
 use super::series::SeriesRow;
+use super::table::{Exp, csv_text, exp};
 use crate::analysis::{Analysis, AnalysisOptions, analyse};
 use crate::geometry::{Aabb, Packing};
 use crate::pore::{Access, PmOptions, Walls, drainage_curve};
 use crate::scenario::PmWalls;
 use crate::snapshot::Snapshot;
 use serde::{Deserialize, Serialize};
-use std::fmt::Write as _;
 
 /// One equilibrated suction step of a desaturation test (`desaturation.csv`, model.md §5.3).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -40,46 +41,70 @@ pub struct DesatRow {
     pub wetted_area_pm: Option<f64>,
 }
 
-pub const DESAT_COLUMNS: &str = "suction,volumetric_strain,void_ratio,sr,sr_extrapolated,capillary_force_mean,n_fully_wetted,n_dry,n_bridges,n_hemisphere,n_toroidal,n_ruptured,n_hemisphere_fallback,mean_contact_stress,mean_capillary_stress,chi,chi_cap,z,z_w,z_m,wetted_area,wetted_area_pm,step";
+/// A line of `desaturation.csv`: its fields are the columns, in order.
+#[derive(Serialize)]
+struct DesatLine {
+    suction: Exp,
+    volumetric_strain: Exp,
+    void_ratio: Exp,
+    sr: Option<Exp>,
+    sr_extrapolated: bool,
+    capillary_force_mean: Exp,
+    n_fully_wetted: usize,
+    n_dry: usize,
+    n_bridges: usize,
+    n_hemisphere: usize,
+    n_toroidal: usize,
+    n_ruptured: usize,
+    n_hemisphere_fallback: usize,
+    mean_contact_stress: Exp,
+    mean_capillary_stress: Exp,
+    chi: Option<Exp>,
+    chi_cap: Option<Exp>,
+    z: Exp,
+    z_w: Exp,
+    z_m: Exp,
+    wetted_area: Exp,
+    wetted_area_pm: Option<Exp>,
+    step: u64,
+}
 
-fn opt(v: Option<f64>) -> String {
-    v.map(|x| format!("{x:e}")).unwrap_or_default()
+impl From<&DesatRow> for DesatLine {
+    fn from(r: &DesatRow) -> Self {
+        DesatLine {
+            suction: Exp(r.suction),
+            volumetric_strain: Exp(r.volumetric_strain),
+            void_ratio: Exp(r.void_ratio),
+            sr: exp(r.sr),
+            sr_extrapolated: r.sr_extrapolated,
+            capillary_force_mean: Exp(r.capillary_force_mean),
+            n_fully_wetted: r.n_fully_wetted,
+            n_dry: r.n_dry,
+            n_bridges: r.n_bridges,
+            n_hemisphere: r.n_hemisphere,
+            n_toroidal: r.n_toroidal,
+            n_ruptured: r.n_ruptured,
+            n_hemisphere_fallback: r.n_hemisphere_fallback,
+            mean_contact_stress: Exp(r.mean_contact_stress),
+            mean_capillary_stress: Exp(r.mean_capillary_stress),
+            chi: exp(r.chi),
+            chi_cap: exp(r.chi_cap),
+            z: Exp(r.z),
+            z_w: Exp(r.z_w),
+            z_m: Exp(r.z_m),
+            wetted_area: Exp(r.wetted_area),
+            wetted_area_pm: exp(r.wetted_area_pm),
+            step: r.step,
+        }
+    }
 }
 
 /// `desaturation.csv` text.
 pub fn desaturation_csv(rows: &[DesatRow]) -> String {
-    let mut s = String::from(DESAT_COLUMNS);
-    s.push('\n');
-    for r in rows {
-        let _ = writeln!(
-            s,
-            "{:e},{:e},{:e},{},{},{:e},{},{},{},{},{},{},{},{:e},{:e},{},{},{:e},{:e},{:e},{:e},{},{}",
-            r.suction,
-            r.volumetric_strain,
-            r.void_ratio,
-            opt(r.sr),
-            r.sr_extrapolated,
-            r.capillary_force_mean,
-            r.n_fully_wetted,
-            r.n_dry,
-            r.n_bridges,
-            r.n_hemisphere,
-            r.n_toroidal,
-            r.n_ruptured,
-            r.n_hemisphere_fallback,
-            r.mean_contact_stress,
-            r.mean_capillary_stress,
-            opt(r.chi),
-            opt(r.chi_cap),
-            r.z,
-            r.z_w,
-            r.z_m,
-            r.wetted_area,
-            opt(r.wetted_area_pm),
-            r.step
-        );
-    }
-    s
+    csv_text(
+        rows.iter().map(DesatLine::from),
+        DesatLine::from(&DesatRow::default()),
+    )
 }
 
 /// Degree of saturation from the pore-morphology method at one suction (model.md §4).
@@ -91,16 +116,11 @@ pub struct Saturation {
 }
 
 impl Run {
-    /// The state now, with the interfaces behind the held capillary forces.
-    pub fn snapshot(&mut self) -> Result<Snapshot, RunError> {
-        let axis = self.loading_axis();
+    /// The state now, seen from `frame`, with the interfaces behind the held capillary forces.
+    pub(crate) fn snapshot(&mut self, frame: Frame) -> Result<Snapshot, RunError> {
         let suction = self.coupling.suction;
-        let reference = if self.displacement_ref.len() == self.world.len() {
-            Some(self.displacement_ref.as_slice())
-        } else {
-            None
-        };
-        let mut snap = self.world.snapshot(reference, axis, suction);
+        let reference = frame.reference.filter(|r| r.len() == self.world.len());
+        let mut snap = self.world.snapshot(reference, frame.axis, suction);
         snap.capillary = self
             .coupling
             .result(&self.world)
@@ -109,13 +129,9 @@ impl Run {
         Ok(snap)
     }
 
-    pub fn loading_axis(&self) -> usize {
-        self.scenario.dem.loading_axis.index()
-    }
-
     /// Snapshot and its analysis.
-    pub fn analysed(&mut self) -> Result<(Snapshot, Analysis), RunError> {
-        let snap = self.snapshot()?;
+    pub(crate) fn analysed(&mut self, frame: Frame) -> Result<(Snapshot, Analysis), RunError> {
+        let snap = self.snapshot(frame)?;
         let a = analyse(&snap, &AnalysisOptions::default());
         Ok((snap, a))
     }

@@ -2,33 +2,57 @@
 //! `Run` is the checkpoint: resuming it gives bitwise the result of an uninterrupted run.
 
 use super::coupling::Coupling;
+use super::protocol::{ActiveStage, Flow};
 use super::record::DesatRow;
 use super::series::SeriesRow;
-use super::stage::{StageState, StageSummary};
+use super::summary::StageSummary;
 use crate::analysis::Analysis;
 use crate::dem::{DemError, World};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, StageKind};
 use crate::snapshot::Snapshot;
-use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+/// Why a run stopped before its end.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
+    /// The DEM step failed.
     #[error(transparent)]
     Dem(#[from] DemError),
+    /// A stage ran out of steps before its stop criteria held.
     #[error(
         "stage {stage} ({kind}) did not reach its stop criteria within {steps} steps ({detail})"
     )]
     NotConverged {
+        /// Index of the stage.
         stage: usize,
-        kind: &'static str,
+        /// Its kind.
+        kind: StageKind,
+        /// Steps it ran.
         steps: u64,
+        /// The state when it gave up.
         detail: String,
     },
+    /// Writing an output failed.
     #[error("output: {0}")]
     Io(#[from] std::io::Error),
+    /// The `RunIo` asked to stop after this step (`Control::Stop`): nothing was written after the step.
+    #[error("stopped after step {step} as asked")]
+    Stopped {
+        /// The last step run.
+        step: u64,
+    },
+    /// Any other failure, with its message.
     #[error("{0}")]
     Other(String),
+}
+
+/// Whether a run goes on after a step (`RunIo::after_step`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Control {
+    /// Go on.
+    Continue,
+    /// Stop at once, writing nothing more: `run_to_end` returns `RunError::Stopped`.
+    Stop,
 }
 
 /// What a run needs from the outside world: files and a progress display.
@@ -57,6 +81,10 @@ pub trait RunIo {
     }
     /// Called after every check of the stop criteria.
     fn progress(&mut self, _run: &Run) {}
+    /// Called right after the DEM step `step`, before anything records it.
+    fn after_step(&mut self, _step: u64) -> Control {
+        Control::Continue
+    }
 }
 
 /// A `RunIo` that writes nothing: runs kept in memory (calibrations, benchmarks, tests).
@@ -74,7 +102,9 @@ impl RunIo for NoFiles {
 /// A `RunIo` that writes through `io` and also hands every progress check to `on_progress` (a terminal bar,
 /// a campaign's overview), so the writers are never wrapped method by method.
 pub struct WithProgress<I, F> {
+    /// The writer.
     pub io: I,
+    /// Called at every progress check, after the writer's own `progress`.
     pub on_progress: F,
 }
 
@@ -104,6 +134,51 @@ impl<I: RunIo, F: FnMut(&Run)> RunIo for WithProgress<I, F> {
         self.io.progress(run);
         (self.on_progress)(run);
     }
+    fn after_step(&mut self, step: u64) -> Control {
+        self.io.after_step(step)
+    }
+}
+
+/// A `RunIo` that writes through `io` and stops the run right after step `step`, as if the process were killed
+/// there (tests of resuming: the folder holds what the last checkpoint wrote).
+pub struct StopAt<I> {
+    /// The writer.
+    pub io: I,
+    /// The last step to run.
+    pub step: u64,
+}
+
+impl<I: RunIo> RunIo for StopAt<I> {
+    fn checkpoint(&mut self, run: &Run) -> Result<(), RunError> {
+        self.io.checkpoint(run)
+    }
+    fn stage_end(&mut self, run: &Run, stage: usize) -> Result<(), RunError> {
+        self.io.stage_end(run, stage)
+    }
+    fn series_row(&mut self, run: &Run) -> Result<(), RunError> {
+        self.io.series_row(run)
+    }
+    fn desaturation(&mut self, run: &Run) -> Result<(), RunError> {
+        self.io.desaturation(run)
+    }
+    fn snapshot(
+        &mut self,
+        run: &Run,
+        label: &str,
+        snap: &Snapshot,
+        analysis: &Analysis,
+    ) -> Result<(), RunError> {
+        self.io.snapshot(run, label, snap, analysis)
+    }
+    fn progress(&mut self, run: &Run) {
+        self.io.progress(run);
+    }
+    fn after_step(&mut self, step: u64) -> Control {
+        if step == self.step {
+            return Control::Stop;
+        }
+        self.io.after_step(step)
+    }
 }
 
 /// Keep the scenario as TOML text inside the binary checkpoint (its unit fields need a self-describing format).
@@ -121,29 +196,33 @@ mod scenario_as_toml {
     }
 }
 
+/// A run of a scenario's stages over one DEM world; the whole `Run` is the checkpoint.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Run {
+    /// The resolved scenario.
     #[serde(with = "scenario_as_toml")]
     pub scenario: Scenario,
+    /// The DEM state.
     pub world: World,
     /// Index of the current stage.
     pub stage: usize,
-    pub state: StageState,
+    /// The current stage's protocol. None before a stage has begun: it begins at the next step. While a
+    /// protocol handles a step it is out of the run, so `RunIo` calls made then see None here.
+    pub active: Option<ActiveStage>,
+    /// The rows of `series.csv`.
     pub series: Vec<SeriesRow>,
+    /// What every finished stage reported.
     pub summaries: Vec<StageSummary>,
     /// Box volume at the start of the current stage (reference of the volumetric strain).
     pub volume_ref: f64,
     /// Σ 4/3·π·R³.
     pub solid_volume: f64,
+    /// Every stage has ended.
     pub finished: bool,
     /// Capillary forces held by the DEM (model.md §3.7).
     pub coupling: Coupling,
-    /// Equilibrated desaturation steps.
+    /// Equilibrated desaturation steps (the rows of `desaturation.csv`).
     pub desat_rows: Vec<DesatRow>,
-    /// Reference positions of the displacements (start of the current test).
-    pub displacement_ref: Vec<DVec3>,
-    /// A running `target_void_ratio` bisection of the preparation.
-    pub bisection: Option<super::stage::Bisection>,
     /// `compute_seconds` when the current stage began.
     pub stage_seconds0: f64,
     /// Wall-clock seconds spent stepping, over all sittings (not part of the bitwise-reproducible outputs).
@@ -151,6 +230,7 @@ pub struct Run {
 }
 
 impl Run {
+    /// A run of `scenario` from `world`.
     pub fn new(scenario: Scenario, world: World) -> Self {
         let coupling = Coupling::new(&scenario.capillary);
         Self::start(scenario, world, coupling)
@@ -172,7 +252,7 @@ impl Run {
             scenario,
             world,
             stage: 0,
-            state: StageState::Start,
+            active: None,
             series: Vec::new(),
             summaries: Vec::new(),
             volume_ref,
@@ -180,17 +260,17 @@ impl Run {
             finished: false,
             coupling,
             desat_rows: Vec::new(),
-            displacement_ref: Vec::new(),
-            bisection: None,
             stage_seconds0: 0.0,
             compute_seconds: 0.0,
         }
     }
 
+    /// Void ratio of the box.
     pub fn void_ratio(&self) -> f64 {
         (self.world.walls.volume() - self.solid_volume) / self.solid_volume
     }
 
+    /// Porosity of the box.
     pub fn porosity(&self) -> f64 {
         1.0 - self.solid_volume / self.world.walls.volume()
     }
@@ -200,13 +280,13 @@ impl Run {
         1.0 - self.world.walls.volume() / self.volume_ref
     }
 
-    /// Drive every remaining stage to its end. `abort_at_step` stops the process abruptly at that step
-    /// (for testing resume: as if the run were killed).
-    pub fn run_to_end(
-        &mut self,
-        io: &mut dyn RunIo,
-        abort_at_step: Option<u64>,
-    ) -> Result<(), RunError> {
+    /// The axial strain of a triaxial test that is shearing (for progress displays).
+    pub fn axial_strain(&self) -> Option<f64> {
+        self.active.as_ref().and_then(|a| a.axial_strain(self))
+    }
+
+    /// Drive every remaining stage to its end, or until `io` says stop (`RunError::Stopped`).
+    pub fn run_to_end(&mut self, io: &mut dyn RunIo) -> Result<(), RunError> {
         let checkpoint_every = self.scenario.output.checkpoint_every;
         let check_every = self.scenario.dem.check_every;
         let started = std::time::Instant::now();
@@ -215,26 +295,25 @@ impl Run {
         let clock =
             |run: &mut Run| run.compute_seconds = base_seconds + started.elapsed().as_secs_f64();
         while !self.finished {
-            if matches!(self.state, StageState::Start) {
-                self.begin_stage()?;
-            }
-            // Monitors (UFR, energy) only where a check, a row or a capillary update reads them.
-            self.world.monitor = self.monitor_next();
-            self.world.step()?;
+            let mut stage = match self.active.take() {
+                Some(stage) => stage,
+                None => self.begin_stage()?,
+            };
+            let flow = self.step(&mut stage, io);
             let step = self.world.step;
-            if abort_at_step == Some(step) {
-                std::process::exit(137);
-            }
-            let updated = self
-                .coupling
-                .after_step(&mut self.world)
-                .map_err(|e| RunError::Other(e.to_string()))?;
-            if self.after_step(updated, io)? {
-                let done = self.stage;
-                clock(self);
-                self.end_stage()?;
-                io.stage_end(self, done)?;
-                io.checkpoint(self)?;
+            match flow {
+                Ok(Flow::Continue) => self.active = Some(stage),
+                Ok(Flow::Done) => {
+                    let done = self.stage;
+                    clock(self);
+                    self.end_stage(stage)?;
+                    io.stage_end(self, done)?;
+                    io.checkpoint(self)?;
+                }
+                Err(e) => {
+                    self.active = Some(stage);
+                    return Err(e);
+                }
             }
             if step.is_multiple_of(check_every) {
                 clock(self);
@@ -249,12 +328,42 @@ impl Run {
         Ok(())
     }
 
-    fn end_stage(&mut self) -> Result<(), RunError> {
-        let summary = self.stage_summary()?;
+    /// One DEM step, the capillary update if due, then the stage's own step.
+    fn step(&mut self, stage: &mut ActiveStage, io: &mut dyn RunIo) -> Result<Flow, RunError> {
+        // Monitors (UFR, energy) only where a check, a row or a capillary update reads them.
+        self.world.monitor = self.monitor_next(stage);
+        self.world.step()?;
+        let step = self.world.step;
+        if io.after_step(step) == Control::Stop {
+            return Err(RunError::Stopped { step });
+        }
+        let updated = self
+            .coupling
+            .after_step(&mut self.world)
+            .map_err(|e| RunError::Other(e.to_string()))?;
+        stage.after_step(self, updated, io)
+    }
+
+    /// Whether the next step needs the monitors (a check, a series row, a possible capillary update).
+    fn monitor_next(&self, stage: &ActiveStage) -> bool {
+        let next = self.world.step + 1;
+        next.is_multiple_of(self.scenario.dem.check_every)
+            || next.is_multiple_of(stage.record_every(self))
+            || self.coupling.may_update_at(next)
+    }
+
+    /// Configure the world for the current stage.
+    fn begin_stage(&mut self) -> Result<ActiveStage, RunError> {
+        self.volume_ref = self.world.walls.volume();
+        self.stage_seconds0 = self.compute_seconds;
+        let settings = self.scenario.stages[self.stage].clone();
+        ActiveStage::begin(settings, self)
+    }
+
+    fn end_stage(&mut self, stage: ActiveStage) -> Result<(), RunError> {
+        let summary = stage.summary(self)?;
         self.summaries.push(summary);
-        self.bisection = None;
         self.stage += 1;
-        self.state = StageState::Start;
         if self.stage >= self.scenario.stages.len() {
             self.finished = true;
         }

@@ -1,42 +1,14 @@
 //! The time series of a run (`series.csv`): one row every `output.series_every` steps, with the columns of
 //! every protocol (empty where a column does not apply to the stage).
 
+use super::table::{Exp, csv_text, exp};
+use crate::scenario::StageKind;
 use serde::{Deserialize, Serialize};
-use std::fmt::Write as _;
-
-/// Column names, in order.
-pub const COLUMNS: [&str; 25] = [
-    "stage",
-    "step",
-    "time",
-    "sigma_x",
-    "sigma_y",
-    "sigma_z",
-    "volumetric_strain",
-    "void_ratio",
-    "porosity",
-    "z",
-    "z_w",
-    "z_m",
-    "ufr",
-    "kinetic_energy",
-    "suction",
-    "axial_strain",
-    "sigma_1",
-    "sigma_3",
-    "q",
-    "p_net",
-    "mean_contact_stress",
-    "chi",
-    "chi_cap",
-    "capillary_force_mean",
-    "inertial_number",
-];
 
 /// One row; `None` is written as an empty field.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SeriesRow {
-    pub stage: String,
+    pub stage: StageKind,
     pub step: u64,
     pub time: f64,
     /// Pair-mean wall stresses (Pa).
@@ -62,53 +34,101 @@ pub struct SeriesRow {
     pub inertial_number: Option<f64>,
 }
 
-fn num(s: &mut String, v: f64) {
-    let _ = write!(s, ",{v:e}");
+impl SeriesRow {
+    /// A row of a stage of kind `stage` with every number zero and every optional column empty.
+    pub fn empty(stage: StageKind) -> Self {
+        Self {
+            stage,
+            step: 0,
+            time: 0.0,
+            sigma: [0.0; 3],
+            volumetric_strain: 0.0,
+            void_ratio: 0.0,
+            porosity: 0.0,
+            z: 0.0,
+            z_w: 0.0,
+            z_m: None,
+            ufr: 0.0,
+            kinetic_energy: 0.0,
+            suction: None,
+            axial_strain: None,
+            sigma_1: None,
+            sigma_3: None,
+            q: None,
+            p_net: None,
+            mean_contact_stress: None,
+            chi: None,
+            chi_cap: None,
+            capillary_force_mean: None,
+            inertial_number: None,
+        }
+    }
 }
 
-fn opt(s: &mut String, v: Option<f64>) {
-    match v {
-        Some(v) => num(s, v),
-        None => s.push(','),
+/// A line of `series.csv`: its fields are the columns, in order.
+#[derive(Serialize)]
+struct Line<'a> {
+    stage: &'a str,
+    step: u64,
+    time: Exp,
+    sigma_x: Exp,
+    sigma_y: Exp,
+    sigma_z: Exp,
+    volumetric_strain: Exp,
+    void_ratio: Exp,
+    porosity: Exp,
+    z: Exp,
+    z_w: Exp,
+    z_m: Option<Exp>,
+    ufr: Exp,
+    kinetic_energy: Exp,
+    suction: Option<Exp>,
+    axial_strain: Option<Exp>,
+    sigma_1: Option<Exp>,
+    sigma_3: Option<Exp>,
+    q: Option<Exp>,
+    p_net: Option<Exp>,
+    mean_contact_stress: Option<Exp>,
+    chi: Option<Exp>,
+    chi_cap: Option<Exp>,
+    capillary_force_mean: Option<Exp>,
+    inertial_number: Option<Exp>,
+}
+
+impl<'a> From<&'a SeriesRow> for Line<'a> {
+    fn from(r: &'a SeriesRow) -> Self {
+        Line {
+            stage: r.stage.as_str(),
+            step: r.step,
+            time: Exp(r.time),
+            sigma_x: Exp(r.sigma[0]),
+            sigma_y: Exp(r.sigma[1]),
+            sigma_z: Exp(r.sigma[2]),
+            volumetric_strain: Exp(r.volumetric_strain),
+            void_ratio: Exp(r.void_ratio),
+            porosity: Exp(r.porosity),
+            z: Exp(r.z),
+            z_w: Exp(r.z_w),
+            z_m: exp(r.z_m),
+            ufr: Exp(r.ufr),
+            kinetic_energy: Exp(r.kinetic_energy),
+            suction: exp(r.suction),
+            axial_strain: exp(r.axial_strain),
+            sigma_1: exp(r.sigma_1),
+            sigma_3: exp(r.sigma_3),
+            q: exp(r.q),
+            p_net: exp(r.p_net),
+            mean_contact_stress: exp(r.mean_contact_stress),
+            chi: exp(r.chi),
+            chi_cap: exp(r.chi_cap),
+            capillary_force_mean: exp(r.capillary_force_mean),
+            inertial_number: exp(r.inertial_number),
+        }
     }
 }
 
 /// The whole table as CSV text (full precision).
 pub fn series_csv(rows: &[SeriesRow]) -> String {
-    let mut s = String::with_capacity(64 + rows.len() * 400);
-    s.push_str(&COLUMNS.join(","));
-    s.push('\n');
-    for r in rows {
-        s.push_str(&r.stage);
-        let _ = write!(s, ",{}", r.step);
-        num(&mut s, r.time);
-        for v in r.sigma {
-            num(&mut s, v);
-        }
-        num(&mut s, r.volumetric_strain);
-        num(&mut s, r.void_ratio);
-        num(&mut s, r.porosity);
-        num(&mut s, r.z);
-        num(&mut s, r.z_w);
-        opt(&mut s, r.z_m);
-        num(&mut s, r.ufr);
-        num(&mut s, r.kinetic_energy);
-        for v in [
-            r.suction,
-            r.axial_strain,
-            r.sigma_1,
-            r.sigma_3,
-            r.q,
-            r.p_net,
-            r.mean_contact_stress,
-            r.chi,
-            r.chi_cap,
-            r.capillary_force_mean,
-            r.inertial_number,
-        ] {
-            opt(&mut s, v);
-        }
-        s.push('\n');
-    }
-    s
+    let blank = SeriesRow::empty(StageKind::Prepare);
+    csv_text(rows.iter().map(Line::from), Line::from(&blank))
 }

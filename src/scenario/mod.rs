@@ -9,19 +9,47 @@ pub use validate::{contact_law, timestep_bound_scale};
 
 use std::path::Path;
 
+/// Why a scenario is refused; every message names the scenario and the field.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ScenarioError {
+    /// The text is not TOML, or not a scenario.
     #[error("{origin}: {message}")]
-    Parse { origin: String, message: String },
+    Parse {
+        /// The scenario's name in messages (its file).
+        origin: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A field cannot be read as its type.
+    #[error("{origin}: field `{field}`: {message}")]
+    Field {
+        /// The scenario's name in messages (its file).
+        origin: String,
+        /// The field's path, e.g. `stages[0].suctions[1]`.
+        field: String,
+        /// Why it cannot be read.
+        message: String,
+    },
+    /// A field's value is out of its range.
     #[error("{origin}: field `{field}` = {value}: {reason}")]
     Invalid {
+        /// The scenario's name in messages (its file).
         origin: String,
+        /// The field's path.
         field: String,
+        /// The refused value.
         value: String,
+        /// Why it is refused.
         reason: String,
     },
+    /// The file cannot be read.
     #[error("{path}: {message}")]
-    Io { path: String, message: String },
+    Io {
+        /// The file.
+        path: String,
+        /// The reading error.
+        message: String,
+    },
 }
 
 impl Scenario {
@@ -31,26 +59,8 @@ impl Scenario {
             origin: origin.to_string(),
             message: e.to_string(),
         })?;
-        let scenario: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
-            let mut path = e.path().to_string();
-            let mut inner = e.into_inner().to_string();
-            // An error inside a stage carries its own path (see `Stage`'s deserializer): join the two.
-            if let Some(at) = inner.find(schema::INNER_PATH) {
-                let rest = &inner[at + schema::INNER_PATH.len()..];
-                if let Some((sub, msg)) = rest.split_once('\u{1}') {
-                    path = format!("{path}.{sub}");
-                    inner = msg.to_string();
-                }
-            }
-            ScenarioError::Parse {
-                origin: origin.to_string(),
-                message: if path == "." {
-                    inner
-                } else {
-                    format!("field `{path}`: {inner}")
-                },
-            }
-        })?;
+        let scenario: Scenario = serde_path_to_error::deserialize(de)
+            .map_err(|e| ScenarioError::from_serde(text, origin, e))?;
         scenario.validate().map_err(|e| e.with_origin(origin))?;
         Ok(scenario)
     }
@@ -71,6 +81,36 @@ impl Scenario {
 }
 
 impl ScenarioError {
+    /// The error of reading `text` as a scenario, with the field it concerns. An error inside a stage is read
+    /// again from that stage's own table (`Stage::from_table`), whose path inside the stage the outer path
+    /// cannot see.
+    fn from_serde(
+        text: &str,
+        origin: &str,
+        e: serde_path_to_error::Error<toml::de::Error>,
+    ) -> Self {
+        let path = e.path().to_string();
+        if let Some((k, inner)) = stage_error(text, e.path()) {
+            return ScenarioError::Field {
+                origin: origin.to_string(),
+                field: format!("stages[{k}].{}", inner.0),
+                message: inner.1,
+            };
+        }
+        let message = e.into_inner().to_string();
+        if path == "." {
+            return ScenarioError::Parse {
+                origin: origin.to_string(),
+                message,
+            };
+        }
+        ScenarioError::Field {
+            origin: origin.to_string(),
+            field: path,
+            message,
+        }
+    }
+
     pub(crate) fn invalid(
         field: impl Into<String>,
         value: impl std::fmt::Display,
@@ -99,5 +139,29 @@ impl ScenarioError {
             },
             other => other,
         }
+    }
+}
+
+/// The stage and the (field, message) of an error raised at `stages[k]` by a field inside that stage.
+fn stage_error(text: &str, path: &serde_path_to_error::Path) -> Option<(usize, (String, String))> {
+    use serde_path_to_error::Segment;
+    let segments: Vec<&Segment> = path.iter().collect();
+    let k = match segments.as_slice() {
+        [Segment::Map { key }, Segment::Seq { index }] if key == "stages" => *index,
+        _ => return None,
+    };
+    let document: toml::Table = text.parse().ok()?;
+    let table = document
+        .get("stages")?
+        .as_array()?
+        .get(k)?
+        .as_table()?
+        .clone();
+    match Stage::from_table(table) {
+        Err(StageError {
+            field: Some(field),
+            message,
+        }) => Some((k, (field, message))),
+        _ => None,
     }
 }

@@ -283,47 +283,119 @@ impl Default for Output {
     }
 }
 
-/// One stage of the protocol (model.md §5.5). Read by hand (see `Deserialize` below) so that an error inside a
+/// One stage of the protocol (model.md §5.5). Read by hand (see `Stage::from_table`) so that an error inside a
 /// stage names its field.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum Stage {
+    /// Isotropic compression of the random cloud (model.md §5.2).
     Prepare(Prepare),
+    /// Isotropic (re)consolidation to a pressure.
     Consolidate(Consolidate),
+    /// Drying (or wetting) at constant net stress (model.md §5.3).
     Desaturation(Desaturation),
+    /// Suction-controlled drained triaxial compression (model.md §5.4).
     Triaxial(Triaxial),
 }
 
-/// Marks the path of an error inside a stage, so that `Scenario::from_toml` can join it to the stage's.
-pub(crate) const INNER_PATH: &str = "\u{1}path=";
+/// The kinds of stage, named as a scenario's `type`, a campaign's job kinds and the `stage` column of
+/// `series.csv` name them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StageKind {
+    /// `prepare`: see [`Prepare`].
+    Prepare,
+    /// `consolidate`: see [`Consolidate`].
+    Consolidate,
+    /// `desaturation`: see [`Desaturation`].
+    Desaturation,
+    /// `triaxial`: see [`Triaxial`].
+    Triaxial,
+}
 
-impl<'de> Deserialize<'de> for Stage {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        use serde::de::Error;
-        let mut table = toml::Table::deserialize(d)?;
-        let kinds = "prepare, consolidate, desaturation, triaxial";
-        let kind = table
-            .remove("type")
-            .ok_or_else(|| D::Error::custom(format!("missing field `type` (one of {kinds})")))?;
-        let kind = kind
-            .as_str()
-            .ok_or_else(|| {
-                D::Error::custom(format!(
-                    "{INNER_PATH}type\u{1}`type` must be a string (one of {kinds})"
-                ))
-            })?
-            .to_string();
-        fn inner<T: serde::de::DeserializeOwned>(table: toml::Table) -> Result<T, String> {
+impl StageKind {
+    /// Every kind, in the order messages list them.
+    pub const ALL: [StageKind; 4] = [
+        StageKind::Prepare,
+        StageKind::Consolidate,
+        StageKind::Desaturation,
+        StageKind::Triaxial,
+    ];
+
+    /// The name a scenario file gives the kind.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            StageKind::Prepare => "prepare",
+            StageKind::Consolidate => "consolidate",
+            StageKind::Desaturation => "desaturation",
+            StageKind::Triaxial => "triaxial",
+        }
+    }
+
+    /// The kind named `name`, if any.
+    pub fn from_name(name: &str) -> Option<StageKind> {
+        Self::ALL.into_iter().find(|k| k.as_str() == name)
+    }
+
+    /// Every name, comma-separated, for messages.
+    pub fn names() -> String {
+        Self::ALL.map(StageKind::as_str).join(", ")
+    }
+}
+
+impl std::fmt::Display for StageKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// An error inside one stage's table.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}{message}", field.as_ref().map(|f| format!("field `{f}`: ")).unwrap_or_default())]
+pub struct StageError {
+    /// Path of the field inside the stage (None: the stage itself, e.g. its `type` is missing).
+    pub field: Option<String>,
+    /// Why the field was refused.
+    pub message: String,
+}
+
+impl StageError {
+    fn at(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            field: Some(field.into()),
+            message: message.into(),
+        }
+    }
+}
+
+impl Stage {
+    /// Read one stage from its table, naming the field of an error inside it.
+    pub fn from_table(mut table: toml::Table) -> Result<Stage, StageError> {
+        let kinds = StageKind::names();
+        let kind = table.remove("type").ok_or_else(|| StageError {
+            field: None,
+            message: format!("missing field `type` (one of {kinds})"),
+        })?;
+        let name = kind.as_str().ok_or_else(|| {
+            StageError::at("type", format!("`type` must be a string (one of {kinds})"))
+        })?;
+        let kind = StageKind::from_name(name).ok_or_else(|| {
+            StageError::at(
+                "type",
+                format!("unknown stage type `{name}` (one of {kinds})"),
+            )
+        })?;
+        fn inner<T: serde::de::DeserializeOwned>(table: toml::Table) -> Result<T, StageError> {
             serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
-                let path = e.path().to_string();
-                format!("{INNER_PATH}{path}\u{1}{}", e.into_inner())
+                let field = e.path().to_string();
+                StageError::at(field, e.into_inner().to_string())
             })
         }
-        match kind.as_str() {
-            "prepare" => inner(table).map(Stage::Prepare),
-            "consolidate" => inner(table).map(Stage::Consolidate),
-            "desaturation" => inner(table).map(Stage::Desaturation),
-            "triaxial" => {
+        match kind {
+            StageKind::Prepare => inner(table).map(Stage::Prepare),
+            StageKind::Consolidate => inner(table).map(Stage::Consolidate),
+            StageKind::Desaturation => inner(table).map(Stage::Desaturation),
+            StageKind::Triaxial => {
                 let explicit = table.contains_key("snapshots");
                 inner::<Triaxial>(table).map(|mut t| {
                     // The default snapshot strains stop at the test's end: a shorter test is not refused for them.
@@ -334,22 +406,36 @@ impl<'de> Deserialize<'de> for Stage {
                     Stage::Triaxial(t)
                 })
             }
-            other => Err(format!(
-                "{INNER_PATH}type\u{1}unknown stage type `{other}` (one of {kinds})"
-            )),
         }
-        .map_err(D::Error::custom)
+    }
+
+    /// The stage's kind.
+    pub fn kind(&self) -> StageKind {
+        match self {
+            Stage::Prepare(_) => StageKind::Prepare,
+            Stage::Consolidate(_) => StageKind::Consolidate,
+            Stage::Desaturation(_) => StageKind::Desaturation,
+            Stage::Triaxial(_) => StageKind::Triaxial,
+        }
+    }
+
+    /// The stage's stop criteria.
+    pub fn stop(&self) -> Equilibrium {
+        match self {
+            Stage::Prepare(p) => p.stop(),
+            Stage::Consolidate(c) => c.stop(),
+            Stage::Desaturation(d) => d.stop(),
+            Stage::Triaxial(t) => t.stop(),
+        }
     }
 }
 
-impl Stage {
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Stage::Prepare(_) => "prepare",
-            Stage::Consolidate(_) => "consolidate",
-            Stage::Desaturation(_) => "desaturation",
-            Stage::Triaxial(_) => "triaxial",
-        }
+/// Outside `Scenario::from_toml` (which names the field of an error inside a stage from `Stage::from_table`), a
+/// stage's error is its message.
+impl<'de> Deserialize<'de> for Stage {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let table = toml::Table::deserialize(d)?;
+        Stage::from_table(table).map_err(serde::de::Error::custom)
     }
 }
 

@@ -1,6 +1,8 @@
 //! Range checks of a parsed scenario. Every check names the field as it is written in the file.
 
-use super::{LawKind, Scenario, ScenarioError, Stage};
+use super::{
+    Consolidate, Desaturation, LawKind, Prepare, Sample, Scenario, ScenarioError, Stage, Triaxial,
+};
 use crate::dem::{ContactLaw, Global, MAX_TIMESTEP_FACTOR, RadiusScaled, timestep_scale};
 
 type Check = Result<(), ScenarioError>;
@@ -95,73 +97,32 @@ fn equilibrium(prefix: &str, tol: f64, ufr: f64, max_steps: u64) -> Check {
 impl Scenario {
     /// Refuse impossible values (model.md §7), naming the field.
     pub fn validate(&self) -> Check {
-        let s = &self.sample;
-        if s.n == 0 && s.from.is_none() && s.packing.is_none() {
-            return Err(ScenarioError::invalid("sample.n", 0, "must be at least 1"));
-        }
-        if s.from.is_some() && s.packing.is_some() {
+        validate_sample(&self.sample)?;
+        self.validate_material()?;
+        self.validate_dem()?;
+        self.validate_capillary()?;
+        self.validate_pm()?;
+        if self.stages.is_empty() {
             return Err(ScenarioError::invalid(
-                "sample.packing",
-                format!("{:?}", s.packing.as_deref().unwrap_or_default()),
-                "cannot be combined with sample.from",
+                "stages",
+                "[]",
+                "at least one stage is needed",
             ));
         }
-        if s.psd.len() < 2 {
+        for (k, stage) in self.stages.iter().enumerate() {
+            stage.validate(&format!("stages[{k}]"))?;
+        }
+        if self.output.series_every == 0 {
             return Err(ScenarioError::invalid(
-                "sample.psd",
-                s.psd.len(),
-                "needs at least two (diameter, percent) rows",
+                "output.series_every",
+                0,
+                "must be at least 1",
             ));
         }
-        for (k, (d, pct)) in s.psd.iter().enumerate() {
-            positive(&format!("sample.psd[{k}].diameter"), d.0)?;
-            in_range(
-                &format!("sample.psd[{k}].percent"),
-                *pct,
-                0.0,
-                100.0,
-                "percent passing must lie in [0, 100]",
-            )?;
-        }
-        let (d_min, d_max) = (s.psd[0].0.0, s.psd[s.psd.len() - 1].0.0);
-        if d_min > d_max {
-            return Err(ScenarioError::invalid(
-                "sample.psd",
-                format!("D_min = {d_min:e} m, D_max = {d_max:e} m"),
-                "D_min > D_max: diameters must increase",
-            ));
-        }
-        for k in 1..s.psd.len() {
-            if s.psd[k].0.0 <= s.psd[k - 1].0.0 {
-                return Err(ScenarioError::invalid(
-                    format!("sample.psd[{k}].diameter"),
-                    s.psd[k].0.0,
-                    "diameters must increase strictly",
-                ));
-            }
-            if s.psd[k].1 < s.psd[k - 1].1 {
-                return Err(ScenarioError::invalid(
-                    format!("sample.psd[{k}].percent"),
-                    s.psd[k].1,
-                    "percent passing must not decrease (PSD not monotone)",
-                ));
-            }
-        }
-        if s.psd[0].1 != 0.0 || s.psd[s.psd.len() - 1].1 != 100.0 {
-            return Err(ScenarioError::invalid(
-                "sample.psd",
-                format!("{} % .. {} %", s.psd[0].1, s.psd[s.psd.len() - 1].1),
-                "must run from 0 % at D_min to 100 % at D_max",
-            ));
-        }
-        in_range(
-            "sample.initial_porosity",
-            s.initial_porosity,
-            0.5,
-            0.99,
-            "must lie in [0.5, 0.99] (a loose cloud)",
-        )?;
+        Ok(())
+    }
 
+    fn validate_material(&self) -> Check {
         let m = &self.material;
         positive("material.solid_density", m.solid_density.0)?;
         positive("material.density_scaling", m.density_scaling)?;
@@ -177,8 +138,10 @@ impl Scenario {
         damping("material.damping", Some(m.damping))?;
         non_negative("material.normal_damping_ratio", m.normal_damping_ratio)?;
         non_negative("material.gamma_n", m.gamma_n.0)?;
-        non_negative("material.gamma_t", m.gamma_t.0)?;
+        non_negative("material.gamma_t", m.gamma_t.0)
+    }
 
+    fn validate_dem(&self) -> Check {
         let d = &self.dem;
         positive("dem.timestep_factor", d.timestep_factor)?;
         if d.timestep_factor > MAX_TIMESTEP_FACTOR {
@@ -209,7 +172,10 @@ impl Scenario {
                 "must be at least 1",
             ));
         }
+        Ok(())
+    }
 
+    fn validate_capillary(&self) -> Check {
         let c = &self.capillary;
         non_negative("capillary.suction", c.suction.0)?;
         positive("capillary.surface_tension", c.surface_tension.0)?;
@@ -227,116 +193,190 @@ impl Scenario {
                 "must be at least 1",
             ));
         }
-        positive("capillary.adaptive_fraction", c.adaptive_fraction)?;
+        positive("capillary.adaptive_fraction", c.adaptive_fraction)
+    }
 
+    fn validate_pm(&self) -> Check {
         if let Some(v) = self.pm.voxel {
             positive("pm.voxel", v.0)?;
         }
         let access = self.pm.access.as_str();
-        if access != "none" {
-            let faces = access.strip_prefix("faces=").ok_or_else(|| {
-                ScenarioError::invalid(
+        if access == "none" {
+            return Ok(());
+        }
+        let faces = access.strip_prefix("faces=").ok_or_else(|| {
+            ScenarioError::invalid(
+                "pm.access",
+                format!("{access:?}"),
+                "must be \"none\" or \"faces=x-,x+,...\"",
+            )
+        })?;
+        for f in faces.split(',') {
+            if !["x-", "x+", "y-", "y+", "z-", "z+"].contains(&f.trim()) {
+                return Err(ScenarioError::invalid(
                     "pm.access",
                     format!("{access:?}"),
-                    "must be \"none\" or \"faces=x-,x+,...\"",
-                )
-            })?;
-            for f in faces.split(',') {
-                if !["x-", "x+", "y-", "y+", "z-", "z+"].contains(&f.trim()) {
-                    return Err(ScenarioError::invalid(
-                        "pm.access",
-                        format!("{access:?}"),
-                        format!("unknown face `{f}`"),
-                    ));
-                }
+                    format!("unknown face `{f}`"),
+                ));
             }
-        }
-
-        if self.stages.is_empty() {
-            return Err(ScenarioError::invalid(
-                "stages",
-                "[]",
-                "at least one stage is needed",
-            ));
-        }
-        for (k, stage) in self.stages.iter().enumerate() {
-            let p = format!("stages[{k}]");
-            match stage {
-                Stage::Prepare(st) => {
-                    positive(&format!("{p}.pressure"), st.pressure.0)?;
-                    non_negative(&format!("{p}.friction_prep"), st.friction_prep)?;
-                    friction(&format!("{p}.friction"), st.friction)?;
-                    damping(&format!("{p}.damping"), st.damping)?;
-                    if let Some(e) = st.target_void_ratio {
-                        positive(&format!("{p}.target_void_ratio"), e)?;
-                    }
-                    equilibrium(&p, st.stress_tolerance, st.ufr_tolerance, st.max_steps)?;
-                }
-                Stage::Consolidate(st) => {
-                    positive(&format!("{p}.pressure"), st.pressure.0)?;
-                    friction(&format!("{p}.friction"), st.friction)?;
-                    damping(&format!("{p}.damping"), st.damping)?;
-                    equilibrium(&p, st.stress_tolerance, st.ufr_tolerance, st.max_steps)?;
-                }
-                Stage::Desaturation(st) => {
-                    positive(&format!("{p}.net_stress"), st.net_stress.0)?;
-                    if st.suctions.is_empty() {
-                        return Err(ScenarioError::invalid(
-                            format!("{p}.suctions"),
-                            "[]",
-                            "needs at least one suction",
-                        ));
-                    }
-                    for (i, s) in st.suctions.iter().enumerate() {
-                        non_negative(&format!("{p}.suctions[{i}]"), s.0)?;
-                    }
-                    friction(&format!("{p}.friction"), st.friction)?;
-                    damping(&format!("{p}.damping"), st.damping)?;
-                    equilibrium(&p, st.stress_tolerance, st.ufr_tolerance, st.max_steps)?;
-                }
-                Stage::Triaxial(st) => {
-                    positive(&format!("{p}.sigma3"), st.sigma3.0)?;
-                    non_negative(&format!("{p}.suction"), st.suction.0)?;
-                    positive(&format!("{p}.strain_per_step"), st.strain_per_step)?;
-                    if let Some(r) = st.strain_rate {
-                        positive(&format!("{p}.strain_rate"), r.0)?;
-                    }
-                    in_range(
-                        &format!("{p}.target_axial_strain"),
-                        st.target_axial_strain,
-                        f64::MIN_POSITIVE,
-                        0.6,
-                        "must lie in (0, 0.6]",
-                    )?;
-                    if st.record_every == Some(0) {
-                        return Err(ScenarioError::invalid(
-                            format!("{p}.record_every"),
-                            0,
-                            "must be at least 1",
-                        ));
-                    }
-                    for (i, e) in st.snapshots.iter().enumerate() {
-                        in_range(
-                            &format!("{p}.snapshots[{i}]"),
-                            *e,
-                            0.0,
-                            st.target_axial_strain,
-                            "must lie in [0, target_axial_strain]",
-                        )?;
-                    }
-                    friction(&format!("{p}.friction"), st.friction)?;
-                    damping(&format!("{p}.damping"), st.damping)?;
-                    equilibrium(&p, st.stress_tolerance, st.ufr_tolerance, st.max_steps)?;
-                }
-            }
-        }
-        if self.output.series_every == 0 {
-            return Err(ScenarioError::invalid(
-                "output.series_every",
-                0,
-                "must be at least 1",
-            ));
         }
         Ok(())
     }
+}
+
+fn validate_sample(s: &Sample) -> Check {
+    if s.n == 0 && s.from.is_none() && s.packing.is_none() {
+        return Err(ScenarioError::invalid("sample.n", 0, "must be at least 1"));
+    }
+    if s.from.is_some() && s.packing.is_some() {
+        return Err(ScenarioError::invalid(
+            "sample.packing",
+            format!("{:?}", s.packing.as_deref().unwrap_or_default()),
+            "cannot be combined with sample.from",
+        ));
+    }
+    validate_psd(&s.psd)?;
+    in_range(
+        "sample.initial_porosity",
+        s.initial_porosity,
+        0.5,
+        0.99,
+        "must lie in [0.5, 0.99] (a loose cloud)",
+    )
+}
+
+/// (diameter, percent passing) rows: positive diameters, strictly increasing, percents from 0 to 100 and
+/// never decreasing.
+fn validate_psd(psd: &[(crate::units::Length, f64)]) -> Check {
+    if psd.len() < 2 {
+        return Err(ScenarioError::invalid(
+            "sample.psd",
+            psd.len(),
+            "needs at least two (diameter, percent) rows",
+        ));
+    }
+    for (k, (d, pct)) in psd.iter().enumerate() {
+        positive(&format!("sample.psd[{k}].diameter"), d.0)?;
+        in_range(
+            &format!("sample.psd[{k}].percent"),
+            *pct,
+            0.0,
+            100.0,
+            "percent passing must lie in [0, 100]",
+        )?;
+    }
+    let (d_min, d_max) = (psd[0].0.0, psd[psd.len() - 1].0.0);
+    if d_min > d_max {
+        return Err(ScenarioError::invalid(
+            "sample.psd",
+            format!("D_min = {d_min:e} m, D_max = {d_max:e} m"),
+            "D_min > D_max: diameters must increase",
+        ));
+    }
+    for k in 1..psd.len() {
+        if psd[k].0.0 <= psd[k - 1].0.0 {
+            return Err(ScenarioError::invalid(
+                format!("sample.psd[{k}].diameter"),
+                psd[k].0.0,
+                "diameters must increase strictly",
+            ));
+        }
+        if psd[k].1 < psd[k - 1].1 {
+            return Err(ScenarioError::invalid(
+                format!("sample.psd[{k}].percent"),
+                psd[k].1,
+                "percent passing must not decrease (PSD not monotone)",
+            ));
+        }
+    }
+    if psd[0].1 != 0.0 || psd[psd.len() - 1].1 != 100.0 {
+        return Err(ScenarioError::invalid(
+            "sample.psd",
+            format!("{} % .. {} %", psd[0].1, psd[psd.len() - 1].1),
+            "must run from 0 % at D_min to 100 % at D_max",
+        ));
+    }
+    Ok(())
+}
+
+impl Stage {
+    /// Refuse impossible values of the stage at `prefix` (e.g. `stages[0]`).
+    fn validate(&self, prefix: &str) -> Check {
+        match self {
+            Stage::Prepare(st) => validate_prepare(prefix, st),
+            Stage::Consolidate(st) => validate_consolidate(prefix, st),
+            Stage::Desaturation(st) => validate_desaturation(prefix, st),
+            Stage::Triaxial(st) => validate_triaxial(prefix, st),
+        }
+    }
+}
+
+fn validate_prepare(p: &str, st: &Prepare) -> Check {
+    positive(&format!("{p}.pressure"), st.pressure.0)?;
+    non_negative(&format!("{p}.friction_prep"), st.friction_prep)?;
+    friction(&format!("{p}.friction"), st.friction)?;
+    damping(&format!("{p}.damping"), st.damping)?;
+    if let Some(e) = st.target_void_ratio {
+        positive(&format!("{p}.target_void_ratio"), e)?;
+    }
+    equilibrium(p, st.stress_tolerance, st.ufr_tolerance, st.max_steps)
+}
+
+fn validate_consolidate(p: &str, st: &Consolidate) -> Check {
+    positive(&format!("{p}.pressure"), st.pressure.0)?;
+    friction(&format!("{p}.friction"), st.friction)?;
+    damping(&format!("{p}.damping"), st.damping)?;
+    equilibrium(p, st.stress_tolerance, st.ufr_tolerance, st.max_steps)
+}
+
+fn validate_desaturation(p: &str, st: &Desaturation) -> Check {
+    positive(&format!("{p}.net_stress"), st.net_stress.0)?;
+    if st.suctions.is_empty() {
+        return Err(ScenarioError::invalid(
+            format!("{p}.suctions"),
+            "[]",
+            "needs at least one suction",
+        ));
+    }
+    for (i, suction) in st.suctions.iter().enumerate() {
+        non_negative(&format!("{p}.suctions[{i}]"), suction.0)?;
+    }
+    friction(&format!("{p}.friction"), st.friction)?;
+    damping(&format!("{p}.damping"), st.damping)?;
+    equilibrium(p, st.stress_tolerance, st.ufr_tolerance, st.max_steps)
+}
+
+fn validate_triaxial(p: &str, st: &Triaxial) -> Check {
+    positive(&format!("{p}.sigma3"), st.sigma3.0)?;
+    non_negative(&format!("{p}.suction"), st.suction.0)?;
+    positive(&format!("{p}.strain_per_step"), st.strain_per_step)?;
+    if let Some(r) = st.strain_rate {
+        positive(&format!("{p}.strain_rate"), r.0)?;
+    }
+    in_range(
+        &format!("{p}.target_axial_strain"),
+        st.target_axial_strain,
+        f64::MIN_POSITIVE,
+        0.6,
+        "must lie in (0, 0.6]",
+    )?;
+    if st.record_every == Some(0) {
+        return Err(ScenarioError::invalid(
+            format!("{p}.record_every"),
+            0,
+            "must be at least 1",
+        ));
+    }
+    for (i, e) in st.snapshots.iter().enumerate() {
+        in_range(
+            &format!("{p}.snapshots[{i}]"),
+            *e,
+            0.0,
+            st.target_axial_strain,
+            "must lie in [0, target_axial_strain]",
+        )?;
+    }
+    friction(&format!("{p}.friction"), st.friction)?;
+    damping(&format!("{p}.damping"), st.damping)?;
+    equilibrium(p, st.stress_tolerance, st.ufr_tolerance, st.max_steps)
 }

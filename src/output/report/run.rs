@@ -6,6 +6,7 @@ use super::{ReportError, ReportFigure};
 use crate::analysis::{SwccSummary, peak_and_residual};
 use crate::output::plots::figures::{self, Curve};
 use crate::output::plots::{Chart, Series, Style, XyChart};
+use crate::scenario::StageKind;
 
 /// Rows of `t` grouped by `stage` in order of first appearance, restricted to `keep`.
 fn stages(t: &Table, keep: impl Fn(usize) -> bool) -> Vec<(String, Vec<usize>)> {
@@ -170,7 +171,7 @@ pub fn desaturation_figures(
             vec![Curve::new(label, pts)]
         })
     };
-    let ev = one("volumetric_strain", "desaturation")?;
+    let ev = one("volumetric_strain", StageKind::Desaturation.as_str())?;
     if !ev.is_empty() {
         figs.push(fig(
             "desat-ev",
@@ -178,7 +179,7 @@ pub fn desaturation_figures(
             figures::volumetric_strain_suction(&ev),
         ));
     }
-    let e = one("void_ratio", "desaturation")?;
+    let e = one("void_ratio", StageKind::Desaturation.as_str())?;
     if !e.is_empty() {
         figs.push(fig(
             "desat-e",
