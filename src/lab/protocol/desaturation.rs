@@ -75,6 +75,8 @@ impl DesaturationRun {
         let (snap, a) = run.analysed(self.frame(run))?;
         let sat = run.saturation()?;
         let counts = a.capillary.unwrap_or_default();
+        // s = 0 is the saturated state (model.md §3.7): no interfaces, every grain under water.
+        let saturated = !run.coupling.active();
         let row = DesatRow {
             step: run.world.step,
             suction: run.coupling.suction,
@@ -83,12 +85,12 @@ impl DesaturationRun {
             sr: sat.map(|s| s.sr),
             sr_extrapolated: sat.is_some_and(|s| s.extrapolated),
             capillary_force_mean: a.capillary_force_histogram.mean,
-            n_fully_wetted: counts.n_fully_wetted,
-            n_dry: if run.coupling.active() {
-                counts.n_dry
-            } else {
+            n_fully_wetted: if saturated {
                 run.world.len()
+            } else {
+                counts.n_fully_wetted
             },
+            n_dry: if saturated { 0 } else { counts.n_dry },
             n_bridges: counts.n_bridges,
             n_hemisphere: counts.n_hemisphere,
             n_toroidal: counts.n_toroidal,
