@@ -38,6 +38,7 @@ struct Watched {
 /// What one update changed (model.md §3.7 equilibrium test (iii)).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct UpdateChange {
+    /// Step of the update.
     pub step: u64,
     /// Σ_p |F_c,p| after the update (N).
     pub sum_force: f64,
@@ -50,13 +51,19 @@ pub struct UpdateChange {
 /// The coupling state; part of the checkpoint.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Coupling {
+    /// Suction held (Pa); 0 is the saturated state.
     pub suction: f64,
+    /// Options of the capillary model.
     pub options: CapillaryOptions,
+    /// When updates run.
     pub update: UpdateMode,
+    /// Most steps between two updates.
     pub update_interval: u64,
+    /// f of the adaptive criterion (model.md §3.7).
     pub adaptive_fraction: f64,
     /// Step of the last update (None: none yet at this suction).
     pub last_update: Option<u64>,
+    /// Updates so far.
     pub updates: u64,
     /// Seconds spent in updates (not part of the reproducible outputs).
     pub seconds: f64,
@@ -74,13 +81,16 @@ pub struct Coupling {
     result: Option<CapillaryResult>,
 }
 
+/// A capillary update failed.
 #[derive(Debug, thiserror::Error)]
 pub enum CouplingError {
+    /// The capillary model failed at this step.
     #[error("capillary update at step {step}: {source}")]
     Model { step: u64, source: CapillaryError },
 }
 
 impl Coupling {
+    /// The coupling a `[capillary]` section describes, at s = 0.
     pub fn new(c: &Capillary) -> Self {
         Self {
             suction: 0.0,

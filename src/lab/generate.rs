@@ -8,14 +8,19 @@ use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
 
+/// Why the random cloud cannot be built.
 #[derive(Debug, thiserror::Error)]
 pub enum GenerateError {
+    /// A sphere found no free place.
     #[error(
         "could not place sphere {index} (radius {radius:e} m) without overlap after {tries} tries: raise sample.initial_porosity"
     )]
     Crowded {
+        /// Index of the sphere.
         index: usize,
+        /// Its radius (m).
         radius: f64,
+        /// Places tried.
         tries: usize,
     },
 }

@@ -15,27 +15,49 @@ use serde::{Deserialize, Serialize};
 /// One equilibrated suction step of a desaturation test (`desaturation.csv`, model.md §5.3).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct DesatRow {
+    /// DEM step at which the suction step was equilibrated.
     pub step: u64,
+    /// Suction (Pa).
     pub suction: f64,
+    /// Volumetric strain since the start of the test, compression positive.
     pub volumetric_strain: f64,
+    /// Void ratio of the box.
     pub void_ratio: f64,
+    /// Degree of saturation by pore morphology (None without PM).
     pub sr: Option<f64>,
+    /// Sr comes from the van Genuchten fit (r < 2h).
     pub sr_extrapolated: bool,
+    /// Mean capillary force magnitude (N).
     pub capillary_force_mean: f64,
+    /// Grains whose caps cover them; every grain at s = 0 (saturated).
     pub n_fully_wetted: usize,
+    /// Grains without caps; none at s = 0 (saturated).
     pub n_dry: usize,
+    /// Liquid bridges.
     pub n_bridges: usize,
+    /// Bridges of the hemisphere model.
     pub n_hemisphere: usize,
+    /// Bridges of the toroidal model.
     pub n_toroidal: usize,
+    /// Ruptured bridges.
     pub n_ruptured: usize,
+    /// Bridges where the toroidal model fell back to the hemisphere.
     pub n_hemisphere_fallback: usize,
+    /// Mean contact stress p^c (Pa, model.md §6).
     pub mean_contact_stress: f64,
+    /// Mean capillary stress p^cap (Pa).
     pub mean_capillary_stress: f64,
+    /// χ from the contact stress.
     pub chi: Option<f64>,
+    /// χ from the capillary stress.
     pub chi_cap: Option<f64>,
+    /// Coordination number Z.
     pub z: f64,
+    /// Coordination number with wall contacts, Z_w.
     pub z_w: f64,
+    /// Mechanical coordination number Z_m.
     pub z_m: f64,
+    /// Wetted area by the capillary model (m²).
     pub wetted_area: f64,
     /// Wetted area by the pore-morphology method (m²).
     pub wetted_area_pm: Option<f64>,
@@ -110,8 +132,11 @@ pub fn desaturation_csv(rows: &[DesatRow]) -> String {
 /// Degree of saturation from the pore-morphology method at one suction (model.md §4).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Saturation {
+    /// Degree of saturation.
     pub sr: f64,
+    /// Sr comes from the van Genuchten fit (r < 2h).
     pub extrapolated: bool,
+    /// Wetted area of the pore-morphology surface samples (m²; NaN at s = 0).
     pub wetted_area: f64,
 }
 
@@ -138,11 +163,11 @@ impl Run {
 
     /// Sr by the pore-morphology method on the current packing and walls (model.md §4), if enabled.
     pub fn saturation(&self) -> Result<Option<Saturation>, RunError> {
-        let s = self.coupling.suction;
+        let suction = self.coupling.suction;
         if !self.scenario.pm.enabled {
             return Ok(None);
         }
-        if s == 0.0 {
+        if suction == 0.0 {
             return Ok(Some(Saturation {
                 sr: 1.0,
                 extrapolated: false,
@@ -170,11 +195,11 @@ impl Run {
         let curve = drainage_curve(
             &packing,
             &bounds,
-            &[s],
+            &[suction],
             self.coupling.options.surface_tension,
             &opts,
         )
-        .map_err(|e| RunError::Other(format!("pore morphology at s = {s} Pa: {e}")))?;
+        .map_err(|e| RunError::Other(format!("pore morphology at s = {suction} Pa: {e}")))?;
         let step = &curve.steps[0];
         Ok(Some(Saturation {
             sr: step.sr,

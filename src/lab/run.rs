@@ -186,8 +186,8 @@ mod scenario_as_toml {
     use crate::scenario::Scenario;
     use serde::{Deserialize, Deserializer, Serializer};
 
-    pub fn serialize<S: Serializer>(s: &Scenario, ser: S) -> Result<S::Ok, S::Error> {
-        ser.serialize_str(&s.to_toml())
+    pub fn serialize<S: Serializer>(scenario: &Scenario, ser: S) -> Result<S::Ok, S::Error> {
+        ser.serialize_str(&scenario.to_toml())
     }
 
     pub fn deserialize<'de, D: Deserializer<'de>>(de: D) -> Result<Scenario, D::Error> {

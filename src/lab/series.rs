@@ -8,29 +8,51 @@ use serde::{Deserialize, Serialize};
 /// One row; `None` is written as an empty field.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SeriesRow {
+    /// The stage the row belongs to.
     pub stage: StageKind,
+    /// DEM step.
     pub step: u64,
+    /// Simulated time (s).
     pub time: f64,
     /// Pair-mean wall stresses (Pa).
     pub sigma: [f64; 3],
+    /// Volumetric strain since the start of the stage, compression positive.
     pub volumetric_strain: f64,
+    /// Void ratio of the box.
     pub void_ratio: f64,
+    /// Porosity of the box.
     pub porosity: f64,
+    /// Coordination number Z = 2·N_c/N_p (model.md §6).
     pub z: f64,
+    /// Z_w = (2·N_c + N_w)/N_p.
     pub z_w: f64,
+    /// Mechanical coordination number (rattlers left out), where the row has an analysis.
     pub z_m: Option<f64>,
+    /// Unbalanced force ratio.
     pub ufr: f64,
+    /// Kinetic energy (J).
     pub kinetic_energy: f64,
+    /// Suction (Pa), in stages that set one.
     pub suction: Option<f64>,
+    /// Triaxial shear: axial strain.
     pub axial_strain: Option<f64>,
+    /// Triaxial shear: axial stress σ1 (Pa).
     pub sigma_1: Option<f64>,
+    /// Triaxial shear: mean lateral stress σ3 (Pa).
     pub sigma_3: Option<f64>,
+    /// Triaxial shear: deviator stress q = σ1 − σ3 (Pa).
     pub q: Option<f64>,
+    /// Mean net wall stress (Pa).
     pub p_net: Option<f64>,
+    /// Mean contact stress p^c (Pa, model.md §6).
     pub mean_contact_stress: Option<f64>,
+    /// χ from the contact stress.
     pub chi: Option<f64>,
+    /// χ from the capillary stress.
     pub chi_cap: Option<f64>,
+    /// Mean capillary force magnitude (N).
     pub capillary_force_mean: Option<f64>,
+    /// Triaxial shear: inertial number I (model.md §2.4).
     pub inertial_number: Option<f64>,
 }
 

@@ -7,27 +7,37 @@ use crate::scenario::{LawKind, Scenario, contact_law};
 use glam::DVec3;
 use std::path::Path;
 
+/// Why the initial world cannot be built.
 #[derive(Debug, thiserror::Error)]
 pub enum SetupError {
+    /// The random cloud.
     #[error(transparent)]
     Generate(#[from] GenerateError),
+    /// The packing file.
     #[error("sample.packing: {0}")]
     Packing(#[from] PackingError),
+    /// The packing file has no box.
     #[error("sample.packing: the file has no `# box` line and no box could be derived")]
     NoBox,
 }
 
 /// Scaled density ρ·scaling (model.md §2.1).
-pub fn scaled_density(s: &Scenario) -> f64 {
-    s.material.solid_density.0 * s.material.density_scaling
+pub fn scaled_density(scenario: &Scenario) -> f64 {
+    scenario.material.solid_density.0 * scenario.material.density_scaling
 }
 
 /// The time step of a scenario for spheres with radii in [r_min, r_max] (model.md §2.4).
-pub fn timestep(s: &Scenario, r_min: f64, r_max: f64) -> f64 {
-    match s.dem.timestep {
+pub fn timestep(scenario: &Scenario, r_min: f64, r_max: f64) -> f64 {
+    match scenario.dem.timestep {
         Some(dt) => dt.0,
         None => {
-            s.dem.timestep_factor * timestep_scale(&contact_law(s), scaled_density(s), r_min, r_max)
+            scenario.dem.timestep_factor
+                * timestep_scale(
+                    &contact_law(scenario),
+                    scaled_density(scenario),
+                    r_min,
+                    r_max,
+                )
         }
     }
 }
@@ -48,7 +58,7 @@ pub fn wall_law(s: &Scenario) -> WallLaw {
 
 /// A world around the given spheres and walls, with the scenario's material and integration settings.
 pub fn world_from(
-    s: &Scenario,
+    scenario: &Scenario,
     mut centres: Vec<DVec3>,
     mut radii: Vec<f64>,
     lo: DVec3,
@@ -56,38 +66,47 @@ pub fn world_from(
 ) -> World {
     let r_min = radii.iter().cloned().fold(f64::INFINITY, f64::min);
     let r_max = radii.iter().cloned().fold(0.0, f64::max);
-    if s.dem.sort_particles {
+    if scenario.dem.sort_particles {
         let order = spatial_order(&centres, 2.0 * r_max);
         centres = order.iter().map(|&k| centres[k]).collect();
         radii = order.iter().map(|&k| radii[k]).collect();
     }
     let r_mean = radii.iter().sum::<f64>() / radii.len() as f64;
-    let wl = wall_law(s);
-    let walls = Walls::new(lo, hi, wl.stiffness(r_mean), s.dem.max_wall_step * r_min);
+    let wl = wall_law(scenario);
+    let walls = Walls::new(
+        lo,
+        hi,
+        wl.stiffness(r_mean),
+        scenario.dem.max_wall_step * r_min,
+    );
     let mut walls = walls;
-    walls.servo_gain = s.dem.servo_gain;
-    let particles = Particles::new(centres, radii, scaled_density(s));
+    walls.servo_gain = scenario.dem.servo_gain;
+    let particles = Particles::new(centres, radii, scaled_density(scenario));
     World::new(
         particles,
         walls,
-        contact_law(s),
+        contact_law(scenario),
         wl,
-        timestep(s, r_min, r_max),
-        s.material.damping,
-        s.dem.skin * r_min,
+        timestep(scenario, r_min, r_max),
+        scenario.material.damping,
+        scenario.dem.skin * r_min,
     )
 }
 
 /// The initial world: the random cloud of `sample`, or the geometry of `sample.packing`.
-pub fn initial_world(s: &Scenario, base: &Path) -> Result<World, SetupError> {
-    if let Some(file) = &s.sample.packing {
+pub fn initial_world(scenario: &Scenario, base: &Path) -> Result<World, SetupError> {
+    if let Some(file) = &scenario.sample.packing {
         let path = base.join(file);
         let p: Packing = read_packing(&path)?;
         let b = p.bounds.ok_or(SetupError::NoBox)?;
-        return Ok(world_from(s, p.centres, p.radii, b.lo, b.hi));
+        return Ok(world_from(scenario, p.centres, p.radii, b.lo, b.hi));
     }
-    let psd: Vec<(f64, f64)> = s.sample.psd.iter().map(|(d, p)| (d.0, *p)).collect();
-    let (centres, radii, b) =
-        random_cloud(&psd, s.sample.n, s.sample.seed, s.sample.initial_porosity)?;
-    Ok(world_from(s, centres, radii, b.lo, b.hi))
+    let psd: Vec<(f64, f64)> = scenario.sample.psd.iter().map(|(d, p)| (d.0, *p)).collect();
+    let (centres, radii, b) = random_cloud(
+        &psd,
+        scenario.sample.n,
+        scenario.sample.seed,
+        scenario.sample.initial_porosity,
+    )?;
+    Ok(world_from(scenario, centres, radii, b.lo, b.hi))
 }

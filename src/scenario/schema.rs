@@ -5,16 +5,23 @@ use crate::capillary::{Integration, LineCap, NoToroidalRoot, TorqueMode};
 use crate::units::{Density, Length, Pressure, Rate, Stiffness, SurfaceTension, Time};
 use serde::{Deserialize, Serialize};
 
+/// A scenario: the sample, the model's settings and the stages of the protocol.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Scenario {
     /// A short name for reports.
     pub name: String,
+    /// The particles.
     pub sample: Sample,
+    /// Solid and contact properties.
     pub material: Material,
+    /// Integration and neighbour search.
     pub dem: Dem,
+    /// Capillary forces.
     pub capillary: Capillary,
+    /// The pore-morphology method.
     pub pm: Pm,
+    /// What is written and how often.
     pub output: Output,
     /// The protocol: stages run in order.
     pub stages: Vec<Stage>,
@@ -43,6 +50,7 @@ pub struct Sample {
     pub n: usize,
     /// Particle-size distribution: (diameter, percent passing by mass), diameters increasing.
     pub psd: Vec<(Length, f64)>,
+    /// Seed of the random cloud.
     pub seed: u64,
     /// Porosity of the random cloud the spheres are placed in before compression.
     pub initial_porosity: f64,
@@ -127,13 +135,17 @@ impl Default for Material {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Axis {
+    /// x.
     X,
+    /// y.
     #[default]
     Y,
+    /// z.
     Z,
 }
 
 impl Axis {
+    /// The axis as 0, 1, 2.
     pub fn index(self) -> usize {
         match self {
             Axis::X => 0,
@@ -185,8 +197,10 @@ impl Default for Dem {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum UpdateMode {
+    /// Every `update_interval` steps.
     #[default]
     Interval,
+    /// When bridge gaps have changed (model.md §3.7), at least every `update_interval` steps.
     Adaptive,
 }
 
@@ -196,14 +210,23 @@ pub enum UpdateMode {
 pub struct Capillary {
     /// Suction held by stages that do not set their own (0 = saturated: no capillary force).
     pub suction: Pressure,
+    /// Surface tension γ of water.
     pub surface_tension: SurfaceTension,
+    /// Points of the cap lattice (odd, at least 101).
     pub lattice: usize,
+    /// How wetted areas are integrated.
     pub integration: Integration,
+    /// What a bridge without a toroidal solution becomes.
     pub no_toroidal_root: NoToroidalRoot,
+    /// Which cap a contact line belongs to.
     pub line_cap: LineCap,
+    /// Whether capillary torques act.
     pub torque: TorqueMode,
+    /// When capillary forces are recomputed.
     pub update: UpdateMode,
+    /// Most steps between two updates.
     pub update_interval: u64,
+    /// f of the adaptive criterion (model.md §3.7).
     pub adaptive_fraction: f64,
 }
 
@@ -228,8 +251,10 @@ impl Default for Capillary {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum PmWalls {
+    /// The faces are solid walls.
     #[default]
     Solid,
+    /// The faces are open.
     Open,
 }
 
@@ -242,6 +267,7 @@ pub struct Pm {
     /// Voxel size; default R_min/6.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub voxel: Option<Length>,
+    /// What the box faces are to the grid.
     pub walls: PmWalls,
     /// `"none"` or `"faces=x-,x+,..."` (gas inlets for access limitation).
     pub access: String,
@@ -442,14 +468,18 @@ impl<'de> Deserialize<'de> for Stage {
 /// Stop criteria shared by equilibrium stages (model.md §5.2, 3.7).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Equilibrium {
+    /// Relative tolerance of every stress-controlled pair's mean stress.
     pub stress_tolerance: f64,
+    /// Unbalanced force ratio below which the state is quasi-static.
     pub ufr_tolerance: f64,
+    /// Give up (with an error) after this many steps.
     pub max_steps: u64,
 }
 
 macro_rules! stop_criteria {
     ($($t:ty),*) => {$(
         impl $t {
+            /// The stage's stop criteria.
             pub fn stop(&self) -> Equilibrium {
                 Equilibrium {
                     stress_tolerance: self.stress_tolerance,
@@ -466,6 +496,7 @@ stop_criteria!(Prepare, Consolidate, Desaturation, Triaxial);
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Prepare {
+    /// Isotropic pressure of the compression.
     pub pressure: Pressure,
     /// μ of stage 1 (0.001 → dense, 1.0 → loose).
     pub friction_prep: f64,
@@ -505,10 +536,13 @@ impl Default for Prepare {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Consolidate {
+    /// Isotropic pressure.
     pub pressure: Pressure,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// μ (default: the material's).
     pub friction: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// Local damping α (default: the material's).
     pub damping: Option<f64>,
     /// Relative tolerance of every stress-controlled pair's mean stress.
     pub stress_tolerance: f64,
@@ -545,12 +579,15 @@ pub fn paper_suctions() -> Vec<Pressure> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Desaturation {
+    /// Net stress on every wall pair.
     pub net_stress: Pressure,
     /// Suction steps, in order (drying, wetting or cycles).
     pub suctions: Vec<Pressure>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// μ (default: the material's).
     pub friction: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// Local damping α (default: the material's).
     pub damping: Option<f64>,
     /// Write a snapshot (packing, forces, VTK) at every suction step.
     pub snapshots: bool,
@@ -594,7 +631,9 @@ pub enum SuctionPath {
 pub struct Triaxial {
     /// Net confining stress on the lateral pairs.
     pub sigma3: Pressure,
+    /// Suction of the test.
     pub suction: Pressure,
+    /// How the suction is reached before shearing.
     pub suction_path: SuctionPath,
     /// Loading axis (default: `dem.loading_axis`).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -604,6 +643,7 @@ pub struct Triaxial {
     /// Axial strain rate instead of `strain_per_step`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub strain_rate: Option<Rate>,
+    /// Axial strain at which the test ends.
     pub target_axial_strain: f64,
     /// Steps between rows of `series.csv` during shear (default: `output.series_every`).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -611,8 +651,10 @@ pub struct Triaxial {
     /// Axial strains at which snapshots are written (default 0, 2 % and 20 %, those up to `target_axial_strain`).
     pub snapshots: Vec<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// μ (default: the material's).
     pub friction: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// Local damping α (default: the material's).
     pub damping: Option<f64>,
     /// Equilibrium criteria of the suction path before shearing: relative tolerance of every stress-controlled pair's mean stress.
     pub stress_tolerance: f64,

@@ -40,12 +40,12 @@ fn in_range(field: &str, v: f64, lo: f64, hi: f64, what: &str) -> Check {
 }
 
 /// sqrt(m(R_min)/K_n,max) for the scenario's material and PSD (model.md §2.4).
-pub fn timestep_bound_scale(s: &Scenario) -> f64 {
-    let r_min = s.sample.psd.first().map_or(0.0, |p| p.0.0) / 2.0;
-    let r_max = s.sample.psd.last().map_or(0.0, |p| p.0.0) / 2.0;
+pub fn timestep_bound_scale(scenario: &Scenario) -> f64 {
+    let r_min = scenario.sample.psd.first().map_or(0.0, |p| p.0.0) / 2.0;
+    let r_max = scenario.sample.psd.last().map_or(0.0, |p| p.0.0) / 2.0;
     timestep_scale(
-        &contact_law(s),
-        s.material.solid_density.0 * s.material.density_scaling,
+        &contact_law(scenario),
+        scenario.material.solid_density.0 * scenario.material.density_scaling,
         r_min,
         r_max,
     )

@@ -13,7 +13,9 @@ use glam::DVec3;
 /// measure θ, and the reference positions of the displacements (None: zero displacements).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Frame<'a> {
+    /// The loading axis (0, 1, 2).
     pub axis: usize,
+    /// Reference positions of the displacements.
     pub reference: Option<&'a [DVec3]>,
 }
 
