@@ -6,42 +6,18 @@ use super::CampaignError;
 use super::identity::job_identity;
 use super::spec::{Axis, CampaignSpec, Level};
 use super::toml_path::{merge, set_path};
-use crate::scenario::Scenario;
-use serde::{Deserialize, Serialize};
+use crate::scenario::{Scenario, StageKind};
 use toml::{Table, Value};
 
-/// The kind of a job: the one stage its scenario runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum JobKind {
-    /// Prepare a sample of a density.
-    Prepare,
-    /// Consolidate a prepared sample at a pressure.
-    Consolidate,
-    /// A triaxial test at a suction, from a consolidated sample.
-    Triaxial,
-    /// A desaturation test at a net stress, from a consolidated sample.
-    Desaturation,
-}
+/// A job runs one stage: its kind is the stage's.
+pub type JobKind = StageKind;
 
-impl JobKind {
-    /// The stage type in a scenario file and the word in job names.
-    pub fn name(self) -> &'static str {
-        match self {
-            JobKind::Prepare => "prepare",
-            JobKind::Consolidate => "consolidate",
-            JobKind::Triaxial => "triaxial",
-            JobKind::Desaturation => "desaturation",
-        }
-    }
-
-    /// Depth in the job tree: preparation 1, consolidation 2, tests 3.
-    pub fn level(self) -> usize {
-        match self {
-            JobKind::Prepare => 1,
-            JobKind::Consolidate => 2,
-            JobKind::Triaxial | JobKind::Desaturation => 3,
-        }
+/// Depth of a job in the job tree: preparation 1, consolidation 2, tests 3.
+pub fn level(kind: JobKind) -> usize {
+    match kind {
+        JobKind::Prepare => 1,
+        JobKind::Consolidate => 2,
+        JobKind::Triaxial | JobKind::Desaturation => 3,
     }
 }
 
@@ -231,8 +207,8 @@ impl Builder<'_> {
             let axis = &self.axes[a];
             let value = axis.values[v].clone();
             match axis.stage() {
-                Some(k) if k == kind.name() => {
-                    let field = &axis.path[k.len() + 1..];
+                Some(k) if k == kind => {
+                    let field = &axis.path[k.as_str().len() + 1..];
                     set_path(&mut stage, field, value);
                 }
                 Some(_) => {}
@@ -249,7 +225,7 @@ impl Builder<'_> {
                 Value::String(format!("../{}", self.jobs[p].name)),
             );
         }
-        stage.insert("type".into(), Value::String(kind.name().into()));
+        stage.insert("type".into(), Value::String(kind.as_str().into()));
         t.insert("stages".into(), Value::Array(vec![Value::Table(stage)]));
         t
     }
@@ -266,8 +242,8 @@ impl Builder<'_> {
                 "job {name}: {}",
                 e.to_string()
                     .replace(&format!("{origin}: "), "")
-                    .replace("stages[0].", &format!("{}.", kind.name()))
-                    .replace("stages[0]", kind.name())
+                    .replace("stages[0].", &format!("{}.", kind.as_str()))
+                    .replace("stages[0]", kind.as_str())
             ),
         })
     }
@@ -548,7 +524,7 @@ impl Plan {
     pub fn levels(&self) -> Vec<Vec<usize>> {
         let mut out = vec![Vec::new(); 3];
         for (k, j) in self.jobs.iter().enumerate() {
-            out[j.kind.level() - 1].push(k);
+            out[level(j.kind) - 1].push(k);
         }
         out.retain(|l| !l.is_empty());
         out

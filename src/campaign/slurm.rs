@@ -120,7 +120,7 @@ fn level_arrays(s: &mut String, plan: &Plan, estimate: &Estimate, levels: &[Vec<
         let _ = writeln!(
             s,
             "# Level {level}: {}.",
-            names[plan.jobs[jobs[0]].kind.level() - 1]
+            names[super::plan::level(plan.jobs[jobs[0]].kind) - 1]
         );
         let _ = writeln!(
             s,

@@ -3,7 +3,7 @@
 
 use super::CampaignError;
 use super::toml_path::{get_path, merge, set_path};
-use crate::scenario::{Desaturation, Scenario};
+use crate::scenario::{Desaturation, Scenario, StageKind};
 use crate::units::{Dimension, parse_quantity};
 use std::path::{Path, PathBuf};
 use toml::{Table, Value};
@@ -34,11 +34,9 @@ pub struct Axis {
 impl Axis {
     /// The stage kind the path addresses (`prepare`, `consolidate`, `triaxial`), or None for a scenario
     /// section.
-    pub fn stage(&self) -> Option<&str> {
+    pub fn stage(&self) -> Option<StageKind> {
         let first = self.path.split('.').next().unwrap_or_default();
-        ["prepare", "consolidate", "triaxial"]
-            .into_iter()
-            .find(|k| *k == first)
+        MATRIX_STAGES.into_iter().find(|k| k.as_str() == first)
     }
 }
 
@@ -96,13 +94,20 @@ pub struct CampaignSpec {
     pub desaturation: Option<DesatSpec>,
 }
 
+/// The stages whose fields a campaign's templates and matrix axes set.
+const MATRIX_STAGES: [StageKind; 3] = [
+    StageKind::Prepare,
+    StageKind::Consolidate,
+    StageKind::Triaxial,
+];
+
 const TOP_KEYS: [&str; 8] = [
     "name",
     "base",
-    "prepare",
-    "consolidate",
-    "triaxial",
-    "desaturation",
+    StageKind::Prepare.as_str(),
+    StageKind::Consolidate.as_str(),
+    StageKind::Triaxial.as_str(),
+    StageKind::Desaturation.as_str(),
     "densities",
     "matrix",
 ];
@@ -113,11 +118,11 @@ const SECTIONS: [(&str, Level); 9] = [
     ("material", Level::Prepare),
     ("dem", Level::Prepare),
     ("output", Level::Prepare),
-    ("prepare", Level::Prepare),
-    ("consolidate", Level::Consolidate),
+    (StageKind::Prepare.as_str(), Level::Prepare),
+    (StageKind::Consolidate.as_str(), Level::Consolidate),
     ("capillary", Level::Test),
     ("pm", Level::Test),
-    ("triaxial", Level::Test),
+    (StageKind::Triaxial.as_str(), Level::Test),
 ];
 
 /// Fields the campaign sets itself, with the key that sets them.
@@ -209,17 +214,18 @@ impl CampaignSpec {
         let (mut base, base_dir) = read_base(&top, origin, dir)?;
         let mut templates = take_templates(&mut base, origin)?;
         check_base(&mut base, origin, &base_dir)?;
-        for kind in ["prepare", "consolidate", "triaxial"] {
+        for stage in MATRIX_STAGES {
+            let kind = stage.as_str();
             if let Some(v) = top.get(kind) {
                 let t = table(origin, kind, v)?;
                 for k in t.keys() {
                     check_generated(origin, &format!("{kind}.{k}"), &format!("{kind}.{k}"))?;
                 }
-                merge(templates.slot(kind), t);
+                merge(templates.slot(stage), t);
             }
         }
 
-        let desaturation = match top.get("desaturation") {
+        let desaturation = match top.get(StageKind::Desaturation.as_str()) {
             Some(v) => Some(parse_desaturation(origin, v, &mut templates.desaturation)?),
             None => None,
         };
@@ -300,18 +306,19 @@ fn take_templates(base: &mut Table, origin: &str) -> Result<Templates, CampaignE
         let mut seen = Vec::new();
         for (k, st) in list.iter().enumerate() {
             let mut st = table(origin, &format!("base stages[{k}]"), st)?.clone();
+            // The base was read as a scenario before: every stage has a known `type`.
             let kind = st
                 .remove("type")
-                .and_then(|v| v.as_str().map(str::to_string))
-                .unwrap_or_default();
+                .and_then(|v| v.as_str().and_then(StageKind::from_name))
+                .ok_or_else(|| invalid(origin, format!("base stages[{k}]: no known `type`")))?;
             if seen.contains(&kind) {
                 return Err(invalid(
                     origin,
                     format!("base: two `{kind}` stages; a campaign takes one template per kind"),
                 ));
             }
-            seen.push(kind.clone());
-            *templates.slot(&kind) = st;
+            seen.push(kind);
+            *templates.slot(kind) = st;
         }
     }
     Ok(templates)
@@ -355,7 +362,7 @@ fn parse_desaturation(
     v: &Value,
     template: &mut Table,
 ) -> Result<DesatSpec, CampaignError> {
-    let mut t = table(origin, "desaturation", v)?.clone();
+    let mut t = table(origin, StageKind::Desaturation.as_str(), v)?.clone();
     let density = match t.remove("density") {
         None => "dense".to_string(),
         Some(Value::String(s)) => s,
@@ -418,12 +425,12 @@ fn parse_densities(top: &Table, origin: &str) -> Result<Vec<(String, Table)>, Ca
 }
 
 impl Templates {
-    fn slot(&mut self, kind: &str) -> &mut Table {
+    fn slot(&mut self, kind: StageKind) -> &mut Table {
         match kind {
-            "prepare" => &mut self.prepare,
-            "consolidate" => &mut self.consolidate,
-            "triaxial" => &mut self.triaxial,
-            _ => &mut self.desaturation,
+            StageKind::Prepare => &mut self.prepare,
+            StageKind::Consolidate => &mut self.consolidate,
+            StageKind::Triaxial => &mut self.triaxial,
+            StageKind::Desaturation => &mut self.desaturation,
         }
     }
 }
@@ -572,7 +579,7 @@ fn parse_axis(origin: &str, path: String, v: &Value) -> Result<Axis, CampaignErr
     let first = path.split('.').next().unwrap_or_default();
     let level = match SECTIONS.iter().find(|(s, _)| *s == first) {
         Some((_, l)) => *l,
-        None if first == "desaturation" => {
+        None if first == StageKind::Desaturation.as_str() => {
             return Err(invalid(
                 origin,
                 format!(

@@ -1,106 +1,151 @@
 //! What a run records beyond the cheap monitors: the snapshot with its capillary interfaces, the model.md §6
 //! analysis of it, the degree of saturation from the pore-morphology method, and the rows built from them.
 
+use super::protocol::shared::Frame;
 use super::run::{Run, RunError};
 use super::series::SeriesRow;
+use super::table::{Exp, csv_text, exp};
 use crate::analysis::{Analysis, AnalysisOptions, analyse};
 use crate::geometry::{Aabb, Packing};
 use crate::pore::{Access, FaceBoundary, PmOptions, drainage_curve};
 use crate::scenario::PmWalls;
 use crate::snapshot::Snapshot;
 use serde::{Deserialize, Serialize};
-use std::fmt::Write as _;
 
 /// One equilibrated suction step of a desaturation test (`desaturation.csv`, model.md §5.3).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct DesatRow {
+    /// DEM step at which the suction step was equilibrated.
     pub step: u64,
+    /// Suction (Pa).
     pub suction: f64,
+    /// Volumetric strain since the start of the test, compression positive.
     pub volumetric_strain: f64,
+    /// Void ratio of the box.
     pub void_ratio: f64,
+    /// Degree of saturation by pore morphology (None without PM).
     pub sr: Option<f64>,
+    /// Sr comes from the van Genuchten fit (r < 2h).
     pub sr_extrapolated: bool,
+    /// Mean capillary force magnitude (N).
     pub capillary_force_mean: f64,
+    /// Grains whose caps cover them; every grain at s = 0 (saturated).
     pub n_fully_wetted: usize,
+    /// Grains without caps; none at s = 0 (saturated).
     pub n_dry: usize,
+    /// Liquid bridges.
     pub n_bridges: usize,
+    /// Bridges of the hemisphere model.
     pub n_hemisphere: usize,
+    /// Bridges of the toroidal model.
     pub n_toroidal: usize,
+    /// Ruptured bridges.
     pub n_ruptured: usize,
+    /// Bridges where the toroidal model fell back to the hemisphere.
     pub n_hemisphere_fallback: usize,
+    /// Mean contact stress p^c (Pa, model.md §6).
     pub mean_contact_stress: f64,
+    /// Mean capillary stress p^cap (Pa).
     pub mean_capillary_stress: f64,
+    /// χ from the contact stress.
     pub chi: Option<f64>,
+    /// χ from the capillary stress.
     pub chi_cap: Option<f64>,
+    /// Coordination number Z.
     pub z: f64,
+    /// Coordination number with wall contacts, Z_w.
     pub z_w: f64,
+    /// Mechanical coordination number Z_m.
     pub z_m: f64,
+    /// Wetted area by the capillary model (m²).
     pub wetted_area: f64,
     /// Wetted area by the pore-morphology method (m²).
     pub wetted_area_pm: Option<f64>,
 }
 
-pub const DESAT_COLUMNS: &str = "suction,volumetric_strain,void_ratio,sr,sr_extrapolated,capillary_force_mean,n_fully_wetted,n_dry,n_bridges,n_hemisphere,n_toroidal,n_ruptured,n_hemisphere_fallback,mean_contact_stress,mean_capillary_stress,chi,chi_cap,z,z_w,z_m,wetted_area,wetted_area_pm,step";
+/// A line of `desaturation.csv`: its fields are the columns, in order.
+#[derive(Serialize)]
+struct DesatLine {
+    suction: Exp,
+    volumetric_strain: Exp,
+    void_ratio: Exp,
+    sr: Option<Exp>,
+    sr_extrapolated: bool,
+    capillary_force_mean: Exp,
+    n_fully_wetted: usize,
+    n_dry: usize,
+    n_bridges: usize,
+    n_hemisphere: usize,
+    n_toroidal: usize,
+    n_ruptured: usize,
+    n_hemisphere_fallback: usize,
+    mean_contact_stress: Exp,
+    mean_capillary_stress: Exp,
+    chi: Option<Exp>,
+    chi_cap: Option<Exp>,
+    z: Exp,
+    z_w: Exp,
+    z_m: Exp,
+    wetted_area: Exp,
+    wetted_area_pm: Option<Exp>,
+    step: u64,
+}
 
-fn opt(v: Option<f64>) -> String {
-    v.map(|x| format!("{x:e}")).unwrap_or_default()
+impl From<&DesatRow> for DesatLine {
+    fn from(r: &DesatRow) -> Self {
+        DesatLine {
+            suction: Exp(r.suction),
+            volumetric_strain: Exp(r.volumetric_strain),
+            void_ratio: Exp(r.void_ratio),
+            sr: exp(r.sr),
+            sr_extrapolated: r.sr_extrapolated,
+            capillary_force_mean: Exp(r.capillary_force_mean),
+            n_fully_wetted: r.n_fully_wetted,
+            n_dry: r.n_dry,
+            n_bridges: r.n_bridges,
+            n_hemisphere: r.n_hemisphere,
+            n_toroidal: r.n_toroidal,
+            n_ruptured: r.n_ruptured,
+            n_hemisphere_fallback: r.n_hemisphere_fallback,
+            mean_contact_stress: Exp(r.mean_contact_stress),
+            mean_capillary_stress: Exp(r.mean_capillary_stress),
+            chi: exp(r.chi),
+            chi_cap: exp(r.chi_cap),
+            z: Exp(r.z),
+            z_w: Exp(r.z_w),
+            z_m: Exp(r.z_m),
+            wetted_area: Exp(r.wetted_area),
+            wetted_area_pm: exp(r.wetted_area_pm),
+            step: r.step,
+        }
+    }
 }
 
 /// `desaturation.csv` text.
 pub fn desaturation_csv(rows: &[DesatRow]) -> String {
-    let mut s = String::from(DESAT_COLUMNS);
-    s.push('\n');
-    for r in rows {
-        let _ = writeln!(
-            s,
-            "{:e},{:e},{:e},{},{},{:e},{},{},{},{},{},{},{},{:e},{:e},{},{},{:e},{:e},{:e},{:e},{},{}",
-            r.suction,
-            r.volumetric_strain,
-            r.void_ratio,
-            opt(r.sr),
-            r.sr_extrapolated,
-            r.capillary_force_mean,
-            r.n_fully_wetted,
-            r.n_dry,
-            r.n_bridges,
-            r.n_hemisphere,
-            r.n_toroidal,
-            r.n_ruptured,
-            r.n_hemisphere_fallback,
-            r.mean_contact_stress,
-            r.mean_capillary_stress,
-            opt(r.chi),
-            opt(r.chi_cap),
-            r.z,
-            r.z_w,
-            r.z_m,
-            r.wetted_area,
-            opt(r.wetted_area_pm),
-            r.step
-        );
-    }
-    s
+    csv_text(
+        rows.iter().map(DesatLine::from),
+        DesatLine::from(&DesatRow::default()),
+    )
 }
 
 /// Degree of saturation from the pore-morphology method at one suction (model.md §4).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Saturation {
+    /// Degree of saturation.
     pub sr: f64,
+    /// Sr comes from the van Genuchten fit (r < 2h).
     pub extrapolated: bool,
+    /// Wetted area of the pore-morphology surface samples (m²; NaN at s = 0).
     pub wetted_area: f64,
 }
 
 impl Run {
-    /// The state now, with the interfaces behind the held capillary forces.
-    pub fn snapshot(&mut self) -> Result<Snapshot, RunError> {
-        let axis = self.loading_axis();
+    /// The state now, seen from `frame`, with the interfaces behind the held capillary forces.
+    pub(crate) fn snapshot(&mut self, frame: Frame) -> Result<Snapshot, RunError> {
         let suction = self.coupling.suction;
-        let reference = if self.displacement_ref.len() == self.world.len() {
-            Some(self.displacement_ref.as_slice())
-        } else {
-            None
-        };
-        let mut snap = self.world.snapshot(reference, axis, suction);
+        let reference = frame.reference.filter(|r| r.len() == self.world.len());
+        let mut snap = self.world.snapshot(reference, frame.axis, suction);
         snap.capillary = self
             .coupling
             .result(&self.world)
@@ -109,24 +154,20 @@ impl Run {
         Ok(snap)
     }
 
-    pub fn loading_axis(&self) -> usize {
-        self.scenario.dem.loading_axis.index()
-    }
-
     /// Snapshot and its analysis.
-    pub fn analysed(&mut self) -> Result<(Snapshot, Analysis), RunError> {
-        let snap = self.snapshot()?;
+    pub(crate) fn analysed(&mut self, frame: Frame) -> Result<(Snapshot, Analysis), RunError> {
+        let snap = self.snapshot(frame)?;
         let a = analyse(&snap, &AnalysisOptions::default());
         Ok((snap, a))
     }
 
     /// Sr by the pore-morphology method on the current packing and walls (model.md §4), if enabled.
     pub fn saturation(&self) -> Result<Option<Saturation>, RunError> {
-        let s = self.coupling.suction;
+        let suction = self.coupling.suction;
         if !self.scenario.pm.enabled {
             return Ok(None);
         }
-        if s == 0.0 {
+        if suction == 0.0 {
             return Ok(Some(Saturation {
                 sr: 1.0,
                 extrapolated: false,
@@ -154,11 +195,11 @@ impl Run {
         let curve = drainage_curve(
             &packing,
             &bounds,
-            &[s],
+            &[suction],
             self.coupling.options.surface_tension,
             &opts,
         )
-        .map_err(|e| RunError::Other(format!("pore morphology at s = {s} Pa: {e}")))?;
+        .map_err(|e| RunError::Other(format!("pore morphology at s = {suction} Pa: {e}")))?;
         let step = &curve.steps[0];
         Ok(Some(Saturation {
             sr: step.sr,

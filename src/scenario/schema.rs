@@ -6,16 +6,23 @@ use crate::dem::{ContactLaw, LawParamSet};
 use crate::units::{Density, Length, Pressure, Rate, SurfaceTension, Time};
 use serde::{Deserialize, Serialize};
 
+/// A scenario: the sample, the model's settings and the stages of the protocol.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Scenario {
     /// A short name for reports.
     pub name: String,
+    /// The particles.
     pub sample: Sample,
+    /// Solid and contact properties.
     pub material: Material,
+    /// Integration and neighbour search.
     pub dem: Dem,
+    /// Capillary forces.
     pub capillary: Capillary,
+    /// The pore-morphology method.
     pub pm: Pm,
+    /// What is written and how often.
     pub output: Output,
     /// The protocol: stages run in order.
     pub stages: Vec<Stage>,
@@ -44,6 +51,7 @@ pub struct Sample {
     pub n: usize,
     /// Particle-size distribution: (diameter, percent passing by mass), diameters increasing.
     pub psd: Vec<(Length, f64)>,
+    /// Seed of the random cloud.
     pub seed: u64,
     /// Porosity of the random cloud the spheres are placed in before compression.
     pub initial_porosity: f64,
@@ -231,13 +239,17 @@ impl<'de> Deserialize<'de> for Material {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Axis {
+    /// x.
     X,
+    /// y.
     #[default]
     Y,
+    /// z.
     Z,
 }
 
 impl Axis {
+    /// The axis as 0, 1, 2.
     pub fn index(self) -> usize {
         match self {
             Axis::X => 0,
@@ -289,8 +301,10 @@ impl Default for Dem {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum UpdateMode {
+    /// Every `update_interval` steps.
     #[default]
     Interval,
+    /// When bridge gaps have changed (model.md §3.7), at least every `update_interval` steps.
     Adaptive,
 }
 
@@ -300,14 +314,23 @@ pub enum UpdateMode {
 pub struct Capillary {
     /// Suction held by stages that do not set their own (0 = saturated: no capillary force).
     pub suction: Pressure,
+    /// Surface tension γ of water.
     pub surface_tension: SurfaceTension,
+    /// Points of the cap lattice (odd, at least 101).
     pub lattice: usize,
+    /// How wetted areas are integrated.
     pub integration: Integration,
+    /// What a bridge without a toroidal solution becomes.
     pub no_toroidal_root: NoToroidalRoot,
+    /// Which cap a contact line belongs to.
     pub line_cap: LineCap,
+    /// Whether capillary torques act.
     pub torque: TorqueMode,
+    /// When capillary forces are recomputed.
     pub update: UpdateMode,
+    /// Most steps between two updates.
     pub update_interval: u64,
+    /// f of the adaptive criterion (model.md §3.7).
     pub adaptive_fraction: f64,
 }
 
@@ -332,8 +355,10 @@ impl Default for Capillary {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum PmWalls {
+    /// The faces are solid walls.
     #[default]
     Solid,
+    /// The faces are open.
     Open,
 }
 
@@ -346,6 +371,7 @@ pub struct Pm {
     /// Voxel size; default R_min/6.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub voxel: Option<Length>,
+    /// What the box faces are to the grid.
     pub walls: PmWalls,
     /// `"none"` or `"faces=x-,x+,..."` (gas inlets for access limitation).
     pub access: String,
@@ -387,47 +413,119 @@ impl Default for Output {
     }
 }
 
-/// One stage of the protocol (model.md §5.5). Read by hand (see `Deserialize` below) so that an error inside a
+/// One stage of the protocol (model.md §5.5). Read by hand (see `Stage::from_table`) so that an error inside a
 /// stage names its field.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum Stage {
+    /// Isotropic compression of the random cloud (model.md §5.2).
     Prepare(Prepare),
+    /// Isotropic (re)consolidation to a pressure.
     Consolidate(Consolidate),
+    /// Drying (or wetting) at constant net stress (model.md §5.3).
     Desaturation(Desaturation),
+    /// Suction-controlled drained triaxial compression (model.md §5.4).
     Triaxial(Triaxial),
 }
 
-/// Marks the path of an error inside a stage, so that `Scenario::from_toml` can join it to the stage's.
-pub(crate) const INNER_PATH: &str = "\u{1}path=";
+/// The kinds of stage, named as a scenario's `type`, a campaign's job kinds and the `stage` column of
+/// `series.csv` name them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StageKind {
+    /// `prepare`: see [`Prepare`].
+    Prepare,
+    /// `consolidate`: see [`Consolidate`].
+    Consolidate,
+    /// `desaturation`: see [`Desaturation`].
+    Desaturation,
+    /// `triaxial`: see [`Triaxial`].
+    Triaxial,
+}
 
-impl<'de> Deserialize<'de> for Stage {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        use serde::de::Error;
-        let mut table = toml::Table::deserialize(d)?;
-        let kinds = "prepare, consolidate, desaturation, triaxial";
-        let kind = table
-            .remove("type")
-            .ok_or_else(|| D::Error::custom(format!("missing field `type` (one of {kinds})")))?;
-        let kind = kind
-            .as_str()
-            .ok_or_else(|| {
-                D::Error::custom(format!(
-                    "{INNER_PATH}type\u{1}`type` must be a string (one of {kinds})"
-                ))
-            })?
-            .to_string();
-        fn inner<T: serde::de::DeserializeOwned>(table: toml::Table) -> Result<T, String> {
+impl StageKind {
+    /// Every kind, in the order messages list them.
+    pub const ALL: [StageKind; 4] = [
+        StageKind::Prepare,
+        StageKind::Consolidate,
+        StageKind::Desaturation,
+        StageKind::Triaxial,
+    ];
+
+    /// The name a scenario file gives the kind.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            StageKind::Prepare => "prepare",
+            StageKind::Consolidate => "consolidate",
+            StageKind::Desaturation => "desaturation",
+            StageKind::Triaxial => "triaxial",
+        }
+    }
+
+    /// The kind named `name`, if any.
+    pub fn from_name(name: &str) -> Option<StageKind> {
+        Self::ALL.into_iter().find(|k| k.as_str() == name)
+    }
+
+    /// Every name, comma-separated, for messages.
+    pub fn names() -> String {
+        Self::ALL.map(StageKind::as_str).join(", ")
+    }
+}
+
+impl std::fmt::Display for StageKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// An error inside one stage's table.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}{message}", field.as_ref().map(|f| format!("field `{f}`: ")).unwrap_or_default())]
+pub struct StageError {
+    /// Path of the field inside the stage (None: the stage itself, e.g. its `type` is missing).
+    pub field: Option<String>,
+    /// Why the field was refused.
+    pub message: String,
+}
+
+impl StageError {
+    fn at(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            field: Some(field.into()),
+            message: message.into(),
+        }
+    }
+}
+
+impl Stage {
+    /// Read one stage from its table, naming the field of an error inside it.
+    pub fn from_table(mut table: toml::Table) -> Result<Stage, StageError> {
+        let kinds = StageKind::names();
+        let kind = table.remove("type").ok_or_else(|| StageError {
+            field: None,
+            message: format!("missing field `type` (one of {kinds})"),
+        })?;
+        let name = kind.as_str().ok_or_else(|| {
+            StageError::at("type", format!("`type` must be a string (one of {kinds})"))
+        })?;
+        let kind = StageKind::from_name(name).ok_or_else(|| {
+            StageError::at(
+                "type",
+                format!("unknown stage type `{name}` (one of {kinds})"),
+            )
+        })?;
+        fn inner<T: serde::de::DeserializeOwned>(table: toml::Table) -> Result<T, StageError> {
             serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
-                let path = e.path().to_string();
-                format!("{INNER_PATH}{path}\u{1}{}", e.into_inner())
+                let field = e.path().to_string();
+                StageError::at(field, e.into_inner().to_string())
             })
         }
-        match kind.as_str() {
-            "prepare" => inner(table).map(Stage::Prepare),
-            "consolidate" => inner(table).map(Stage::Consolidate),
-            "desaturation" => inner(table).map(Stage::Desaturation),
-            "triaxial" => {
+        match kind {
+            StageKind::Prepare => inner(table).map(Stage::Prepare),
+            StageKind::Consolidate => inner(table).map(Stage::Consolidate),
+            StageKind::Desaturation => inner(table).map(Stage::Desaturation),
+            StageKind::Triaxial => {
                 let explicit = table.contains_key("snapshots");
                 inner::<Triaxial>(table).map(|mut t| {
                     // The default snapshot strains stop at the test's end: a shorter test is not refused for them.
@@ -438,36 +536,54 @@ impl<'de> Deserialize<'de> for Stage {
                     Stage::Triaxial(t)
                 })
             }
-            other => Err(format!(
-                "{INNER_PATH}type\u{1}unknown stage type `{other}` (one of {kinds})"
-            )),
         }
-        .map_err(D::Error::custom)
+    }
+
+    /// The stage's kind.
+    pub fn kind(&self) -> StageKind {
+        match self {
+            Stage::Prepare(_) => StageKind::Prepare,
+            Stage::Consolidate(_) => StageKind::Consolidate,
+            Stage::Desaturation(_) => StageKind::Desaturation,
+            Stage::Triaxial(_) => StageKind::Triaxial,
+        }
+    }
+
+    /// The stage's stop criteria.
+    pub fn stop(&self) -> Equilibrium {
+        match self {
+            Stage::Prepare(p) => p.stop(),
+            Stage::Consolidate(c) => c.stop(),
+            Stage::Desaturation(d) => d.stop(),
+            Stage::Triaxial(t) => t.stop(),
+        }
     }
 }
 
-impl Stage {
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Stage::Prepare(_) => "prepare",
-            Stage::Consolidate(_) => "consolidate",
-            Stage::Desaturation(_) => "desaturation",
-            Stage::Triaxial(_) => "triaxial",
-        }
+/// Outside `Scenario::from_toml` (which names the field of an error inside a stage from `Stage::from_table`), a
+/// stage's error is its message.
+impl<'de> Deserialize<'de> for Stage {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let table = toml::Table::deserialize(d)?;
+        Stage::from_table(table).map_err(serde::de::Error::custom)
     }
 }
 
 /// Stop criteria shared by equilibrium stages (model.md §5.2, 3.7).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Equilibrium {
+    /// Relative tolerance of every stress-controlled pair's mean stress.
     pub stress_tolerance: f64,
+    /// Unbalanced force ratio below which the state is quasi-static.
     pub ufr_tolerance: f64,
+    /// Give up (with an error) after this many steps.
     pub max_steps: u64,
 }
 
 macro_rules! stop_criteria {
     ($($t:ty),*) => {$(
         impl $t {
+            /// The stage's stop criteria.
             pub fn stop(&self) -> Equilibrium {
                 Equilibrium {
                     stress_tolerance: self.stress_tolerance,
@@ -484,6 +600,7 @@ stop_criteria!(Prepare, Consolidate, Desaturation, Triaxial);
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Prepare {
+    /// Isotropic pressure of the compression.
     pub pressure: Pressure,
     /// μ of stage 1 (0.001 → dense, 1.0 → loose).
     pub friction_prep: f64,
@@ -523,10 +640,13 @@ impl Default for Prepare {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Consolidate {
+    /// Isotropic pressure.
     pub pressure: Pressure,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// μ (default: the material's).
     pub friction: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// Local damping α (default: the material's).
     pub damping: Option<f64>,
     /// Relative tolerance of every stress-controlled pair's mean stress.
     pub stress_tolerance: f64,
@@ -563,12 +683,15 @@ pub fn paper_suctions() -> Vec<Pressure> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Desaturation {
+    /// Net stress on every wall pair.
     pub net_stress: Pressure,
     /// Suction steps, in order (drying, wetting or cycles).
     pub suctions: Vec<Pressure>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// μ (default: the material's).
     pub friction: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// Local damping α (default: the material's).
     pub damping: Option<f64>,
     /// Write a snapshot (packing, forces, VTK) at every suction step.
     pub snapshots: bool,
@@ -612,7 +735,9 @@ pub enum SuctionPath {
 pub struct Triaxial {
     /// Net confining stress on the lateral pairs.
     pub sigma3: Pressure,
+    /// Suction of the test.
     pub suction: Pressure,
+    /// How the suction is reached before shearing.
     pub suction_path: SuctionPath,
     /// Loading axis (default: `dem.loading_axis`).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -622,6 +747,7 @@ pub struct Triaxial {
     /// Axial strain rate instead of `strain_per_step`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub strain_rate: Option<Rate>,
+    /// Axial strain at which the test ends.
     pub target_axial_strain: f64,
     /// Steps between rows of `series.csv` during shear (default: `output.series_every`).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -629,8 +755,10 @@ pub struct Triaxial {
     /// Axial strains at which snapshots are written (default 0, 2 % and 20 %, those up to `target_axial_strain`).
     pub snapshots: Vec<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// μ (default: the material's).
     pub friction: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// Local damping α (default: the material's).
     pub damping: Option<f64>,
     /// Equilibrium criteria of the suction path before shearing: relative tolerance of every stress-controlled pair's mean stress.
     pub stress_tolerance: f64,
