@@ -1,6 +1,9 @@
 //! One full capillary update (neighbours, caps, isolation, toroidal bridges, lattice integration, model.md §3) on
 //! a 1956-sphere part of the dense reference packing, P = 4001, at 20, 50 and 100 kPa.
 
+// criterion_group! defines a public function without a doc comment.
+#![allow(missing_docs)]
+
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::path::Path;
 use unsatdem::capillary::{CapillaryModel, CapillaryOptions};

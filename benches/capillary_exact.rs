@@ -12,6 +12,9 @@
 //! - `UNSATDEM_EXACT_ERRORS=1`: the lattice's force error against the exact mode (median, 90th
 //!   percentile, max over particles) for P = 1001, 4001, 16001 at 20, 50, 100 kPa, as a markdown table.
 
+// criterion_group! defines a public function without a doc comment.
+#![allow(missing_docs)]
+
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::Instant;

@@ -3,6 +3,9 @@
 //! workload's stiffness, friction, damping and time step. The side-by-side figures against the peers come
 //! from `unsatdem bench` (see BENCHMARKS.md); these benches track the pieces from commit to commit.
 
+// criterion_group! defines a public function without a doc comment.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::DVec3;
 use rand::{Rng, SeedableRng};

@@ -3,6 +3,9 @@
 //! distance transform alone. The side-by-side comparison with PoreSpy is `scripts/porespy_bench.py`; the
 //! 10,000-sphere curve is timed with the `pm` command (see BENCHMARKS.md).
 
+// criterion_group! defines a public function without a doc comment.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::DVec3;
 use std::hint::black_box;

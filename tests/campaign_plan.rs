@@ -221,112 +221,173 @@ fn refused(text: &str, what: &str) {
     assert!(!out.exists(), "{what}: the output folder was created");
 }
 
+/// A campaign file with the given matrix axes (TOML arrays) and extra matrix lines, 100 grains.
+fn matrix_file(density: &str, sigma3: &str, suction: &str, extra: &str) -> String {
+    format!(
+        "[base.sample]\nn = 100\n[matrix]\ndensity = {density}\nsigma3 = {sigma3}\nsuction = {suction}\n{extra}"
+    )
+}
+
+const OK_DENSITY: &str = "[\"dense\"]";
+const OK_SIGMA3: &str = "[\"10 kPa\"]";
+const OK_SUCTION: &str = "[0, \"40 kPa\"]";
+
 #[test]
-fn bad_campaign_files_are_refused_before_any_job_starts() {
-    let m = |density: &str, sigma3: &str, suction: &str, extra: &str| {
-        format!(
-            "[base.sample]\nn = 100\n[matrix]\ndensity = {density}\nsigma3 = {sigma3}\nsuction = {suction}\n{extra}"
-        )
-    };
-    let ok_d = "[\"dense\"]";
-    let ok_s3 = "[\"10 kPa\"]";
-    let ok_s = "[0, \"40 kPa\"]";
+fn empty_matrix_axes_are_refused() {
     // Empty axes.
-    refused(&m("[]", ok_s3, ok_s, ""), "matrix.density");
-    refused(&m(ok_d, "[]", ok_s, ""), "matrix.sigma3");
     refused(
-        &m(ok_d, ok_s3, ok_s, "capillary.update_interval = []"),
-        "matrix.capillary.update_interval",
-    );
-    // Duplicate values, also when written differently.
-    refused(
-        &m("[\"dense\", \"dense\"]", ok_s3, ok_s, ""),
+        &matrix_file("[]", OK_SIGMA3, OK_SUCTION, ""),
         "matrix.density",
     );
-    refused(&m(ok_d, "[\"100 kPa\", 100000]", ok_s, ""), "matrix.sigma3");
     refused(
-        &m(ok_d, ok_s3, "[\"40kPa\", \"40 kPa\"]", ""),
+        &matrix_file(OK_DENSITY, "[]", OK_SUCTION, ""),
+        "matrix.sigma3",
+    );
+    refused(
+        &matrix_file(
+            OK_DENSITY,
+            OK_SIGMA3,
+            OK_SUCTION,
+            "capillary.update_interval = []",
+        ),
+        "matrix.capillary.update_interval",
+    );
+}
+
+#[test]
+fn duplicate_axis_values_are_refused_also_when_written_differently() {
+    // Duplicate values, also when written differently.
+    refused(
+        &matrix_file("[\"dense\", \"dense\"]", OK_SIGMA3, OK_SUCTION, ""),
+        "matrix.density",
+    );
+    refused(
+        &matrix_file(OK_DENSITY, "[\"100 kPa\", 100000]", OK_SUCTION, ""),
+        "matrix.sigma3",
+    );
+    refused(
+        &matrix_file(OK_DENSITY, OK_SIGMA3, "[\"40kPa\", \"40 kPa\"]", ""),
         "matrix.suction",
     );
     refused(
-        &m(
-            ok_d,
-            ok_s3,
-            ok_s,
+        &matrix_file(
+            OK_DENSITY,
+            OK_SIGMA3,
+            OK_SUCTION,
             "capillary.update_interval = [2000, 2000]",
         ),
         "matrix.capillary.update_interval",
     );
     refused(
-        &m(
-            ok_d,
-            ok_s3,
-            ok_s,
+        &matrix_file(
+            OK_DENSITY,
+            OK_SIGMA3,
+            OK_SUCTION,
             "triaxial.strain_per_step = [1e-6, 0.000001]",
         ),
         "matrix.triaxial.strain_per_step",
     );
+}
+
+#[test]
+fn unknown_campaign_fields_and_keys_are_refused() {
     // Unknown fields and keys.
     refused(
-        &m(ok_d, ok_s3, ok_s, "capillary.update_intervl = [1, 2]"),
+        &matrix_file(
+            OK_DENSITY,
+            OK_SIGMA3,
+            OK_SUCTION,
+            "capillary.update_intervl = [1, 2]",
+        ),
         "update_intervl",
     );
     refused(
-        &m(ok_d, ok_s3, ok_s, "nonsense.x = [1, 2]"),
+        &matrix_file(OK_DENSITY, OK_SIGMA3, OK_SUCTION, "nonsense.x = [1, 2]"),
         "matrix.nonsense.x",
     );
     refused(
         &format!(
             "{}[triaxial]\nstrain_per_stp = 1e-6\n",
-            m(ok_d, ok_s3, ok_s, "")
+            matrix_file(OK_DENSITY, OK_SIGMA3, OK_SUCTION, "")
         ),
         "triaxial.strain_per_stp",
     );
     refused(
-        &format!("colour = 1\n{}", m(ok_d, ok_s3, ok_s, "")),
+        &format!(
+            "colour = 1\n{}",
+            matrix_file(OK_DENSITY, OK_SIGMA3, OK_SUCTION, "")
+        ),
         "colour",
     );
-    refused(&m("[\"medium\"]", ok_s3, ok_s, ""), "matrix.density[0]");
+    refused(
+        &matrix_file("[\"medium\"]", OK_SIGMA3, OK_SUCTION, ""),
+        "matrix.density[0]",
+    );
     refused(
         "[base.sample]\nnn = 3\n[matrix]\ndensity = [\"dense\"]\nsigma3 = [1]\nsuction = [0]\n",
         "sample.nn",
     );
+}
+
+#[test]
+fn bad_values_are_refused_since_every_generated_job_must_be_a_valid_scenario() {
     // Bad values: every generated job must be a valid scenario.
-    refused(&m(ok_d, ok_s3, "[\"-5 kPa\"]", ""), "matrix.suction[0]");
     refused(
-        &m(ok_d, "[\"10 kPa\", \"0 kPa\"]", ok_s, ""),
+        &matrix_file(OK_DENSITY, OK_SIGMA3, "[\"-5 kPa\"]", ""),
+        "matrix.suction[0]",
+    );
+    refused(
+        &matrix_file(OK_DENSITY, "[\"10 kPa\", \"0 kPa\"]", OK_SUCTION, ""),
         "matrix.sigma3[1]",
     );
     refused(
-        &m(ok_d, ok_s3, ok_s, "capillary.update_interval = [0]"),
+        &matrix_file(
+            OK_DENSITY,
+            OK_SIGMA3,
+            OK_SUCTION,
+            "capillary.update_interval = [0]",
+        ),
         "capillary.update_interval",
     );
     refused(
         &format!(
             "{}[triaxial]\ntarget_axial_strain = 2.0\n",
-            m(ok_d, ok_s3, ok_s, "")
+            matrix_file(OK_DENSITY, OK_SIGMA3, OK_SUCTION, "")
         ),
         "triaxial.target_axial_strain",
     );
     refused(
         &format!(
             "{}[densities.dense]\nfriction_prep = -1\n",
-            m(ok_d, ok_s3, ok_s, "")
+            matrix_file(OK_DENSITY, OK_SIGMA3, OK_SUCTION, "")
         ),
         "prepare.friction_prep",
     );
+}
+
+#[test]
+fn fields_the_campaign_sets_itself_are_refused() {
     // Fields the campaign sets itself.
     refused(
         &format!(
             "{}[triaxial]\nsuction = \"10 kPa\"\n",
-            m(ok_d, ok_s3, ok_s, "")
+            matrix_file(OK_DENSITY, OK_SIGMA3, OK_SUCTION, "")
         ),
         "triaxial.suction",
     );
     refused(
-        &m(ok_d, ok_s3, ok_s, "consolidate.pressure = [1, 2]"),
+        &matrix_file(
+            OK_DENSITY,
+            OK_SIGMA3,
+            OK_SUCTION,
+            "consolidate.pressure = [1, 2]",
+        ),
         "consolidate.pressure",
     );
+}
+
+#[test]
+fn a_campaign_with_nothing_to_run_is_refused() {
     // Nothing to run.
     refused("[base.sample]\nn = 100\n", "nothing to run");
 }

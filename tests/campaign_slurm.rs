@@ -80,9 +80,15 @@ fn export_writes_valid_scenarios_and_a_script_in_dependency_order() {
         );
     }
 
-    // The script: every job once, each after its parent's level; level k depends on level k − 1.
     let script = std::fs::read_to_string(dir.join("campaign.slurm")).unwrap();
-    let lv = levels(&script);
+    let lv = script_in_dependency_order(&script, jobs);
+    submissions_wait_on_their_previous_level(&root, &dir, &lv);
+}
+
+/// The script runs every job once, each after its parent's level, and level k depends on level k − 1;
+/// returns the jobs of each level.
+fn script_in_dependency_order(script: &str, jobs: &[Value]) -> Vec<Vec<String>> {
+    let lv = levels(script);
     let level_of: BTreeMap<String, usize> = lv
         .iter()
         .enumerate()
@@ -99,7 +105,7 @@ fn export_writes_valid_scenarios_and_a_script_in_dependency_order() {
             );
         }
     }
-    let subs = submissions(&script);
+    let subs = submissions(script);
     assert_eq!(subs.len(), lv.len());
     for (k, (level, size, dep)) in subs.iter().enumerate() {
         assert_eq!(*level, k + 1, "levels submitted in order");
@@ -108,7 +114,11 @@ fn export_writes_valid_scenarios_and_a_script_in_dependency_order() {
         assert_eq!(dep, &want, "level {level}");
     }
 
-    // Submitted to a stand-in sbatch: each level waits on the job id the previous submission returned.
+    lv
+}
+
+/// Submitted to a stand-in sbatch, each level waits on the job id the previous submission returned.
+fn submissions_wait_on_their_previous_level(root: &Path, dir: &Path, lv: &[Vec<String>]) {
     let stub = root.join("bin");
     std::fs::create_dir_all(&stub).unwrap();
     let log = root.join("sbatch.log");
@@ -130,7 +140,7 @@ fn export_writes_valid_scenarios_and_a_script_in_dependency_order() {
     );
     ok(std::process::Command::new("bash")
         .arg(dir.join("campaign.slurm"))
-        .current_dir(&root)
+        .current_dir(root)
         .env("PATH", path)
         .env("SBATCH_LOG", &log)
         .env_remove("SLURM_ARRAY_TASK_ID")

@@ -41,7 +41,10 @@ pub enum Outcome {
     /// Stopped by an error, in words.
     Failed(String),
     /// Stopped after this step as `Options::abort` asked; its record still says running, as if killed.
-    Stopped { step: u64 },
+    Stopped {
+        /// The last step the job ran.
+        step: u64,
+    },
     /// Not run: a job it branches from failed.
     Skipped(String),
 }

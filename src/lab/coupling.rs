@@ -86,7 +86,12 @@ pub struct Coupling {
 pub enum CouplingError {
     /// The capillary model failed at this step.
     #[error("capillary update at step {step}: {source}")]
-    Model { step: u64, source: CapillaryError },
+    Model {
+        /// The step of the update.
+        step: u64,
+        /// What the model refused.
+        source: CapillaryError,
+    },
 }
 
 impl Coupling {

@@ -13,10 +13,12 @@ use crate::snapshot::Snapshot;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 
+/// The checkpoint's file name in a run folder.
 pub const CHECKPOINT: &str = "checkpoint.bin";
 
 /// Writes a run's files into its folder.
 pub struct RunDir {
+    /// The run folder.
     pub path: PathBuf,
 }
 
@@ -34,16 +36,19 @@ impl RunDir {
         Ok(dir)
     }
 
+    /// An existing run folder, to resume or read.
     pub fn open(path: &Path) -> Self {
         Self {
             path: path.to_path_buf(),
         }
     }
 
+    /// The run as its last checkpoint left it.
     pub fn load(&self) -> Result<Run, CheckpointError> {
         read_checkpoint(&self.path.join(CHECKPOINT))
     }
 
+    /// Write series.csv, every row recorded so far.
     pub fn write_series(&self, run: &Run) -> std::io::Result<()> {
         write_atomic(
             &self.path.join("series.csv"),
@@ -51,6 +56,7 @@ impl RunDir {
         )
     }
 
+    /// Write packing.csv: the current centres, radii and wall box, in metres.
     pub fn write_packing(&self, run: &Run) -> std::io::Result<()> {
         let w = &run.world;
         let p = Packing {
@@ -69,6 +75,7 @@ impl RunDir {
         )
     }
 
+    /// Write summary.json: the run's state, stage summaries and timings.
     pub fn write_summary(&self, run: &Run) -> std::io::Result<()> {
         let text = serde_json::to_string_pretty(&summary_json(run)).expect("summary serialises");
         write_atomic(&self.path.join("summary.json"), text.as_bytes())
