@@ -9,7 +9,6 @@ pub mod run;
 pub mod series;
 pub mod setup;
 pub mod summary;
-pub mod table;
 
 pub use protocol::{ActiveStage, Flow};
 pub use run::{Control, NoFiles, Run, RunError, RunIo, StopAt, WithProgress};

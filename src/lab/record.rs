@@ -4,12 +4,12 @@
 use super::protocol::shared::Frame;
 use super::run::{Run, RunError};
 use super::series::SeriesRow;
-use super::table::{Exp, csv_text, exp};
 use crate::analysis::{Analysis, AnalysisOptions, analyse};
 use crate::geometry::{Aabb, Packing};
 use crate::pore::{Access, FaceBoundary, PmOptions, drainage_curve};
 use crate::scenario::PmWalls;
 use crate::snapshot::Snapshot;
+use crate::table::{Exp, table_string};
 use serde::{Deserialize, Serialize};
 
 /// One equilibrated suction step of a desaturation test (`desaturation.csv`, model.md §5.3).
@@ -64,7 +64,7 @@ pub struct DesatRow {
 }
 
 /// A line of `desaturation.csv`: its fields are the columns, in order.
-#[derive(Serialize)]
+#[derive(Serialize, Default)]
 struct DesatLine {
     suction: Exp,
     volumetric_strain: Exp,
@@ -97,7 +97,7 @@ impl From<&DesatRow> for DesatLine {
             suction: Exp(r.suction),
             volumetric_strain: Exp(r.volumetric_strain),
             void_ratio: Exp(r.void_ratio),
-            sr: exp(r.sr),
+            sr: r.sr.map(Exp),
             sr_extrapolated: r.sr_extrapolated,
             capillary_force_mean: Exp(r.capillary_force_mean),
             n_fully_wetted: r.n_fully_wetted,
@@ -109,13 +109,13 @@ impl From<&DesatRow> for DesatLine {
             n_hemisphere_fallback: r.n_hemisphere_fallback,
             mean_contact_stress: Exp(r.mean_contact_stress),
             mean_capillary_stress: Exp(r.mean_capillary_stress),
-            chi: exp(r.chi),
-            chi_cap: exp(r.chi_cap),
+            chi: r.chi.map(Exp),
+            chi_cap: r.chi_cap.map(Exp),
             z: Exp(r.z),
             z_w: Exp(r.z_w),
             z_m: Exp(r.z_m),
             wetted_area: Exp(r.wetted_area),
-            wetted_area_pm: exp(r.wetted_area_pm),
+            wetted_area_pm: r.wetted_area_pm.map(Exp),
             step: r.step,
         }
     }
@@ -123,10 +123,7 @@ impl From<&DesatRow> for DesatLine {
 
 /// `desaturation.csv` text.
 pub fn desaturation_csv(rows: &[DesatRow]) -> String {
-    csv_text(
-        rows.iter().map(DesatLine::from),
-        DesatLine::from(&DesatRow::default()),
-    )
+    table_string(rows.iter().map(DesatLine::from))
 }
 
 /// Degree of saturation from the pore-morphology method at one suction (model.md §4).

@@ -1,8 +1,8 @@
 //! The time series of a run (`series.csv`): one row every `output.series_every` steps, with the columns of
 //! every protocol (empty where a column does not apply to the stage).
 
-use super::table::{Exp, csv_text, exp};
 use crate::scenario::StageKind;
+use crate::table::{Exp, table_string};
 use serde::{Deserialize, Serialize};
 
 /// One row; `None` is written as an empty field.
@@ -88,7 +88,7 @@ impl SeriesRow {
 }
 
 /// A line of `series.csv`: its fields are the columns, in order.
-#[derive(Serialize)]
+#[derive(Serialize, Default)]
 struct Line<'a> {
     stage: &'a str,
     step: u64,
@@ -131,26 +131,25 @@ impl<'a> From<&'a SeriesRow> for Line<'a> {
             porosity: Exp(r.porosity),
             z: Exp(r.z),
             z_w: Exp(r.z_w),
-            z_m: exp(r.z_m),
+            z_m: r.z_m.map(Exp),
             ufr: Exp(r.ufr),
             kinetic_energy: Exp(r.kinetic_energy),
-            suction: exp(r.suction),
-            axial_strain: exp(r.axial_strain),
-            sigma_1: exp(r.sigma_1),
-            sigma_3: exp(r.sigma_3),
-            q: exp(r.q),
-            p_net: exp(r.p_net),
-            mean_contact_stress: exp(r.mean_contact_stress),
-            chi: exp(r.chi),
-            chi_cap: exp(r.chi_cap),
-            capillary_force_mean: exp(r.capillary_force_mean),
-            inertial_number: exp(r.inertial_number),
+            suction: r.suction.map(Exp),
+            axial_strain: r.axial_strain.map(Exp),
+            sigma_1: r.sigma_1.map(Exp),
+            sigma_3: r.sigma_3.map(Exp),
+            q: r.q.map(Exp),
+            p_net: r.p_net.map(Exp),
+            mean_contact_stress: r.mean_contact_stress.map(Exp),
+            chi: r.chi.map(Exp),
+            chi_cap: r.chi_cap.map(Exp),
+            capillary_force_mean: r.capillary_force_mean.map(Exp),
+            inertial_number: r.inertial_number.map(Exp),
         }
     }
 }
 
 /// The whole table as CSV text (full precision).
 pub fn series_csv(rows: &[SeriesRow]) -> String {
-    let blank = SeriesRow::empty(StageKind::Prepare);
-    csv_text(rows.iter().map(Line::from), Line::from(&blank))
+    table_string(rows.iter().map(Line::from))
 }
