@@ -6,7 +6,7 @@
 
 Every output file counts, byte for byte, except what records the machine rather than the physics:
 checkpoints (the program's internal state, whose encoding may change), report.html (prose), and in JSON
-files the keys that hold wall-clock times, throughputs, the commit and the build profile, which are removed
+files the keys that hold wall-clock times, throughputs, timed estimates, the commit and the build profile, which are removed
 before hashing (the rest of the JSON is hashed as written, re-serialised with sorted keys).
 """
 import hashlib
@@ -31,6 +31,10 @@ VOLATILE_KEYS = {
     "projected_seconds",
     "calibration",
     "threads",
+    # Campaign estimates come from a timed calibration.
+    "estimate",
+    "estimate_check",
+    "estimated_seconds",
 }
 
 
