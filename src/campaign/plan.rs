@@ -338,7 +338,7 @@ impl Builder<'_> {
                 let mut stage = spec.templates.prepare.clone();
                 merge(&mut stage, spec.density(d).expect("checked in the spec"));
                 let k = self.add(
-                    joined(&["prepare", d, &tags]),
+                    joined(&[JobKind::Prepare.as_str(), d, &tags]),
                     JobKind::Prepare,
                     None,
                     d,
@@ -383,7 +383,7 @@ impl Builder<'_> {
                     stage.insert("pressure".into(), float(s3));
                     let choices = [pc.clone(), cc].concat();
                     let k = self.add(
-                        joined(&["consolidate", &d, &ptags, &kpa(s3), &ctags]),
+                        joined(&[JobKind::Consolidate.as_str(), &d, &ptags, &kpa(s3), &ctags]),
                         JobKind::Consolidate,
                         Some(p),
                         &d,
@@ -422,7 +422,7 @@ impl Builder<'_> {
                     let choices = [cchoices.clone(), tc].concat();
                     self.add(
                         joined(&[
-                            "triaxial",
+                            JobKind::Triaxial.as_str(),
                             &d,
                             &ptags,
                             &kpa(s3),
@@ -449,7 +449,7 @@ impl Builder<'_> {
             let mut stage = spec.templates.desaturation.clone();
             stage.insert("net_stress".into(), float(s3));
             self.add(
-                joined(&["desaturation", &d, &ptags, &kpa(s3), &ctags]),
+                joined(&[JobKind::Desaturation.as_str(), &d, &ptags, &kpa(s3), &ctags]),
                 JobKind::Desaturation,
                 Some(c),
                 &d,
