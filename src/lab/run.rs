@@ -108,28 +108,36 @@ pub struct WithProgress<I, F> {
     pub on_progress: F,
 }
 
+/// The `RunIo` methods that a wrapper hands to its writer `self.io` unchanged (every one but the
+/// wrapper's own `progress` and `after_step`).
+macro_rules! forward_writes {
+    () => {
+        fn checkpoint(&mut self, run: &Run) -> Result<(), RunError> {
+            self.io.checkpoint(run)
+        }
+        fn stage_end(&mut self, run: &Run, stage: usize) -> Result<(), RunError> {
+            self.io.stage_end(run, stage)
+        }
+        fn series_row(&mut self, run: &Run) -> Result<(), RunError> {
+            self.io.series_row(run)
+        }
+        fn desaturation(&mut self, run: &Run) -> Result<(), RunError> {
+            self.io.desaturation(run)
+        }
+        fn snapshot(
+            &mut self,
+            run: &Run,
+            label: &str,
+            snap: &Snapshot,
+            analysis: &Analysis,
+        ) -> Result<(), RunError> {
+            self.io.snapshot(run, label, snap, analysis)
+        }
+    };
+}
+
 impl<I: RunIo, F: FnMut(&Run)> RunIo for WithProgress<I, F> {
-    fn checkpoint(&mut self, run: &Run) -> Result<(), RunError> {
-        self.io.checkpoint(run)
-    }
-    fn stage_end(&mut self, run: &Run, stage: usize) -> Result<(), RunError> {
-        self.io.stage_end(run, stage)
-    }
-    fn series_row(&mut self, run: &Run) -> Result<(), RunError> {
-        self.io.series_row(run)
-    }
-    fn desaturation(&mut self, run: &Run) -> Result<(), RunError> {
-        self.io.desaturation(run)
-    }
-    fn snapshot(
-        &mut self,
-        run: &Run,
-        label: &str,
-        snap: &Snapshot,
-        analysis: &Analysis,
-    ) -> Result<(), RunError> {
-        self.io.snapshot(run, label, snap, analysis)
-    }
+    forward_writes!();
     fn progress(&mut self, run: &Run) {
         self.io.progress(run);
         (self.on_progress)(run);
@@ -149,27 +157,7 @@ pub struct StopAt<I> {
 }
 
 impl<I: RunIo> RunIo for StopAt<I> {
-    fn checkpoint(&mut self, run: &Run) -> Result<(), RunError> {
-        self.io.checkpoint(run)
-    }
-    fn stage_end(&mut self, run: &Run, stage: usize) -> Result<(), RunError> {
-        self.io.stage_end(run, stage)
-    }
-    fn series_row(&mut self, run: &Run) -> Result<(), RunError> {
-        self.io.series_row(run)
-    }
-    fn desaturation(&mut self, run: &Run) -> Result<(), RunError> {
-        self.io.desaturation(run)
-    }
-    fn snapshot(
-        &mut self,
-        run: &Run,
-        label: &str,
-        snap: &Snapshot,
-        analysis: &Analysis,
-    ) -> Result<(), RunError> {
-        self.io.snapshot(run, label, snap, analysis)
-    }
+    forward_writes!();
     fn progress(&mut self, run: &Run) {
         self.io.progress(run);
     }
