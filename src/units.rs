@@ -27,6 +27,8 @@ pub enum Dimension {
     Force,
     /// Newtons per metre (spring stiffnesses).
     Stiffness,
+    /// Radians (contact angles); `deg` and `°` accepted.
+    Angle,
 }
 
 impl Dimension {
@@ -63,6 +65,11 @@ impl Dimension {
                 ("nN", 1e-9),
             ],
             Dimension::Stiffness => &[("N/m", 1.0), ("kN/m", 1e3)],
+            Dimension::Angle => &[
+                ("rad", 1.0),
+                ("deg", std::f64::consts::PI / 180.0),
+                ("°", std::f64::consts::PI / 180.0),
+            ],
         }
     }
 
@@ -79,6 +86,7 @@ impl Dimension {
             Dimension::Rate => "1/s",
             Dimension::Force => "N",
             Dimension::Stiffness => "N/m",
+            Dimension::Angle => "rad",
         }
     }
 }
@@ -207,6 +215,7 @@ quantity!(Time, Dimension::Time, "A time in seconds.");
 quantity!(Rate, Dimension::Rate, "A rate in 1/s.");
 quantity!(Force, Dimension::Force, "A force in newtons.");
 quantity!(Stiffness, Dimension::Stiffness, "A stiffness in N/m.");
+quantity!(Angle, Dimension::Angle, "An angle in radians.");
 
 fn deserialize_quantity<'de, D: Deserializer<'de>>(d: D, dim: Dimension) -> Result<f64, D::Error> {
     struct V(Dimension);
@@ -241,6 +250,16 @@ fn deserialize_quantity<'de, D: Deserializer<'de>>(d: D, dim: Dimension) -> Resu
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn angles_take_degrees_and_radians() {
+        let deg = std::f64::consts::PI / 180.0;
+        assert_eq!(parse_quantity("30deg", Dimension::Angle), Ok(30.0 * deg));
+        assert_eq!(parse_quantity("30 °", Dimension::Angle), Ok(30.0 * deg));
+        assert_eq!(parse_quantity("0.5 rad", Dimension::Angle), Ok(0.5));
+        assert_eq!(parse_quantity("0.5", Dimension::Angle), Ok(0.5));
+        assert!(parse_quantity("30 grad", Dimension::Angle).is_err());
+    }
 
     #[test]
     fn parses_units_with_and_without_space() {

@@ -16,6 +16,10 @@ pub struct CapillaryCounts {
     pub n_ruptured: usize,
     /// Pendular bridges without a toroidal root that kept hemisphere caps.
     pub n_hemisphere_fallback: usize,
+    /// Pendular bridges recomputed with the exact Young–Laplace meniscus.
+    pub n_young_laplace: usize,
+    /// Pendular bridges that kept hemisphere caps under `pendular = "hemisphere"`.
+    pub n_pendular_hemisphere: usize,
     /// Particles with n_caps > 0 whose caps cover the sphere (model.md §3.6).
     pub n_fully_wetted: usize,
     /// Particles without caps.
@@ -38,6 +42,8 @@ pub fn capillary_counts(r: &CapillaryResult) -> CapillaryCounts {
             BridgeModel::Toroidal => c.n_toroidal += 1,
             BridgeModel::Ruptured => c.n_ruptured += 1,
             BridgeModel::HemisphereFallback => c.n_hemisphere_fallback += 1,
+            BridgeModel::YoungLaplace => c.n_young_laplace += 1,
+            BridgeModel::PendularHemisphere => c.n_pendular_hemisphere += 1,
         }
     }
     let mut caps = 0u64;

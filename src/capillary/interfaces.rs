@@ -422,6 +422,7 @@ fn pendular_bridges(
                 theta_j: geo.theta_b,
                 r1: geo.r1,
                 r2: geo.r2,
+                volume: None,
             }
         })
         .collect()

@@ -34,7 +34,9 @@ pub use interfaces::{
 pub use kernels::InstructionSet;
 pub use lattice::{Lattice, fibonacci_lattice};
 pub use model::{CapillaryModel, MAX_LATTICE, MIN_LATTICE, validate_options};
-pub use options::{CapillaryOptions, Integration, LineCap, NoToroidalRoot, TorqueMode};
+pub use options::{
+    CapillaryOptions, Integration, LineCap, MAX_CONTACT_ANGLE, NoToroidalRoot, Pendular, TorqueMode,
+};
 pub use result::{Bridge, BridgeModel, CapillaryResult, ParticleInterface};
 pub use toroidal::{ToroidalRoots, toroidal_bridge, toroidal_curvature, toroidal_roots};
 pub use triangle::{kahan_area, meniscus_height, triangle_angles};

@@ -6,7 +6,7 @@ use super::integrate::{LatticeScratch, MAX_CAPS, ParticleProblem, lattice_interf
 use super::interfaces::{Interfaces, interfaces_valid, validate};
 use super::kernels::Build;
 use super::lattice::Lattice;
-use super::{CapillaryOptions, CapillaryResult, Integration, ParticleInterface};
+use super::{CapillaryOptions, CapillaryResult, Integration, MAX_CONTACT_ANGLE, ParticleInterface};
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -22,7 +22,7 @@ pub struct CapillaryModel {
     lattice: Lattice,
 }
 
-/// Check the options of model.md §3.7: lattice odd and ≥ 101, γ positive and finite.
+/// Check the options of model.md §3.7: lattice odd and ≥ 101, γ positive and finite, 0 ≤ θ ≤ 80°.
 pub fn validate_options(opts: &CapillaryOptions) -> Result<(), CapillaryError> {
     let g = opts.surface_tension;
     if !(g.is_finite() && g > 0.0) {
@@ -30,6 +30,14 @@ pub fn validate_options(opts: &CapillaryOptions) -> Result<(), CapillaryError> {
             field: "surface_tension",
             value: g.to_string(),
             reason: "must be positive and finite (N/m)",
+        });
+    }
+    let t = opts.contact_angle;
+    if !(t.is_finite() && (0.0..=MAX_CONTACT_ANGLE).contains(&t)) {
+        return Err(CapillaryError::Option {
+            field: "contact_angle",
+            value: format!("{t} rad ({:.4} deg)", t.to_degrees()),
+            reason: "must be finite, between 0 and 80 deg",
         });
     }
     let p = opts.lattice;

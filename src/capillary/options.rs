@@ -1,5 +1,8 @@
 use serde::{Deserialize, Serialize};
 
+/// Largest contact angle accepted (rad): 80°; the cap and bridge models degenerate towards 90°.
+pub const MAX_CONTACT_ANGLE: f64 = 80.0 * std::f64::consts::PI / 180.0;
+
 /// How the per-particle integrals over the wetted interface are evaluated (model.md §3.6 / 3.8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -46,6 +49,30 @@ pub enum TorqueMode {
     Lattice,
 }
 
+/// How an isolated (pendular) bridge's caps are recomputed (model.md §3.2–3.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Pendular {
+    /// The toroidal (Fisher) approximation (model.md §3.3; the paper's choice).
+    #[default]
+    Toroidal,
+    /// The exact axisymmetric Young–Laplace meniscus.
+    YoungLaplace,
+    /// Keep the hemisphere caps (no recomputation).
+    Hemisphere,
+}
+
+impl Pendular {
+    /// The model's name as written in tables, JSON and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Pendular::Toroidal => "toroidal",
+            Pendular::YoungLaplace => "young_laplace",
+            Pendular::Hemisphere => "hemisphere",
+        }
+    }
+}
+
 /// Options of the capillary model (model.md §3.7 table, section `[capillary]`), SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -62,6 +89,10 @@ pub struct CapillaryOptions {
     pub line_cap: LineCap,
     /// Whether the lattice torque is applied to the particles or only reported.
     pub torque: TorqueMode,
+    /// Contact angle θ of the liquid on the grains (rad), 0 ≤ θ ≤ 80°.
+    pub contact_angle: f64,
+    /// How isolated bridges are recomputed.
+    pub pendular: Pendular,
 }
 
 impl Default for CapillaryOptions {
@@ -73,6 +104,8 @@ impl Default for CapillaryOptions {
             no_toroidal_root: NoToroidalRoot::Drop,
             line_cap: LineCap::Deepest,
             torque: TorqueMode::None,
+            contact_angle: 0.0,
+            pendular: Pendular::Toroidal,
         }
     }
 }

@@ -38,6 +38,10 @@ pub enum BridgeModel {
     Ruptured,
     /// Pendular without a toroidal root, hemisphere caps kept.
     HemisphereFallback,
+    /// Pendular, recomputed with the exact Young–Laplace meniscus.
+    YoungLaplace,
+    /// Pendular, hemisphere caps kept because `pendular = "hemisphere"`.
+    PendularHemisphere,
 }
 
 impl BridgeModel {
@@ -48,6 +52,8 @@ impl BridgeModel {
             BridgeModel::Toroidal => "toroidal",
             BridgeModel::Ruptured => "ruptured",
             BridgeModel::HemisphereFallback => "hemisphere_fallback",
+            BridgeModel::YoungLaplace => "young_laplace",
+            BridgeModel::PendularHemisphere => "pendular_hemisphere",
         }
     }
 }
@@ -74,6 +80,8 @@ pub struct Bridge {
     pub r1: f64,
     /// Neck radius (m): h(r1) − r1 of the meridian circle (may be negative for hemisphere geometry).
     pub r2: f64,
+    /// Liquid volume of a pendular bridge (m³); `None` for hemisphere and cluster caps.
+    pub volume: Option<f64>,
 }
 
 /// Everything one capillary update produces.

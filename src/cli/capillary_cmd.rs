@@ -104,6 +104,7 @@ fn options(a: &Args) -> anyhow::Result<CapillaryOptions> {
             TorqueArg::None => TorqueMode::None,
             TorqueArg::Lattice => TorqueMode::Lattice,
         },
+        ..CapillaryOptions::default()
     })
 }
 
@@ -326,6 +327,7 @@ mod tests {
                     theta_j: 1.0,
                     r1: 1e-5,
                     r2: -3e-6,
+                    volume: None,
                 },
                 Bridge {
                     i: 1,
@@ -337,6 +339,7 @@ mod tests {
                     theta_j: 1e-17,
                     r1: 12.0,
                     r2: 1e21,
+                    volume: None,
                 },
             ],
         };

@@ -24,6 +24,8 @@ pub fn model_options(c: &Capillary) -> CapillaryOptions {
         no_toroidal_root: c.no_toroidal_root,
         line_cap: c.line_cap,
         torque: c.torque,
+        contact_angle: c.contact_angle.0,
+        pendular: c.pendular,
     }
 }
 

@@ -165,6 +165,7 @@ mod tests {
                         theta_j: 1.0,
                         r1: 1e-5,
                         r2: -3e-6,
+                        volume: None,
                     },
                     Bridge {
                         i: 2,
@@ -176,6 +177,7 @@ mod tests {
                         theta_j: 1e-17,
                         r1: 12.0,
                         r2: 1e300,
+                        volume: None,
                     },
                 ],
             }),

@@ -1,9 +1,9 @@
 //! The scenario file: sections, fields and defaults. Every field has a default (see
 //! `scenarios/reference.toml`); unknown fields are refused. Quantities accept unit strings.
 
-use crate::capillary::{Integration, LineCap, NoToroidalRoot, TorqueMode};
+use crate::capillary::{Integration, LineCap, NoToroidalRoot, Pendular, TorqueMode};
 use crate::dem::{ContactLaw, LawParamSet};
-use crate::units::{Density, Length, Pressure, Rate, SurfaceTension, Time};
+use crate::units::{Angle, Density, Length, Pressure, Rate, SurfaceTension, Time};
 use serde::{Deserialize, Serialize};
 
 /// A scenario: the sample, the model's settings and the stages of the protocol.
@@ -332,6 +332,10 @@ pub struct Capillary {
     pub update_interval: u64,
     /// f of the adaptive criterion (model.md §3.7).
     pub adaptive_fraction: f64,
+    /// Contact angle θ (rad, or a string in `deg`/`rad`), 0–80°.
+    pub contact_angle: Angle,
+    /// How isolated bridges are recomputed.
+    pub pendular: Pendular,
 }
 
 impl Default for Capillary {
@@ -347,6 +351,8 @@ impl Default for Capillary {
             update: UpdateMode::Interval,
             update_interval: 10_000,
             adaptive_fraction: 0.05,
+            contact_angle: Angle(0.0),
+            pendular: Pendular::Toroidal,
         }
     }
 }

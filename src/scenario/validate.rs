@@ -172,6 +172,14 @@ impl Scenario {
                 "must be at least 1",
             ));
         }
+        let t = c.contact_angle.0;
+        if !(t.is_finite() && (0.0..=crate::capillary::MAX_CONTACT_ANGLE).contains(&t)) {
+            return Err(ScenarioError::invalid(
+                "capillary.contact_angle",
+                format!("{t} rad ({:.4} deg)", t.to_degrees()),
+                "must be finite, between 0 and 80 deg (e.g. \"30deg\")",
+            ));
+        }
         positive("capillary.adaptive_fraction", c.adaptive_fraction)
     }
 

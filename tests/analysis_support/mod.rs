@@ -207,6 +207,7 @@ pub fn wetted_lattice() -> Snapshot {
             theta_j: 0.52,
             r1: 3.6e-6,
             r2: 4e-6,
+            volume: None,
         });
     }
     let particles = (0..n)

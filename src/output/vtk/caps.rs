@@ -45,6 +45,8 @@ pub fn model_code(m: BridgeModel) -> i32 {
         BridgeModel::Toroidal => 1,
         BridgeModel::Ruptured => 2,
         BridgeModel::HemisphereFallback => 3,
+        BridgeModel::YoungLaplace => 4,
+        BridgeModel::PendularHemisphere => 5,
     }
 }
 
