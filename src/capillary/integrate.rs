@@ -12,6 +12,7 @@ use super::kernels::{
     LATTICE_RUN, LatticeKernels, LineList, MANY, PointSums, TangentSums, sin_of, sum_tail,
 };
 use super::lattice::{ACOS_PAD, Lattice, Span, acos_approx};
+use super::triangle::Wetting;
 use super::{Cap, LineCap, ParticleInterface};
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -87,6 +88,8 @@ pub(crate) struct ParticleProblem<'a> {
     pub gamma: f64,
     /// The rule for contact-line points that several caps reach.
     pub line_cap: LineCap,
+    /// The contact angle θ, which turns the tension out of the sphere's tangent plane.
+    pub wetting: Wetting,
 }
 
 /// The wetted interface of a particle of radius `radius` with caps `caps` (cap axes are unit vectors),
@@ -107,8 +110,40 @@ pub fn lattice_interface_in(
         suction,
         gamma,
         line_cap,
+        wetting: Wetting::new(0.0),
     };
     lattice_interface_on(Build::best(), scratch, lattice, problem)
+}
+
+/// `lattice_interface_with` with contact angle `contact_angle` θ (rad): the tension of each contact-line point
+/// pulls along the meniscus, cos θ·τ + sin θ·u (model.md §3.6). θ = 0 is `lattice_interface_with`.
+///
+/// # Panics
+/// If this CPU cannot run `set`.
+#[allow(clippy::too_many_arguments)]
+pub fn lattice_interface_angle(
+    set: InstructionSet,
+    scratch: &mut LatticeScratch,
+    lattice: &Lattice,
+    caps: &[Cap],
+    (radius, suction, gamma): (f64, f64, f64),
+    line_cap: LineCap,
+    contact_angle: f64,
+) -> ParticleInterface {
+    let build = Build::of(set).unwrap_or_else(|| panic!("{set:?} cannot run here"));
+    let problem = ParticleProblem {
+        caps,
+        radius,
+        suction,
+        gamma,
+        line_cap,
+        wetting: Wetting::new(contact_angle),
+    };
+    build.run(LatticePass {
+        scratch,
+        lattice,
+        problem,
+    })
 }
 
 /// One particle's lattice integration with the kernels of `build`, which a whole update chooses once
@@ -149,6 +184,7 @@ pub fn lattice_interface_with(
         suction,
         gamma,
         line_cap,
+        wetting: Wetting::new(0.0),
     };
     build.run(LatticePass {
         scratch,
@@ -198,7 +234,12 @@ fn integrate<K: LatticeKernels>(
     apply_caps(kernels, scratch, lattice, delta);
     let points = point_sums(kernels, scratch, lattice);
     let (sum_tau, sum_ut) = tangent_sums(kernels, scratch, points.nl, problem.line_cap);
-    interface(&problem, p, &points, sum_tau, sum_ut)
+    let sum_u = if problem.wetting.perfect() {
+        DVec3::ZERO
+    } else {
+        line_normal_sum(&scratch.lines, points.nl)
+    };
+    interface(&problem, p, &points, (sum_tau, sum_ut, sum_u))
 }
 
 /// The classification thresholds of every cap (`scratch.caps`) and the sine and cosine of its reach θ + δ
@@ -335,14 +376,26 @@ fn tangent_sums<K: LatticeKernels>(
     (lanes3(&t.tau), lanes3(&t.u_tau))
 }
 
-/// The forces, torque and diagnostics of `problem` from the sums over a lattice of `p` points.
+/// Σ u over the first `nl` listed contact-line points, in LANES interleaved partial sums (the list is the same
+/// in every build, so the sum is too).
+fn line_normal_sum(lines: &LineList, nl: usize) -> DVec3 {
+    let mut acc = [[0.0f64; LANES]; 3];
+    for i in 0..nl {
+        acc[0][i % LANES] += lines.x[i];
+        acc[1][i % LANES] += lines.y[i];
+        acc[2][i % LANES] += lines.z[i];
+    }
+    DVec3::new(lane_sum(&acc[0]), lane_sum(&acc[1]), lane_sum(&acc[2]))
+}
+
+/// The forces, torque and diagnostics of `problem` from the sums over a lattice of `p` points: the line
+/// sums Σ τ, Σ u × τ and (for θ > 0) Σ u.
 #[inline(always)]
 fn interface(
     problem: &ParticleProblem,
     p: usize,
     points: &PointTotals,
-    sum_tau: DVec3,
-    sum_ut: DVec3,
+    (sum_tau, sum_ut, sum_u): (DVec3, DVec3, DVec3),
 ) -> ParticleInterface {
     let (n_in, n_line) = (points.n_in, points.n_line);
     // model.md §3.4: each point carries A = 4πR²/P and a line element l = √A.
@@ -350,10 +403,20 @@ fn interface(
     let l = area_pt.sqrt();
     // model.md §3.6: F_s = s·A·(Σ_inside u + ½·Σ_line u) (the printed eq. 8 has the opposite sign).
     let pressure = problem.suction * area_pt * points.sum_w;
-    // model.md §3.6: F_γ = γ·l·Σ_line τ.
-    let tension = problem.gamma * l * sum_tau;
-    // model.md §3.6: T = Σ_line (R·u) × (γ·l·τ), a diagnostic (the exact torque is zero).
-    let torque = problem.gamma * l * problem.radius * sum_ut;
+    let w = problem.wetting;
+    let (tension, torque) = if w.perfect() {
+        // model.md §3.6: F_γ = γ·l·Σ_line τ; T = Σ_line (R·u) × (γ·l·τ), a diagnostic (the exact torque is zero).
+        (
+            problem.gamma * l * sum_tau,
+            problem.gamma * l * problem.radius * sum_ut,
+        )
+    } else {
+        // model.md §3.6 with θ: F_γ = γ·l·Σ_line (cos θ·τ + sin θ·u); u × u = 0, so T scales by cos θ.
+        (
+            problem.gamma * l * (w.cos * sum_tau + w.sin * sum_u),
+            problem.gamma * l * problem.radius * (w.cos * sum_ut),
+        )
+    };
     ParticleInterface {
         force: pressure + tension,
         pressure,

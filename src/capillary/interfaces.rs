@@ -3,8 +3,9 @@
 //! per-particle cap lists.
 
 use super::error::CapillaryError;
-use super::hemisphere::{BridgeGeometry, hemisphere_caps, meniscus_radius};
-use super::toroidal::toroidal_bridge;
+use super::hemisphere::{BridgeGeometry, hemisphere_caps_wetting, meniscus_radius};
+use super::toroidal::{toroidal_bridge_wetting, toroidal_volume};
+use super::triangle::Wetting;
 use super::{Bridge, BridgeModel, Cap, NoToroidalRoot};
 use crate::geometry::{PairList, pairs_within};
 use glam::DVec3;
@@ -141,7 +142,21 @@ pub fn interfaces(
     no_root: NoToroidalRoot,
 ) -> Result<Interfaces, CapillaryError> {
     validate(centres, radii, suction)?;
-    interfaces_valid(centres, radii, suction, gamma, no_root)
+    interfaces_valid(centres, radii, suction, gamma, no_root, 0.0)
+}
+
+/// `interfaces` with contact angle `contact_angle` θ (rad): the hemisphere caps and the toroidal bridges
+/// meet the spheres at θ (model.md §3.1, 3.3); θ = 0 is `interfaces`.
+pub fn interfaces_with_angle(
+    centres: &[DVec3],
+    radii: &[f64],
+    suction: f64,
+    gamma: f64,
+    no_root: NoToroidalRoot,
+    contact_angle: f64,
+) -> Result<Interfaces, CapillaryError> {
+    validate(centres, radii, suction)?;
+    interfaces_valid(centres, radii, suction, gamma, no_root, contact_angle)
 }
 
 /// `interfaces` of sphere data and a suction that `validate` has accepted.
@@ -151,12 +166,14 @@ pub(crate) fn interfaces_valid(
     suction: f64,
     gamma: f64,
     no_root: NoToroidalRoot,
+    contact_angle: f64,
 ) -> Result<Interfaces, CapillaryError> {
     if suction == 0.0 {
         return Ok(Interfaces::empty(centres.len()));
     }
     let candidates = capillary_candidates(centres, radii, suction, gamma);
-    from_candidates_valid(centres, radii, &candidates, suction, gamma, no_root)
+    let w = Wetting::new(contact_angle);
+    from_candidates_valid(centres, radii, &candidates, suction, gamma, no_root, w)
 }
 
 /// As `interfaces`, from a caller's candidate half pair list (any superset of the pairs with gap < 2r, rows
@@ -170,10 +187,11 @@ pub fn interfaces_from_candidates(
     no_root: NoToroidalRoot,
 ) -> Result<Interfaces, CapillaryError> {
     validate(centres, radii, suction)?;
-    from_candidates_valid(centres, radii, candidates, suction, gamma, no_root)
+    let w = Wetting::new(0.0);
+    from_candidates_valid(centres, radii, candidates, suction, gamma, no_root, w)
 }
 
-/// `interfaces_from_candidates` of sphere data and a suction that `validate` has accepted.
+/// `interfaces_from_candidates` of sphere data and a suction that `validate` has accepted, contact angle `w`.
 fn from_candidates_valid(
     centres: &[DVec3],
     radii: &[f64],
@@ -181,6 +199,7 @@ fn from_candidates_valid(
     suction: f64,
     gamma: f64,
     no_root: NoToroidalRoot,
+    w: Wetting,
 ) -> Result<Interfaces, CapillaryError> {
     let n = centres.len();
     if suction == 0.0 || n == 0 {
@@ -192,7 +211,7 @@ fn from_candidates_valid(
         "candidate list has one row per particle"
     );
     let r = meniscus_radius(suction, gamma);
-    let pairs = hemisphere_pairs(centres, radii, candidates, r)?;
+    let pairs = hemisphere_pairs(centres, radii, candidates, r, w)?;
     let rows = HemisphereCaps::new(&pairs, n);
     let isolated = rows.isolated();
     let bridges = pendular_bridges(
@@ -200,8 +219,7 @@ fn from_candidates_valid(
         &rows.bridge_caps,
         &isolated,
         radii,
-        suction,
-        gamma,
+        (suction, gamma, w),
         no_root,
     );
     Ok(rows.into_interfaces(bridges))
@@ -213,6 +231,7 @@ fn hemisphere_pairs(
     radii: &[f64],
     candidates: &PairList,
     r: f64,
+    w: Wetting,
 ) -> Result<Vec<PairGeom>, CapillaryError> {
     let n = centres.len();
     let chunks: Vec<Result<Vec<PairGeom>, CapillaryError>> = (0..n.div_ceil(ROWS_PER_TASK))
@@ -235,7 +254,7 @@ fn hemisphere_pairs(
                             rj,
                         });
                     }
-                    if let Some(hemi) = hemisphere_caps(ri, rj, d, r) {
+                    if let Some(hemi) = hemisphere_caps_wetting(ri, rj, d, r, w) {
                         out.push(PairGeom {
                             i: i as u32,
                             j,
@@ -391,8 +410,7 @@ fn pendular_bridges(
     bridge_caps: &[(usize, usize)],
     isolated: &[bool],
     radii: &[f64],
-    suction: f64,
-    gamma: f64,
+    (suction, gamma, w): (f64, f64, Wetting),
     no_root: NoToroidalRoot,
 ) -> Vec<Bridge> {
     pairs
@@ -404,7 +422,7 @@ fn pendular_bridges(
             let (ri, rj) = (radii[g.i as usize], radii[g.j as usize]);
             let (model, geo) = if !iso {
                 (BridgeModel::Hemisphere, g.hemi)
-            } else if let Some(t) = toroidal_bridge(ri, rj, g.d, suction, gamma) {
+            } else if let Some(t) = toroidal_bridge_wetting(ri, rj, g.d, suction, gamma, w) {
                 (BridgeModel::Toroidal, t)
             } else {
                 match no_root {
@@ -422,7 +440,9 @@ fn pendular_bridges(
                 theta_j: geo.theta_b,
                 r1: geo.r1,
                 r2: geo.r2,
-                volume: None,
+                // model.md §3.3: the liquid volume of a toroidal bridge (none for caps of clusters).
+                volume: (model == BridgeModel::Toroidal)
+                    .then(|| toroidal_volume(ri, rj, g.d, &geo, w.theta)),
             }
         })
         .collect()

@@ -23,13 +23,16 @@ mod triangle;
 
 pub use cap::Cap;
 pub use error::CapillaryError;
-pub use hemisphere::{BridgeGeometry, has_bridge, hemisphere_caps, meniscus_radius};
+pub use hemisphere::{
+    BridgeGeometry, has_bridge, hemisphere_caps, hemisphere_caps_angle, meniscus_radius,
+};
 pub use integrate::{
-    LatticeScratch, MAX_CAPS, half_spacing_angle, lattice_interface, lattice_interface_in,
-    lattice_interface_with,
+    LatticeScratch, MAX_CAPS, half_spacing_angle, lattice_interface, lattice_interface_angle,
+    lattice_interface_in, lattice_interface_with,
 };
 pub use interfaces::{
     Interfaces, capillary_candidates, caps_disjoint, interfaces, interfaces_from_candidates,
+    interfaces_with_angle,
 };
 pub use kernels::InstructionSet;
 pub use lattice::{Lattice, fibonacci_lattice};
@@ -38,5 +41,11 @@ pub use options::{
     CapillaryOptions, Integration, LineCap, MAX_CONTACT_ANGLE, NoToroidalRoot, Pendular, TorqueMode,
 };
 pub use result::{Bridge, BridgeModel, CapillaryResult, ParticleInterface};
-pub use toroidal::{ToroidalRoots, toroidal_bridge, toroidal_curvature, toroidal_roots};
-pub use triangle::{kahan_area, meniscus_height, triangle_angles};
+pub use toroidal::{
+    ToroidalRoots, toroidal_bridge, toroidal_bridge_angle, toroidal_curvature,
+    toroidal_curvature_angle, toroidal_roots, toroidal_roots_angle, toroidal_volume,
+};
+pub use triangle::{
+    Wetting, centre_distance, contact_height, contact_triangle, kahan_area, meniscus_height,
+    triangle_angles,
+};

@@ -6,6 +6,7 @@ use super::integrate::{LatticeScratch, MAX_CAPS, ParticleProblem, lattice_interf
 use super::interfaces::{Interfaces, interfaces_valid, validate};
 use super::kernels::Build;
 use super::lattice::Lattice;
+use super::triangle::Wetting;
 use super::{CapillaryOptions, CapillaryResult, Integration, MAX_CONTACT_ANGLE, ParticleInterface};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -88,7 +89,8 @@ impl CapillaryModel {
     ) -> Result<CapillaryResult, CapillaryError> {
         validate(centres, radii, suction)?;
         let gamma = self.opts.surface_tension;
-        let ifs = interfaces_valid(centres, radii, suction, gamma, self.opts.no_toroidal_root)?;
+        let (no_root, theta) = (self.opts.no_toroidal_root, self.opts.contact_angle);
+        let ifs = interfaces_valid(centres, radii, suction, gamma, no_root, theta)?;
         let particles = self.integrate(&ifs, radii, suction)?;
         Ok(CapillaryResult {
             particles,
@@ -108,7 +110,7 @@ impl CapillaryModel {
             radii.len(),
             "interfaces of another packing"
         );
-        let gamma = self.opts.surface_tension;
+        let (gamma, theta) = (self.opts.surface_tension, self.opts.contact_angle);
         match self.opts.integration {
             Integration::Lattice => {
                 if let Some(index) = (0..radii.len()).find(|&p| ifs.caps(p).len() > MAX_CAPS) {
@@ -119,6 +121,7 @@ impl CapillaryModel {
                     });
                 }
                 let line_cap = self.opts.line_cap;
+                let wetting = Wetting::new(self.opts.contact_angle);
                 // The instruction set is chosen once for the whole update.
                 let build = Build::best();
                 Ok((0..radii.len())
@@ -133,6 +136,7 @@ impl CapillaryModel {
                                 suction,
                                 gamma,
                                 line_cap,
+                                wetting,
                             };
                             lattice_interface_on(build, scratch, &self.lattice, problem)
                         },
@@ -142,7 +146,10 @@ impl CapillaryModel {
             Integration::Exact => Ok((0..radii.len())
                 .into_par_iter()
                 .with_min_len(64)
-                .map(|p| super::exact::interface(ifs.caps(p), radii[p], suction, gamma))
+                .map(|p| {
+                    let (caps, r) = (ifs.caps(p), radii[p]);
+                    super::exact::interface_with_angle(caps, r, suction, gamma, theta)
+                })
                 .collect()),
         }
     }

@@ -2,7 +2,10 @@
 //! both spheres, neck radius r2 = h(r1) − r1, and Young–Laplace s = γ·(1/r1 − 1/r2) (the printed eq. 2 has "+").
 
 use super::hemisphere::BridgeGeometry;
-use super::triangle::{kahan_area, meniscus_height, triangle_angles};
+use super::triangle::{
+    Wetting, centre_distance, contact_height, contact_triangle, kahan_area, meniscus_height,
+};
+use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Everything about the toroidal roots of one pair at one suction (model.md §3.3), radii in metres.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,11 +28,25 @@ pub fn toroidal_curvature(ra: f64, rb: f64, d: f64, r1: f64) -> f64 {
     1.0 / r1 - 1.0 / (meniscus_height(ra, rb, d, r1) - r1)
 }
 
+/// κ(r1) with contact angle `contact_angle` θ (rad): h(r1) from the triangle (|AM|, |BM|, d) with
+/// |AM|² = R_A² + r1² + 2R_A·r1·cos θ (model.md §3.3); at θ = 0 exactly `toroidal_curvature`.
+pub fn toroidal_curvature_angle(ra: f64, rb: f64, d: f64, r1: f64, contact_angle: f64) -> f64 {
+    curvature(ra, rb, d, r1, Wetting::new(contact_angle))
+}
+
+/// κ(r1) for `w`.
+fn curvature(ra: f64, rb: f64, d: f64, r1: f64, w: Wetting) -> f64 {
+    1.0 / r1 - 1.0 / (contact_height(ra, rb, d, r1, w) - r1)
+}
+
 /// κ(r1) (the operations of `toroidal_curvature`, with the area kept for the slope) and
 /// dκ/dr1 = −1/r1² + (h′ − 1)/(h − r1)², with h = 2A/d and Heron's 16A² = P·Q1·Q2·Q3 over the
 /// triangle (R_A + r1, R_B + r1, d), where Q1 = R_B − R_A + d and Q2 = R_A − R_B + d do not depend on r1 and
 /// P, Q3 grow by 2 per unit r1, so A′ = Q1·Q2·(P + Q3)/(16A) (model.md §3.3).
-fn curvature_and_slope(ra: f64, rb: f64, d: f64, r1: f64) -> (f64, f64) {
+fn curvature_and_slope(ra: f64, rb: f64, d: f64, r1: f64, w: Wetting) -> (f64, f64) {
+    if !w.perfect() {
+        return curvature_and_slope_wetting(ra, rb, d, r1, w);
+    }
     let area = kahan_area(ra + r1, rb + r1, d);
     let h = 2.0 * area / d;
     let kappa = 1.0 / r1 - 1.0 / (h - r1);
@@ -40,14 +57,36 @@ fn curvature_and_slope(ra: f64, rb: f64, d: f64, r1: f64) -> (f64, f64) {
     (kappa, slope)
 }
 
+/// `curvature_and_slope` with contact angle θ > 0 (model.md §3.3): the sides are |AM|² = a = R_A² + r1² +
+/// 2R_A·r1·cos θ and |BM|² = b likewise, and Heron's 16A² = −(a − b)² + 2d²(a + b) − d⁴ with
+/// a − b = (R_A − R_B)(R_A + R_B + 2r1·cos θ) gives
+/// A′ = [d²·(2r1 + cos θ·(R_A + R_B)) − (R_A − R_B)²·cos θ·(R_A + R_B + 2r1·cos θ)]/(8A).
+fn curvature_and_slope_wetting(ra: f64, rb: f64, d: f64, r1: f64, w: Wetting) -> (f64, f64) {
+    let c = w.cos;
+    let area = kahan_area(centre_distance(ra, r1, w), centre_distance(rb, r1, w), d);
+    let h = 2.0 * area / d;
+    let kappa = 1.0 / r1 - 1.0 / (h - r1);
+    let (s_sum, s_diff) = (ra + rb, ra - rb);
+    let da = (d * d * (2.0 * r1 + c * s_sum) - s_diff * s_diff * c * (s_sum + 2.0 * r1 * c))
+        / (8.0 * area);
+    let dh = 2.0 * da / d;
+    let slope = -1.0 / (r1 * r1) + (dh - 1.0) / ((h - r1) * (h - r1));
+    (kappa, slope)
+}
+
 /// Root of f = κ − k between `lo` (f > 0) and `hi` (f < 0), exactly one root between them, by Newton's
 /// method from `x`, a step that would leave the bracket or not halve |f| being a bisection instead; to full
 /// precision: it stops when a step or the bracket is at most 4ε·|root| (model.md §3.3).
-fn newton_root(ra: f64, rb: f64, d: f64, k: f64, (mut lo, mut hi): (f64, f64), mut x: f64) -> f64 {
+fn newton_root(
+    (ra, rb, d, w): (f64, f64, f64, Wetting),
+    k: f64,
+    (mut lo, mut hi): (f64, f64),
+    mut x: f64,
+) -> f64 {
     // The last two steps' lengths.
     let (mut dx, mut dx_before) = ((hi - lo).abs(), (hi - lo).abs());
     for _ in 0..200 {
-        let (kappa, slope) = curvature_and_slope(ra, rb, d, x);
+        let (kappa, slope) = curvature_and_slope(ra, rb, d, x, w);
         let fx = kappa - k;
         if fx == 0.0 {
             return x;
@@ -224,7 +263,10 @@ fn brent_max(mut a: f64, mut b: f64, stop: f64, g: impl Fn(f64) -> f64) -> (f64,
 
 /// The interval (r1_lo, r1_hi) where h(r1) > 2·r1 (reference D4: roots of h = 2·r1, the lower by Vieta to
 /// avoid cancellation); `None` when it is empty (3d² ≥ 4S² − D²: no positive-suction bridge at any suction).
-fn r1_bounds(ra: f64, rb: f64, d: f64) -> Option<(f64, f64)> {
+fn r1_bounds(ra: f64, rb: f64, d: f64, w: Wetting) -> Option<(f64, f64)> {
+    if !w.perfect() {
+        return r1_bounds_wetting(ra, rb, d, w.cos);
+    }
     let (s_sum, s_diff) = (ra + rb, ra - rb);
     let dd = (d - s_diff) * (d + s_diff); // d² − D² > 0 for non-nested spheres
     let q = 4.0 * s_sum * s_sum - 3.0 * d * d - s_diff * s_diff;
@@ -233,6 +275,24 @@ fn r1_bounds(ra: f64, rb: f64, d: f64) -> Option<(f64, f64)> {
     }
     let denom = 2.0 * (3.0 * d * d + s_diff * s_diff);
     let r1_hi = (s_sum * dd + d * (dd * q).sqrt()) / denom;
+    let r1_lo = (d - s_sum) * (s_sum + d) * dd / (2.0 * denom * r1_hi);
+    Some((r1_lo, r1_hi))
+}
+
+/// `r1_bounds` with c = cos θ < 1 (model.md §3.3): h = 2·r1 is, with Heron's formula over the sides
+/// |AM|² = R_A² + r1² + 2R_A·r1·c, |BM|² likewise, the quadratic
+/// 4(3d² + c²D²)·r1² − 4c·S·(d² − D²)·r1 − (d² − D²)(S² − d²) = 0 (S = R_A + R_B, D = R_A − R_B), whose
+/// discriminant is 16·d²·(d² − D²)·q with q = (3 + c²)S² − 3d² − c²D²; at c = 1 the roots of the tangent model.
+fn r1_bounds_wetting(ra: f64, rb: f64, d: f64, c: f64) -> Option<(f64, f64)> {
+    let (s_sum, s_diff) = (ra + rb, ra - rb);
+    let dd = (d - s_diff) * (d + s_diff);
+    let cd2 = c * c * s_diff * s_diff;
+    let q = (3.0 + c * c) * s_sum * s_sum - 3.0 * d * d - cd2;
+    if q <= 0.0 || dd <= 0.0 {
+        return None;
+    }
+    let denom = 2.0 * (3.0 * d * d + cd2);
+    let r1_hi = (c * s_sum * dd + d * (dd * q).sqrt()) / denom;
     let r1_lo = (d - s_sum) * (s_sum + d) * dd / (2.0 * denom * r1_hi);
     Some((r1_lo, r1_hi))
 }
@@ -250,31 +310,49 @@ fn touching_bracket(f: impl Fn(f64) -> f64, b: f64) -> Option<(f64, f64)> {
 }
 
 /// The larger root of κ(r1) = k on (r1_lo, r1_hi), if any.
-fn stable_root(ra: f64, rb: f64, d: f64, k: f64, (r1_lo, r1_hi): (f64, f64)) -> Option<f64> {
-    let f = |r1: f64| toroidal_curvature(ra, rb, d, r1) - k;
+fn stable_root(
+    (ra, rb, d, w): (f64, f64, f64, Wetting),
+    k: f64,
+    (r1_lo, r1_hi): (f64, f64),
+) -> Option<f64> {
+    let f = |r1: f64| curvature(ra, rb, d, r1, w) - k;
     if d - ra - rb <= 0.0 {
         // Touching or overlapping: κ falls from +∞ to 0, one root for every s > 0.
         let b = r1_hi.min(1.0 / k);
         let (a, _) = touching_bracket(f, b)?;
-        return Some(newton_root(ra, rb, d, k, (a, b), b));
+        return Some(newton_root((ra, rb, d, w), k, (a, b), b));
     }
     // Separated: κ = 0 at both ends, positive and unimodal between. Any point with κ > k starts a bracket
     // of the larger root (exactly one root lies between it and r1_hi, on the falling branch), so the
     // maximum search stops at the first such point; no such point means no root (ruptured).
-    let (x, kx) = brent_max(r1_lo, r1_hi, k, |r1| toroidal_curvature(ra, rb, d, r1));
+    let (x, kx) = brent_max(r1_lo, r1_hi, k, |r1| curvature(ra, rb, d, r1, w));
     if kx < k {
         return None;
     }
-    Some(newton_root(ra, rb, d, k, (x, r1_hi), x))
+    Some(newton_root((ra, rb, d, w), k, (x, r1_hi), x))
 }
 
 /// The roots of s = γ·κ(r1) for spheres `ra`, `rb` at centre distance `d` (model.md §3.3), with the rupture
 /// suction. `None` when no positive-suction toroidal bridge exists at any suction.
 pub fn toroidal_roots(ra: f64, rb: f64, d: f64, suction: f64, gamma: f64) -> Option<ToroidalRoots> {
-    let bounds = r1_bounds(ra, rb, d)?;
+    toroidal_roots_angle(ra, rb, d, suction, gamma, 0.0)
+}
+
+/// `toroidal_roots` with contact angle `contact_angle` θ (rad): the meridian circle meets both spheres at θ
+/// (model.md §3.3); at θ = 0 exactly `toroidal_roots`.
+pub fn toroidal_roots_angle(
+    ra: f64,
+    rb: f64,
+    d: f64,
+    suction: f64,
+    gamma: f64,
+    contact_angle: f64,
+) -> Option<ToroidalRoots> {
+    let w = Wetting::new(contact_angle);
+    let bounds = r1_bounds(ra, rb, d, w)?;
     let (r1_lo, r1_hi) = bounds;
     let k = suction / gamma;
-    let stable = stable_root(ra, rb, d, k, bounds);
+    let stable = stable_root((ra, rb, d, w), k, bounds);
     if d - ra - rb <= 0.0 {
         return Some(ToroidalRoots {
             r1_lo,
@@ -284,8 +362,8 @@ pub fn toroidal_roots(ra: f64, rb: f64, d: f64, suction: f64, gamma: f64) -> Opt
             unstable: None,
         });
     }
-    let f = |r1: f64| toroidal_curvature(ra, rb, d, r1) - k;
-    let kappa = |r1: f64| toroidal_curvature(ra, rb, d, r1);
+    let f = |r1: f64| curvature(ra, rb, d, r1, w) - k;
+    let kappa = |r1: f64| curvature(ra, rb, d, r1, w);
     let (x_max, kappa_max) = brent_max(r1_lo, r1_hi, f64::INFINITY, kappa);
     let unstable = stable.and_then(|_| {
         let fm = kappa_max - k;
@@ -309,14 +387,77 @@ pub fn toroidal_bridge(
     suction: f64,
     gamma: f64,
 ) -> Option<BridgeGeometry> {
-    let r1 = stable_root(ra, rb, d, suction / gamma, r1_bounds(ra, rb, d)?)?;
-    let (theta_a, theta_b, h) = triangle_angles(ra, rb, d, r1);
-    Some(BridgeGeometry {
+    toroidal_bridge_wetting(ra, rb, d, suction, gamma, Wetting::new(0.0))
+}
+
+/// The stable toroidal bridge with contact angle `contact_angle` θ (rad; model.md §3.3): filling angles as for
+/// the hemisphere caps with r1 for r (model.md §3.1). `None` when no root exists or a rim would lie on the far
+/// side of the axis (ruptured). At θ = 0 exactly `toroidal_bridge`.
+pub fn toroidal_bridge_angle(
+    ra: f64,
+    rb: f64,
+    d: f64,
+    suction: f64,
+    gamma: f64,
+    contact_angle: f64,
+) -> Option<BridgeGeometry> {
+    toroidal_bridge_wetting(ra, rb, d, suction, gamma, Wetting::new(contact_angle))
+}
+
+/// `toroidal_bridge_angle` with θ's cosine and sine given.
+pub(crate) fn toroidal_bridge_wetting(
+    ra: f64,
+    rb: f64,
+    d: f64,
+    suction: f64,
+    gamma: f64,
+    w: Wetting,
+) -> Option<BridgeGeometry> {
+    let r1 = stable_root((ra, rb, d, w), suction / gamma, r1_bounds(ra, rb, d, w)?)?;
+    let (theta_a, theta_b, h) = contact_triangle(ra, rb, d, r1, w);
+    (w.perfect() || (theta_a > 0.0 && theta_b > 0.0)).then_some(BridgeGeometry {
         theta_a,
         theta_b,
         r1,
         r2: h - r1,
     })
+}
+
+/// The liquid volume of a toroidal bridge `geo` between spheres `ra`, `rb` at centre distance `d` with contact
+/// angle `contact_angle` θ (rad; model.md §3.3, volume): the solid of revolution under the meniscus arc
+/// between the two rims, less the parts of the spheres in that slab (their union: beyond the radical plane
+/// x₀ the other sphere is the outer one). With A at x = 0, the arc is x = x_M + r1·sin φ, y = h − r1·cos φ for
+/// φ from δ_A + θ − π/2 to π/2 − δ_B − θ, so that
+/// V_rev = π·r1·[h²·sin φ − h·r1·(φ + sin φ·cos φ) + r1²·(sin φ − sin³φ/3)] between them.
+pub fn toroidal_volume(ra: f64, rb: f64, d: f64, geo: &BridgeGeometry, contact_angle: f64) -> f64 {
+    let (r1, h) = (geo.r1, geo.r2 + geo.r1);
+    let phi_a = geo.theta_a + contact_angle - FRAC_PI_2;
+    let phi_b = FRAC_PI_2 - geo.theta_b - contact_angle;
+    let prim = |phi: f64| {
+        let (sn, cs) = phi.sin_cos();
+        h * h * sn - h * r1 * (phi + sn * cs) + r1 * r1 * (sn - sn * sn * sn / 3.0)
+    };
+    let revolution = PI * r1 * (prim(phi_b) - prim(phi_a));
+    // The radical plane: where the two spheres' profiles cross (inside the gap for separated spheres).
+    let x0 = (d * d + (ra - rb) * (ra + rb)) / (2.0 * d);
+    revolution - sphere_slab(ra, geo.theta_a, x0) - sphere_slab(rb, geo.theta_b, d - x0)
+}
+
+/// Volume of a sphere of radius `r` between the plane of its rim (filling angle `delta`, at r·cos δ from
+/// its centre) and the plane at distance `limit` (or its pole, if nearer): π∫(r² − x²)dx, written as
+/// π(u − a)·[r² − (u² + u·a + a²)/3] with u − a = 2r·sin²(δ/2) at the pole (no cancellation for small caps).
+fn sphere_slab(r: f64, delta: f64, limit: f64) -> f64 {
+    let a = r * delta.cos();
+    if limit >= r {
+        let half = (0.5 * delta).sin();
+        let height = 2.0 * r * half * half;
+        return PI * height * height * (3.0 * r - height) / 3.0;
+    }
+    if limit <= a {
+        return 0.0;
+    }
+    let u = limit;
+    PI * (u - a) * (r * r - (u * u + u * a + a * a) / 3.0)
 }
 
 #[cfg(test)]
@@ -335,10 +476,11 @@ mod tests {
             (1.2e-5, 9e-6, 2.05e-5),
         ];
         for (ra, rb, d) in cases {
-            let (lo, hi) = r1_bounds(ra, rb, d).expect("a positive-suction interval");
+            let (lo, hi) =
+                r1_bounds(ra, rb, d, Wetting::new(0.0)).expect("a positive-suction interval");
             for t in [0.2, 0.4, 0.6, 0.8] {
                 let r1 = lo.max(0.0) + t * (hi - lo.max(0.0));
-                let (kappa, slope) = curvature_and_slope(ra, rb, d, r1);
+                let (kappa, slope) = curvature_and_slope(ra, rb, d, r1, Wetting::new(0.0));
                 assert!((kappa - toroidal_curvature(ra, rb, d, r1)).abs() <= 1e-12 * kappa.abs());
                 let h = 1e-5 * r1;
                 let fd = (toroidal_curvature(ra, rb, d, r1 + h)

@@ -7,13 +7,14 @@ use glam::DVec3;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use unsatdem::atomic::write_atomic;
+use unsatdem::capillary::MAX_CONTACT_ANGLE;
 use unsatdem::geometry::{Aabb, Packing, read_packing};
 use unsatdem::pore::{
     Access, FACES, FaceBoundary, Opening, PhaseImage, PmCurve, PmError, PmOptions, PmStep,
     drainage_curve, memory_estimate,
 };
 use unsatdem::table::{Plain, table_string};
-use unsatdem::units::{Length, Pressure, SurfaceTension};
+use unsatdem::units::{Angle, Length, Pressure, SurfaceTension};
 
 /// The options, boxed so that the command enum stays small.
 #[derive(clap::Args)]
@@ -51,6 +52,10 @@ pub struct PmArgs {
     /// Surface tension (default 0.0728 N/m).
     #[arg(long, default_value = "0.0728 N/m", allow_hyphen_values = true)]
     gamma: String,
+    /// Contact angle of the liquid on the grains, e.g. `30deg` or `0.5rad` (a bare number is rad; default
+    /// 0, at most 80deg): the interface radius is r = 2γ·cos θ/s.
+    #[arg(long, default_value = "0", allow_hyphen_values = true)]
+    contact_angle: String,
     /// Output CSV.
     #[arg(long)]
     out: PathBuf,
@@ -95,6 +100,19 @@ where
     text.split(',')
         .map(|p| quantity::<T>(option, p, si).map_err(|e| bad(option, text, e)))
         .collect()
+}
+
+/// `--contact-angle`: an angle (a bare number in rad) from 0 to 80deg (model.md §4).
+fn parse_contact_angle(text: &str) -> Result<f64> {
+    let t = quantity::<Angle>("--contact-angle", text, Angle::si)?;
+    if !(t.is_finite() && (0.0..=MAX_CONTACT_ANGLE).contains(&t)) {
+        return Err(bad(
+            "--contact-angle",
+            text,
+            "must be finite, between 0 and 80deg",
+        ));
+    }
+    Ok(t)
 }
 
 fn parse_access(text: &str) -> Result<Access> {
@@ -266,6 +284,7 @@ pub fn run(args: Args) -> Result<()> {
     if !(gamma.is_finite() && gamma > 0.0) {
         return Err(bad("--gamma", &args.gamma, "must be positive"));
     }
+    let contact_angle = parse_contact_angle(&args.contact_angle)?;
     let walls = match args.walls.as_str() {
         "solid" => FaceBoundary::Solid,
         "open" => FaceBoundary::Open,
@@ -302,6 +321,7 @@ pub fn run(args: Args) -> Result<()> {
         sample_spacing: args.sample_spacing,
         memory_limit: limit,
         images,
+        contact_angle,
     };
     let est = memory_estimate(&packing, &bounds, suctions.len(), &opts);
     eprintln!(
@@ -389,6 +409,7 @@ fn summary_json(
         "access": opts.access,
         "opening": opts.opening,
         "gamma_N_per_m": gamma,
+        "contact_angle_rad": opts.contact_angle,
         "sample_spacing_voxels": opts.sample_spacing,
         "threads": rayon::current_num_threads(),
         "pore_voxels": c.pore_voxels,

@@ -189,6 +189,8 @@ impl Run {
             PmWalls::Open => FaceBoundary::Open,
         };
         opts.access = parse_access(&self.scenario.pm.access);
+        // model.md §4: the capillary model's contact angle also sets the PM's interface curvature.
+        opts.contact_angle = self.coupling.options.contact_angle;
         let curve = drainage_curve(
             &packing,
             &bounds,

@@ -74,6 +74,14 @@ fn validate(
             &format!("at most {} suctions per curve", MAX_STEPS - SUPPORT),
         ));
     }
+    let t = opts.contact_angle;
+    if !(t.is_finite() && (0.0..std::f64::consts::FRAC_PI_2).contains(&t)) {
+        return Err(invalid(
+            "contact_angle",
+            format!("{t} rad"),
+            "must be finite, at least 0 and below 90 deg",
+        ));
+    }
     let sp = opts.sample_spacing;
     if !(sp.is_finite() && sp > 0.0) {
         return Err(invalid("sample_spacing", sp, "must be positive"));
@@ -130,7 +138,7 @@ fn validate_packing(packing: &Packing, bounds: &Aabb, h: f64) -> Result<(), PmEr
     Ok(())
 }
 
-/// Meniscus radius r = 2γ/s (model.md §4), infinite at s = 0.
+/// Meniscus radius r = 2γ/s (model.md §4), infinite at s = 0; `gamma` is γ·cos θ for a contact angle θ.
 fn meniscus_radius(suction: f64, gamma: f64) -> f64 {
     if suction > 0.0 {
         2.0 * gamma / suction
@@ -150,6 +158,12 @@ pub fn drainage_curve(
 ) -> Result<PmCurve, PmError> {
     let t0 = Instant::now();
     validate(packing, bounds, suctions, gamma, opts)?;
+    // model.md §4: r = 2γ·cos θ/s, so the whole curve is the perfectly wetting one with γ·cos θ for γ.
+    let gamma = if opts.contact_angle == 0.0 {
+        gamma
+    } else {
+        gamma * opts.contact_angle.cos()
+    };
     let h = opts.voxel;
     let Voxels {
         memory,

@@ -120,6 +120,9 @@ pub struct PmOptions {
     pub memory_limit: Option<u64>,
     /// Phase images (.vti) to write.
     pub images: Vec<PhaseImage>,
+    /// Contact angle θ of the liquid on the grains (rad, 0 ≤ θ < π/2): a drying interface at suction s has
+    /// radius r = 2γ·cos θ/s (model.md §4). Default 0.
+    pub contact_angle: f64,
 }
 
 impl PmOptions {
@@ -133,6 +136,7 @@ impl PmOptions {
             sample_spacing: 1.0,
             memory_limit: None,
             images: Vec::new(),
+            contact_angle: 0.0,
         }
     }
 

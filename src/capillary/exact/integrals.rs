@@ -114,13 +114,21 @@ impl RimSums {
         t.clamp(0.0, TAU)
     }
 
-    /// Adds this rim's share to the moment M = Σ ∫ (s²·n − c·s·w) dφ, the rim-length sum Σ s·Δ and
+    /// Adds this rim's share to the moment M = Σ ∫ (s²·n − c·s·w) dφ, the normal sum
+    /// N = Σ ∫ s·u dφ = Σ (c·s·Δ·n + s²·∫w dφ) (∮u dl = R·N, model.md §3.8), the rim-length sum Σ s·Δ and
     /// the pole-form area sum Σ ∫ω (unit sphere).
-    pub fn finish(&self, cap: &CapGeom, moment: &mut DVec3, length: &mut f64, area: &mut f64) {
+    pub fn finish(&self, cap: &CapGeom, sums: RimTotals<'_>) {
+        let RimTotals {
+            moment,
+            normal,
+            length,
+            area,
+        } = sums;
         let delta = self.delta();
         let e = atan2(self.ez[1], self.ez[0]);
         let w = self.w[0] * cap.e1 + self.w[1] * cap.e2;
         *moment += (cap.s * cap.s * delta) * cap.n - (cap.c * cap.s) * w;
+        *normal += (cap.c * cap.s * delta) * cap.n + (cap.s * cap.s) * w;
         *length += cap.s * delta;
         // σ − c as 2 sin²(θ/2) or −2 cos²(θ/2): no cancellation for small or nearly full caps.
         let sigma_minus_c = if self.sigma > 0.0 {
@@ -132,16 +140,30 @@ impl RimSums {
     }
 }
 
+/// The running totals over the rims of one sphere: the moment M, the normal sum N, the rim-length sum and
+/// the pole-form area sum.
+pub(super) struct RimTotals<'a> {
+    /// M = Σ ∫ (s²·n − c·s·w) dφ.
+    pub moment: &'a mut DVec3,
+    /// N = Σ ∫ s·u dφ.
+    pub normal: &'a mut DVec3,
+    /// Σ s·Δ.
+    pub length: &'a mut f64,
+    /// Σ ∫ω.
+    pub area: &'a mut f64,
+}
+
 /// A rim that no other cap crosses, whole: Δ = 2π, ∫w dφ = 0, and E returns to its start, so
 /// ∫ω = 2π(σ − c) with σ = +1 unless −p (= q) lies in the cap.
-pub(super) fn full_rim(
-    cap: &CapGeom,
-    q: DVec3,
-    moment: &mut DVec3,
-    length: &mut f64,
-    area: &mut f64,
-) {
+pub(super) fn full_rim(cap: &CapGeom, q: DVec3, sums: RimTotals<'_>) {
+    let RimTotals {
+        moment,
+        normal,
+        length,
+        area,
+    } = sums;
     *moment += (TAU * cap.s * cap.s) * cap.n;
+    *normal += (TAU * cap.c * cap.s) * cap.n;
     *length += TAU * cap.s;
     *area += if q.dot(cap.n) < cap.c {
         2.0 * TAU * cap.sh * cap.sh

@@ -21,7 +21,7 @@ use glam::DVec3;
 
 use super::{Cap, ParticleInterface};
 use arcs::{Interval, free_arcs};
-use integrals::{RimSums, choose_antipole, full_rim, pole_candidates};
+use integrals::{RimSums, RimTotals, choose_antipole, full_rim, pole_candidates};
 use pairs::{CapGeom, PairSines, THETA_MIN};
 
 /// The continuum integrals over the wetted region (the union of caps) of one sphere, SI units.
@@ -32,6 +32,9 @@ pub struct UnionIntegrals {
     /// ∮ τ dl along the contact line, τ tangent to the sphere, normal to the line, pointing into the
     /// wetted region (m); the tension force is γ times this.
     pub tension: DVec3,
+    /// ∮ u dl along the contact line, u the sphere's outward normal (m): the part of the tension that a
+    /// contact angle θ adds, γ·sin θ times this (model.md §3.8).
+    pub line_normal: DVec3,
     /// Contact-line length ∮ dl (m).
     pub line_length: f64,
     /// Wetted area (m²).
@@ -109,20 +112,26 @@ impl Workspace {
 
         let q = choose_antipole(&self.candidates, &self.caps, &self.active);
         let pole = -q;
-        let (mut moment, mut length, mut area) = (DVec3::ZERO, 0.0, 0.0);
+        let (mut moment, mut normal, mut length, mut area) = (DVec3::ZERO, DVec3::ZERO, 0.0, 0.0);
         for c in 0..k {
             if !self.active[c] {
                 continue;
             }
             let cap = &self.caps[c];
             let ivs = &self.intervals[self.starts[c] as usize..self.starts[c + 1] as usize];
+            let totals = RimTotals {
+                moment: &mut moment,
+                normal: &mut normal,
+                length: &mut length,
+                area: &mut area,
+            };
             if ivs.is_empty() {
-                full_rim(cap, q, &mut moment, &mut length, &mut area);
+                full_rim(cap, q, totals);
                 continue;
             }
             let mut sums = RimSums::new(cap, pole);
             free_arcs(ivs, |arc| sums.add_arc(&arc));
-            sums.finish(cap, &mut moment, &mut length, &mut area);
+            sums.finish(cap, totals);
         }
         if length <= COVERED_LINE {
             return UnionIntegrals::covered(radius);
@@ -141,6 +150,7 @@ impl Workspace {
         UnionIntegrals {
             vector_area: 0.5 * r2 * moment,
             tension: radius * moment,
+            line_normal: radius * normal,
             line_length: radius * length,
             area: (r2 * area).clamp(0.0, 4.0 * PI * r2),
             covered: false,
@@ -276,13 +286,31 @@ pub fn integrate(caps: &[Cap], radius: f64) -> UnionIntegrals {
 /// The capillary interface of one particle in exact mode: F = s·∫n dA + γ·∮τ dl (model.md §3.6: suction
 /// pulls towards the liquid), torque exactly zero, no lattice counts.
 pub fn interface(caps: &[Cap], radius: f64, suction: f64, gamma: f64) -> ParticleInterface {
+    interface_with_angle(caps, radius, suction, gamma, 0.0)
+}
+
+/// `interface` with contact angle `contact_angle` θ (rad): F_γ = γ·(cos θ·∮τ dl + sin θ·∮u dl), the meniscus
+/// pulling along its own tangent (model.md §3.8); the torque stays zero (u × u = 0 and ∮ u × τ dl = 0).
+/// θ = 0 is `interface` exactly.
+pub fn interface_with_angle(
+    caps: &[Cap],
+    radius: f64,
+    suction: f64,
+    gamma: f64,
+    contact_angle: f64,
+) -> ParticleInterface {
     if caps.is_empty() {
         return ParticleInterface::default();
     }
     let u = integrate(caps, radius);
     // model.md §3.6: F_s = s·∫n dA (towards the liquid), F_γ = γ·∮ τ dl.
     let pressure = suction * u.vector_area;
-    let tension = gamma * u.tension;
+    let tension = if contact_angle == 0.0 {
+        gamma * u.tension
+    } else {
+        let (sin, cos) = contact_angle.sin_cos();
+        gamma * (cos * u.tension + sin * u.line_normal)
+    };
     ParticleInterface {
         force: pressure + tension,
         pressure,
