@@ -465,7 +465,8 @@ mod tests {
     use super::*;
 
     /// The analytic slope against a central difference, whose truncation error is O(h²·κ‴) and rounding
-    /// error O(ε·κ/h): with h = 1e-5·r1 both stay below the 1e-8 relative asked.
+    /// error O(ε·κ/h): with h = 1e-5·r1 both stay below the 1e-8 relative asked; for θ = 0, 30° and 75°, with
+    /// the interval's bounds checked as roots of h(r1) = 2·r1.
     #[test]
     fn slope_matches_a_central_difference() {
         let cases = [
@@ -475,21 +476,33 @@ mod tests {
             (1.7e-5, 6e-6, 2.31e-5),
             (1.2e-5, 9e-6, 2.05e-5),
         ];
-        for (ra, rb, d) in cases {
-            let (lo, hi) =
-                r1_bounds(ra, rb, d, Wetting::new(0.0)).expect("a positive-suction interval");
+        for ((ra, rb, d), deg) in cases
+            .into_iter()
+            .flat_map(|c| [0.0f64, 30.0, 75.0].map(|deg| (c, deg)))
+        {
+            let theta = deg.to_radians();
+            let w = Wetting::new(theta);
+            let (lo, hi) = r1_bounds(ra, rb, d, w).expect("a positive-suction interval");
+            for x in [lo, hi].into_iter().filter(|&x| x > 1e-3 * hi) {
+                let h = contact_height(ra, rb, d, x, w);
+                assert!((h - 2.0 * x).abs() <= 1e-9 * x, "θ {deg}: h {h:e} at {x:e}");
+            }
             for t in [0.2, 0.4, 0.6, 0.8] {
                 let r1 = lo.max(0.0) + t * (hi - lo.max(0.0));
-                let (kappa, slope) = curvature_and_slope(ra, rb, d, r1, Wetting::new(0.0));
-                assert!((kappa - toroidal_curvature(ra, rb, d, r1)).abs() <= 1e-12 * kappa.abs());
+                let (kappa, slope) = curvature_and_slope(ra, rb, d, r1, w);
+                let k = toroidal_curvature_angle(ra, rb, d, r1, theta);
+                assert!((kappa - k).abs() <= 1e-12 * kappa.abs());
+                if deg == 0.0 {
+                    assert_eq!(k, toroidal_curvature(ra, rb, d, r1));
+                }
                 let h = 1e-5 * r1;
-                let fd = (toroidal_curvature(ra, rb, d, r1 + h)
-                    - toroidal_curvature(ra, rb, d, r1 - h))
+                let fd = (toroidal_curvature_angle(ra, rb, d, r1 + h, theta)
+                    - toroidal_curvature_angle(ra, rb, d, r1 - h, theta))
                     / (2.0 * h);
                 let scale = slope.abs().max(kappa.abs() / r1);
                 assert!(
                     (slope - fd).abs() <= 1e-8 * scale,
-                    "ra {ra:e} rb {rb:e} d {d:e} r1 {r1:e}: {slope:e} against {fd:e}"
+                    "θ {deg} ra {ra:e} rb {rb:e} d {d:e} r1 {r1:e}: {slope:e} against {fd:e}"
                 );
             }
         }
