@@ -5,6 +5,7 @@
 use super::error::CapillaryError;
 use super::hemisphere::{BridgeGeometry, hemisphere_caps, meniscus_radius};
 use super::toroidal::toroidal_bridge;
+use super::young_laplace::YoungLaplaceTable;
 use super::{Bridge, BridgeModel, Cap, NoToroidalRoot};
 use crate::geometry::{PairList, pairs_within};
 use glam::DVec3;
@@ -131,6 +132,18 @@ struct PairGeom {
 /// Rows per parallel task: fixed, so the work split never depends on the thread count.
 const ROWS_PER_TASK: usize = 256;
 
+/// How isolated bridges are recomputed (`capillary.pendular`, model.md §3.2, 3.3, 3.9).
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) enum PendularSolver<'a> {
+    /// The toroidal approximation (model.md §3.3).
+    #[default]
+    Toroidal,
+    /// The exact Young–Laplace meniscus from the table of this suction and θ (model.md §3.9).
+    YoungLaplace(&'a YoungLaplaceTable),
+    /// Hemisphere caps kept.
+    Hemisphere,
+}
+
 /// The interfaces of a packing at suction `suction` (Pa, ≥ 0) with surface tension `gamma` (model.md §3.1–3.3).
 /// s = 0 (saturated) gives no bridges and no caps.
 pub fn interfaces(
@@ -141,7 +154,14 @@ pub fn interfaces(
     no_root: NoToroidalRoot,
 ) -> Result<Interfaces, CapillaryError> {
     validate(centres, radii, suction)?;
-    interfaces_valid(centres, radii, suction, gamma, no_root)
+    interfaces_valid(
+        centres,
+        radii,
+        suction,
+        gamma,
+        no_root,
+        PendularSolver::Toroidal,
+    )
 }
 
 /// `interfaces` of sphere data and a suction that `validate` has accepted.
@@ -151,12 +171,21 @@ pub(crate) fn interfaces_valid(
     suction: f64,
     gamma: f64,
     no_root: NoToroidalRoot,
+    pendular: PendularSolver<'_>,
 ) -> Result<Interfaces, CapillaryError> {
     if suction == 0.0 {
         return Ok(Interfaces::empty(centres.len()));
     }
     let candidates = capillary_candidates(centres, radii, suction, gamma);
-    from_candidates_valid(centres, radii, &candidates, suction, gamma, no_root)
+    from_candidates_valid(
+        centres,
+        radii,
+        &candidates,
+        suction,
+        gamma,
+        no_root,
+        pendular,
+    )
 }
 
 /// As `interfaces`, from a caller's candidate half pair list (any superset of the pairs with gap < 2r, rows
@@ -170,7 +199,15 @@ pub fn interfaces_from_candidates(
     no_root: NoToroidalRoot,
 ) -> Result<Interfaces, CapillaryError> {
     validate(centres, radii, suction)?;
-    from_candidates_valid(centres, radii, candidates, suction, gamma, no_root)
+    from_candidates_valid(
+        centres,
+        radii,
+        candidates,
+        suction,
+        gamma,
+        no_root,
+        PendularSolver::Toroidal,
+    )
 }
 
 /// `interfaces_from_candidates` of sphere data and a suction that `validate` has accepted.
@@ -181,6 +218,7 @@ fn from_candidates_valid(
     suction: f64,
     gamma: f64,
     no_root: NoToroidalRoot,
+    pendular: PendularSolver<'_>,
 ) -> Result<Interfaces, CapillaryError> {
     let n = centres.len();
     if suction == 0.0 || n == 0 {
@@ -200,9 +238,8 @@ fn from_candidates_valid(
         &rows.bridge_caps,
         &isolated,
         radii,
-        suction,
-        gamma,
-        no_root,
+        (suction, gamma),
+        (no_root, pendular),
     );
     Ok(rows.into_interfaces(bridges))
 }
@@ -384,16 +421,15 @@ impl HemisphereCaps {
     }
 }
 
-/// Pendular bridges recomputed with the toroidal approximation (model.md §3.3); the others keep their
-/// hemisphere geometry.
+/// Pendular bridges recomputed with the toroidal approximation (model.md §3.3) or the exact Young–Laplace
+/// meniscus (§3.9), or kept as hemisphere caps (`pendular`); the others keep their hemisphere geometry.
 fn pendular_bridges(
     pairs: &[PairGeom],
     bridge_caps: &[(usize, usize)],
     isolated: &[bool],
     radii: &[f64],
-    suction: f64,
-    gamma: f64,
-    no_root: NoToroidalRoot,
+    (suction, gamma): (f64, f64),
+    (no_root, pendular): (NoToroidalRoot, PendularSolver<'_>),
 ) -> Vec<Bridge> {
     pairs
         .par_iter()
@@ -402,14 +438,35 @@ fn pendular_bridges(
         .map(|(g, &(ki, kj))| {
             let iso = isolated[ki] && isolated[kj];
             let (ri, rj) = (radii[g.i as usize], radii[g.j as usize]);
-            let (model, geo) = if !iso {
-                (BridgeModel::Hemisphere, g.hemi)
-            } else if let Some(t) = toroidal_bridge(ri, rj, g.d, suction, gamma) {
-                (BridgeModel::Toroidal, t)
+            let no_stable = || match no_root {
+                NoToroidalRoot::Drop => (BridgeModel::Ruptured, g.hemi, None),
+                NoToroidalRoot::Hemisphere => (BridgeModel::HemisphereFallback, g.hemi, None),
+            };
+            let (model, geo, volume) = if !iso {
+                (BridgeModel::Hemisphere, g.hemi, None)
             } else {
-                match no_root {
-                    NoToroidalRoot::Drop => (BridgeModel::Ruptured, g.hemi),
-                    NoToroidalRoot::Hemisphere => (BridgeModel::HemisphereFallback, g.hemi),
+                match pendular {
+                    PendularSolver::Toroidal => {
+                        match toroidal_bridge(ri, rj, g.d, suction, gamma) {
+                            Some(t) => (BridgeModel::Toroidal, t, None),
+                            None => no_stable(),
+                        }
+                    }
+                    // model.md §3.9: caps of half-angle δ; r1, r2 the meridian and neck radii at the neck.
+                    PendularSolver::YoungLaplace(table) => match table.bridge(ri, rj, g.gap) {
+                        Some(b) => (
+                            BridgeModel::YoungLaplace,
+                            BridgeGeometry {
+                                theta_a: b.delta_a,
+                                theta_b: b.delta_b,
+                                r1: b.meridian,
+                                r2: b.neck,
+                            },
+                            Some(b.volume),
+                        ),
+                        None => no_stable(),
+                    },
+                    PendularSolver::Hemisphere => (BridgeModel::PendularHemisphere, g.hemi, None),
                 }
             };
             Bridge {
@@ -422,7 +479,7 @@ fn pendular_bridges(
                 theta_j: geo.theta_b,
                 r1: geo.r1,
                 r2: geo.r2,
-                volume: None,
+                volume,
             }
         })
         .collect()

@@ -20,6 +20,7 @@ mod options;
 mod result;
 mod toroidal;
 mod triangle;
+pub mod young_laplace;
 
 pub use cap::Cap;
 pub use error::CapillaryError;
@@ -40,3 +41,7 @@ pub use options::{
 pub use result::{Bridge, BridgeModel, CapillaryResult, ParticleInterface};
 pub use toroidal::{ToroidalRoots, toroidal_bridge, toroidal_curvature, toroidal_roots};
 pub use triangle::{kahan_area, meniscus_height, triangle_angles};
+pub use young_laplace::{
+    YoungLaplaceBridge, YoungLaplaceCache, YoungLaplaceTable, young_laplace_at_neck,
+    young_laplace_bridge, young_laplace_rupture,
+};

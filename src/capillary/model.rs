@@ -3,10 +3,13 @@
 
 use super::error::CapillaryError;
 use super::integrate::{LatticeScratch, MAX_CAPS, ParticleProblem, lattice_interface_on};
-use super::interfaces::{Interfaces, interfaces_valid, validate};
+use super::interfaces::{Interfaces, PendularSolver, interfaces_valid, validate};
 use super::kernels::Build;
 use super::lattice::Lattice;
-use super::{CapillaryOptions, CapillaryResult, Integration, MAX_CONTACT_ANGLE, ParticleInterface};
+use super::young_laplace::YoungLaplaceCache;
+use super::{
+    CapillaryOptions, CapillaryResult, Integration, MAX_CONTACT_ANGLE, ParticleInterface, Pendular,
+};
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -15,11 +18,14 @@ pub const MIN_LATTICE: usize = 101;
 /// Largest lattice accepted (point indices are 32-bit).
 pub const MAX_LATTICE: usize = (u32::MAX / 2) as usize;
 
-/// The capillary model with validated options and its binned lattice (computed once).
+/// The capillary model with validated options and its binned lattice (computed once), and, with
+/// `pendular = "young_laplace"`, the Young–Laplace table of the last (suction, θ, radius range) (model.md §3.9),
+/// built on first use; the table is a pure function of its key, so the model's outputs are too.
 #[derive(Debug, Clone)]
 pub struct CapillaryModel {
     opts: CapillaryOptions,
     lattice: Lattice,
+    young_laplace: YoungLaplaceCache,
 }
 
 /// Check the options of model.md §3.7: lattice odd and ≥ 101, γ positive and finite, 0 ≤ θ ≤ 80°.
@@ -65,6 +71,7 @@ impl CapillaryModel {
         Ok(Self {
             lattice: Lattice::new(opts.lattice),
             opts,
+            young_laplace: YoungLaplaceCache::default(),
         })
     }
 
@@ -86,14 +93,45 @@ impl CapillaryModel {
         radii: &[f64],
         suction: f64,
     ) -> Result<CapillaryResult, CapillaryError> {
-        validate(centres, radii, suction)?;
-        let gamma = self.opts.surface_tension;
-        let ifs = interfaces_valid(centres, radii, suction, gamma, self.opts.no_toroidal_root)?;
+        let ifs = self.interfaces(centres, radii, suction)?;
         let particles = self.integrate(&ifs, radii, suction)?;
         Ok(CapillaryResult {
             particles,
             bridges: ifs.bridges,
         })
+    }
+
+    /// The interfaces of a packing at suction `suction` (model.md §3.1–3.3, 3.9), isolated bridges recomputed
+    /// as `pendular` says.
+    pub fn interfaces(
+        &self,
+        centres: &[DVec3],
+        radii: &[f64],
+        suction: f64,
+    ) -> Result<Interfaces, CapillaryError> {
+        validate(centres, radii, suction)?;
+        let o = &self.opts;
+        let (gamma, no_root) = (o.surface_tension, o.no_toroidal_root);
+        let table = match o.pendular {
+            Pendular::YoungLaplace if suction > 0.0 && !radii.is_empty() => {
+                let (lo, hi) = radii
+                    .iter()
+                    .fold((f64::INFINITY, 0.0f64), |(l, h), &r| (l.min(r), h.max(r)));
+                Some(
+                    self.young_laplace
+                        .get(suction, gamma, o.contact_angle, lo, hi),
+                )
+            }
+            _ => None,
+        };
+        let pendular = match (o.pendular, &table) {
+            (Pendular::Toroidal, _) => PendularSolver::Toroidal,
+            (Pendular::Hemisphere, _) => PendularSolver::Hemisphere,
+            (Pendular::YoungLaplace, Some(t)) => PendularSolver::YoungLaplace(t),
+            // s = 0 or no particles: no bridges at all.
+            (Pendular::YoungLaplace, None) => PendularSolver::Toroidal,
+        };
+        interfaces_valid(centres, radii, suction, gamma, no_root, pendular)
     }
 
     /// Per-particle integration of given interfaces (model.md §3.5–3.6 / 3.8), in input order.

@@ -5,7 +5,7 @@ use super::bench_cmd::process_cpu_seconds;
 use anyhow::Context;
 use std::path::Path;
 use std::time::Instant;
-use unsatdem::capillary::{CapillaryModel, CapillaryOptions, interfaces};
+use unsatdem::capillary::{CapillaryModel, CapillaryOptions, Pendular};
 use unsatdem::geometry::{Packing, read_packing};
 
 /// Timed repetitions per case (after one untimed warm-up); the median is reported.
@@ -18,6 +18,8 @@ struct Case {
     threads: usize,
     lattice: usize,
     particles: usize,
+    /// How isolated bridges are recomputed (`toroidal`, `young_laplace`, `hemisphere`).
+    pendular: &'static str,
     seconds_per_update: f64,
 }
 
@@ -50,15 +52,13 @@ struct Timings {
 
 /// Time `REPEATS` full updates at `suction` (after one untimed warm-up) in the current rayon pool.
 fn time_updates(model: &CapillaryModel, pk: &Packing, suction: f64) -> anyhow::Result<Timings> {
-    let opts = model.options();
-    let gamma = opts.surface_tension;
     let (c, r) = (&pk.centres[..], &pk.radii[..]);
     let (mut total, mut split, mut cpu) = (Vec::new(), Vec::new(), Vec::new());
     let mut caps = (0usize, 0usize, 0usize);
     for rep in 0..=REPEATS {
         let c0 = process_cpu_seconds();
         let t0 = Instant::now();
-        let ifs = interfaces(c, r, suction, gamma, opts.no_toroidal_root)?;
+        let ifs = model.interfaces(c, r, suction)?;
         let t1 = Instant::now();
         let parts = model.integrate(&ifs, r, suction)?;
         let t2 = Instant::now();
@@ -109,13 +109,30 @@ impl Timings {
     }
 }
 
+/// The pendular model named `name` (`toroidal`, `young_laplace`, `hemisphere`).
+pub fn pendular_named(name: &str) -> anyhow::Result<Pendular> {
+    [
+        Pendular::Toroidal,
+        Pendular::YoungLaplace,
+        Pendular::Hemisphere,
+    ]
+    .into_iter()
+    .find(|p| p.name() == name)
+    .ok_or_else(|| {
+        crate::cli::refuse(format!(
+            "pendular {name:?}: must be toroidal, young_laplace or hemisphere"
+        ))
+    })
+}
+
 /// Time one full update of the packing at `packing` for every suction (Pa) × thread count, on a lattice of
-/// `lattice` points; print a text table, or with `json` an array of objects.
+/// `lattice` points, isolated bridges recomputed with `pendular` (the Young–Laplace table is built in the
+/// untimed warm-up); print a text table, or with `json` an array of objects.
 pub fn run(
     packing: &Path,
     suctions: &[f64],
     threads: &[usize],
-    lattice: usize,
+    (lattice, pendular): (usize, Pendular),
     json: bool,
 ) -> anyhow::Result<()> {
     let pk = read_packing(packing)
@@ -123,6 +140,7 @@ pub fn run(
         .map_err(crate::cli::refuse)?;
     let opts = CapillaryOptions {
         lattice,
+        pendular,
         ..CapillaryOptions::default()
     };
     let model = CapillaryModel::new(opts).map_err(crate::cli::refuse)?;
@@ -148,6 +166,7 @@ pub fn run(
                 threads: t,
                 lattice,
                 particles: pk.radii.len(),
+                pendular: pendular.name(),
                 seconds_per_update: secs,
             });
         }

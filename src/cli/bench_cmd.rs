@@ -59,6 +59,9 @@ pub struct Args {
     /// Lattice points of the capillary benchmark.
     #[arg(long, default_value_t = 4001)]
     pub lattice: usize,
+    /// How the capillary benchmark recomputes isolated bridges: toroidal, young_laplace or hemisphere.
+    #[arg(long, default_value = "toroidal")]
+    pub pendular: String,
 }
 
 /// One timing.
@@ -181,7 +184,8 @@ fn capillary(a: &Args, threads: Option<usize>) -> Result<()> {
     };
     let suctions: Vec<f64> = a.suctions.iter().map(|p| p.0).collect();
     let threads = threads.map_or_else(|| vec![1, 2], |t| vec![t]);
-    super::bench_capillary::run(&path, &suctions, &threads, a.lattice, a.json)
+    let pendular = super::bench_capillary::pendular_named(&a.pendular)?;
+    super::bench_capillary::run(&path, &suctions, &threads, (a.lattice, pendular), a.json)
 }
 
 /// The sample walls: `--box`, the packing's `# box` line, or the peers preset's box.
