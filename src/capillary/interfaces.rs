@@ -6,6 +6,7 @@ use super::error::CapillaryError;
 use super::hemisphere::{BridgeGeometry, hemisphere_caps_wetting, meniscus_radius};
 use super::toroidal::{toroidal_bridge_wetting, toroidal_volume};
 use super::triangle::Wetting;
+use super::young_laplace::YoungLaplaceTable;
 use super::{Bridge, BridgeModel, Cap, NoToroidalRoot};
 use crate::geometry::{PairList, pairs_within};
 use glam::DVec3;
@@ -132,6 +133,18 @@ struct PairGeom {
 /// Rows per parallel task: fixed, so the work split never depends on the thread count.
 const ROWS_PER_TASK: usize = 256;
 
+/// How isolated bridges are recomputed (`capillary.pendular`, model.md §3.2, 3.3, 3.9).
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) enum PendularSolver<'a> {
+    /// The toroidal approximation (model.md §3.3).
+    #[default]
+    Toroidal,
+    /// The exact Young–Laplace meniscus from the table of this suction and θ (model.md §3.9).
+    YoungLaplace(&'a YoungLaplaceTable),
+    /// Hemisphere caps kept.
+    Hemisphere,
+}
+
 /// The interfaces of a packing at suction `suction` (Pa, ≥ 0) with surface tension `gamma` (model.md §3.1–3.3).
 /// s = 0 (saturated) gives no bridges and no caps.
 pub fn interfaces(
@@ -142,7 +155,8 @@ pub fn interfaces(
     no_root: NoToroidalRoot,
 ) -> Result<Interfaces, CapillaryError> {
     validate(centres, radii, suction)?;
-    interfaces_valid(centres, radii, suction, gamma, no_root, 0.0)
+    let pendular = (no_root, PendularSolver::Toroidal);
+    interfaces_valid(centres, radii, suction, gamma, pendular, Wetting::new(0.0))
 }
 
 /// `interfaces` with contact angle `contact_angle` θ (rad): the hemisphere caps and the toroidal bridges
@@ -156,7 +170,8 @@ pub fn interfaces_with_angle(
     contact_angle: f64,
 ) -> Result<Interfaces, CapillaryError> {
     validate(centres, radii, suction)?;
-    interfaces_valid(centres, radii, suction, gamma, no_root, contact_angle)
+    let pendular = (no_root, PendularSolver::Toroidal);
+    interfaces_valid(centres, radii, suction, gamma, pendular, Wetting::new(contact_angle))
 }
 
 /// `interfaces` of sphere data and a suction that `validate` has accepted.
@@ -165,15 +180,14 @@ pub(crate) fn interfaces_valid(
     radii: &[f64],
     suction: f64,
     gamma: f64,
-    no_root: NoToroidalRoot,
-    contact_angle: f64,
+    pendular: (NoToroidalRoot, PendularSolver<'_>),
+    w: Wetting,
 ) -> Result<Interfaces, CapillaryError> {
     if suction == 0.0 {
         return Ok(Interfaces::empty(centres.len()));
     }
     let candidates = capillary_candidates(centres, radii, suction, gamma);
-    let w = Wetting::new(contact_angle);
-    from_candidates_valid(centres, radii, &candidates, suction, gamma, no_root, w)
+    from_candidates_valid(centres, radii, &candidates, (suction, gamma, w), pendular)
 }
 
 /// As `interfaces`, from a caller's candidate half pair list (any superset of the pairs with gap < 2r, rows
@@ -187,8 +201,9 @@ pub fn interfaces_from_candidates(
     no_root: NoToroidalRoot,
 ) -> Result<Interfaces, CapillaryError> {
     validate(centres, radii, suction)?;
+    let pendular = (no_root, PendularSolver::Toroidal);
     let w = Wetting::new(0.0);
-    from_candidates_valid(centres, radii, candidates, suction, gamma, no_root, w)
+    from_candidates_valid(centres, radii, candidates, (suction, gamma, w), pendular)
 }
 
 /// `interfaces_from_candidates` of sphere data and a suction that `validate` has accepted, contact angle `w`.
@@ -196,10 +211,8 @@ fn from_candidates_valid(
     centres: &[DVec3],
     radii: &[f64],
     candidates: &PairList,
-    suction: f64,
-    gamma: f64,
-    no_root: NoToroidalRoot,
-    w: Wetting,
+    (suction, gamma, w): (f64, f64, Wetting),
+    (no_root, pendular): (NoToroidalRoot, PendularSolver<'_>),
 ) -> Result<Interfaces, CapillaryError> {
     let n = centres.len();
     if suction == 0.0 || n == 0 {
@@ -220,7 +233,7 @@ fn from_candidates_valid(
         &isolated,
         radii,
         (suction, gamma, w),
-        no_root,
+        (no_root, pendular),
     );
     Ok(rows.into_interfaces(bridges))
 }
@@ -403,15 +416,15 @@ impl HemisphereCaps {
     }
 }
 
-/// Pendular bridges recomputed with the toroidal approximation (model.md §3.3); the others keep their
-/// hemisphere geometry.
+/// Pendular bridges recomputed with the toroidal approximation (model.md §3.3) or the exact Young–Laplace
+/// meniscus (§3.9), or kept as hemisphere caps (`pendular`); the others keep their hemisphere geometry.
 fn pendular_bridges(
     pairs: &[PairGeom],
     bridge_caps: &[(usize, usize)],
     isolated: &[bool],
     radii: &[f64],
     (suction, gamma, w): (f64, f64, Wetting),
-    no_root: NoToroidalRoot,
+    (no_root, pendular): (NoToroidalRoot, PendularSolver<'_>),
 ) -> Vec<Bridge> {
     pairs
         .par_iter()
@@ -420,14 +433,40 @@ fn pendular_bridges(
         .map(|(g, &(ki, kj))| {
             let iso = isolated[ki] && isolated[kj];
             let (ri, rj) = (radii[g.i as usize], radii[g.j as usize]);
-            let (model, geo) = if !iso {
-                (BridgeModel::Hemisphere, g.hemi)
-            } else if let Some(t) = toroidal_bridge_wetting(ri, rj, g.d, suction, gamma, w) {
-                (BridgeModel::Toroidal, t)
+            let no_stable = || match no_root {
+                NoToroidalRoot::Drop => (BridgeModel::Ruptured, g.hemi, None),
+                NoToroidalRoot::Hemisphere => (BridgeModel::HemisphereFallback, g.hemi, None),
+            };
+            let (model, geo, volume) = if !iso {
+                (BridgeModel::Hemisphere, g.hemi, None)
             } else {
-                match no_root {
-                    NoToroidalRoot::Drop => (BridgeModel::Ruptured, g.hemi),
-                    NoToroidalRoot::Hemisphere => (BridgeModel::HemisphereFallback, g.hemi),
+                match pendular {
+                    PendularSolver::Toroidal => {
+                        match toroidal_bridge_wetting(ri, rj, g.d, suction, gamma, w) {
+                            // model.md §3.3: the liquid volume of a toroidal bridge.
+                            Some(t) => (
+                                BridgeModel::Toroidal,
+                                t,
+                                Some(toroidal_volume(ri, rj, g.d, &t, w.theta)),
+                            ),
+                            None => no_stable(),
+                        }
+                    }
+                    // model.md §3.9: caps of half-angle δ; r1, r2 the meridian and neck radii at the neck.
+                    PendularSolver::YoungLaplace(table) => match table.bridge(ri, rj, g.gap) {
+                        Some(b) => (
+                            BridgeModel::YoungLaplace,
+                            BridgeGeometry {
+                                theta_a: b.delta_a,
+                                theta_b: b.delta_b,
+                                r1: b.meridian,
+                                r2: b.neck,
+                            },
+                            Some(b.volume),
+                        ),
+                        None => no_stable(),
+                    },
+                    PendularSolver::Hemisphere => (BridgeModel::PendularHemisphere, g.hemi, None),
                 }
             };
             Bridge {
@@ -440,9 +479,7 @@ fn pendular_bridges(
                 theta_j: geo.theta_b,
                 r1: geo.r1,
                 r2: geo.r2,
-                // model.md §3.3: the liquid volume of a toroidal bridge (none for caps of clusters).
-                volume: (model == BridgeModel::Toroidal)
-                    .then(|| toroidal_volume(ri, rj, g.d, &geo, w.theta)),
+                volume,
             }
         })
         .collect()

@@ -20,6 +20,7 @@ mod options;
 mod result;
 mod toroidal;
 mod triangle;
+pub mod young_laplace;
 
 pub use cap::Cap;
 pub use error::CapillaryError;
@@ -48,4 +49,8 @@ pub use toroidal::{
 pub use triangle::{
     Wetting, centre_distance, contact_height, contact_triangle, kahan_area, meniscus_height,
     triangle_angles,
+};
+pub use young_laplace::{
+    YoungLaplaceBridge, YoungLaplaceCache, YoungLaplaceTable, young_laplace_at_neck,
+    young_laplace_bridge, young_laplace_rupture,
 };
