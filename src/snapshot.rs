@@ -1,7 +1,7 @@
 //! A read-only picture of the simulation state at one step: what analysis and output consume. The DEM
 //! fills it; nothing here refers back to the engine.
 
-use crate::capillary::CapillaryResult;
+use crate::capillary::{CapillaryResult, Pendular};
 use crate::geometry::Aabb;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -83,6 +83,9 @@ pub struct Snapshot {
     pub suction: f64,
     /// Interfaces and bridges of the last capillary update, when capillary forces act.
     pub capillary: Option<CapillaryResult>,
+    /// The `capillary.pendular` option the bridges were computed with (bridges.csv's `pendular` column).
+    #[serde(default)]
+    pub pendular: Pendular,
 }
 
 impl Default for Aabb {

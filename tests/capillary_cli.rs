@@ -3,7 +3,9 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use unsatdem::capillary::{CapillaryModel, CapillaryOptions, CapillaryResult, NoToroidalRoot};
+use unsatdem::capillary::{
+    BridgeModel, CapillaryModel, CapillaryOptions, CapillaryResult, NoToroidalRoot,
+};
 use unsatdem::geometry::{Packing, read_packing};
 
 fn data(name: &str) -> PathBuf {
@@ -83,7 +85,10 @@ fn check_forces(out: &Path, p: &Packing, res: &CapillaryResult) {
 /// The per-bridge table holds the library's bridges, in their order.
 fn check_bridges(br: &Path, res: &CapillaryResult) {
     let (h, b) = rows(br);
-    assert_eq!(h, "i,j,gap,isolated,model,theta_i,theta_j,r1,r2");
+    assert_eq!(
+        h,
+        "i,j,gap,isolated,model,theta_i,theta_j,r1,r2,volume,pendular"
+    );
     assert_eq!(b.len(), res.bridges.len());
     assert!(b.iter().any(|r| r[4] == "hemisphere_fallback"));
     for (row, br) in b.iter().zip(&res.bridges) {
@@ -101,6 +106,8 @@ fn check_bridges(br: &Path, res: &CapillaryResult) {
             .map(|&c| row[c].parse().unwrap())
             .collect();
         assert_eq!(v, vec![br.gap, br.theta_i, br.theta_j, br.r1, br.r2]);
+        assert_eq!(row[9].parse::<f64>().ok(), br.volume, "volume: {row:?}");
+        assert_eq!(row[10], "toroidal");
     }
 }
 
@@ -179,7 +186,7 @@ fn bad_input_is_refused_with_exit_code_2_and_writes_nothing() {
         assert_eq!(o.status.code(), Some(2), "{err}");
         assert!(err.contains(needle), "{needle}: {err}");
     }
-    let refusals: [&[&str]; 9] = [
+    let refusals: [&[&str]; 15] = [
         &["--suction", "50kPa", "--integration", "arcs"],
         &["--suction", "-5kPa"],
         &["--suction", "5 bar"],
@@ -189,17 +196,24 @@ fn bad_input_is_refused_with_exit_code_2_and_writes_nothing() {
         &["--suction", "50kPa", "--line-cap", "max"],
         &["--suction", "50kPa", "--no-toroidal-root", "keep"],
         &["--suction", "50kPa", "--torque", "full"],
+        &["--suction", "50kPa", "--contact-angle", "90deg"],
+        &["--suction", "50kPa", "--contact-angle", "80.5deg"],
+        &["--suction", "50kPa", "--contact-angle", "-5deg"],
+        &["--suction", "50kPa", "--contact-angle", "NaN"],
+        &["--suction", "50kPa", "--contact-angle", "30grad"],
+        &["--suction", "50kPa", "--pendular", "fisher"],
     ];
     for args in refusals {
         let mut a = vec!["--packing", g, "--out", o_];
         a.extend_from_slice(args);
         let o = run(&a);
-        assert_eq!(
-            o.status.code(),
-            Some(2),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        // The contact angle and the pendular model (issue 18) are refused naming their flag.
+        let flag = args[args.len() - 2];
+        if flag == "--contact-angle" || flag == "--pendular" {
+            assert!(err.contains(flag), "{args:?}: {err}");
+        }
     }
     assert!(!out.exists(), "nothing is written on refusal");
     assert_eq!(
@@ -253,6 +267,74 @@ fn exact_integration_writes_the_library_result_without_lattice_counts() {
             ("0e0", "0e0", "0e0")
         );
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Explicit defaults (θ = 0 in any unit, `--pendular toroidal`) write the same bytes as no flags; `--json`
+/// holds the library's counts and the mean |F| of the wetted particles.
+#[test]
+fn default_angle_and_model_spelt_out_change_nothing_and_the_json_summarises() {
+    let dir = scratch_dir("defaults");
+    let packing = data("packing400.csv");
+    let p_ = packing.to_str().unwrap();
+    let mut written = Vec::new();
+    for (k, extra) in [
+        &[][..],
+        &["--contact-angle", "0deg", "--pendular", "toroidal"][..],
+        &["--contact-angle", "0"][..],
+    ]
+    .iter()
+    .enumerate()
+    {
+        let (out, br, js) = (
+            dir.join(format!("f{k}.csv")),
+            dir.join(format!("b{k}.csv")),
+            dir.join(format!("s{k}.json")),
+        );
+        let mut a = vec!["--packing", p_, "--suction", "50kPa"];
+        a.extend_from_slice(extra);
+        a.extend([
+            "--out",
+            out.to_str().unwrap(),
+            "--bridges",
+            br.to_str().unwrap(),
+            "--json",
+            js.to_str().unwrap(),
+        ]);
+        let o = run(&a);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        written.push([out, br, js].map(|f| std::fs::read(f).unwrap()));
+    }
+    assert!(written.windows(2).all(|w| w[0] == w[1]));
+    let p = read_packing(&packing).unwrap();
+    let lib = CapillaryModel::new(CapillaryOptions::default())
+        .unwrap()
+        .compute(&p.centres, &p.radii, 5e4)
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&written[0][2]).unwrap();
+    assert_eq!(v["pendular"], "toroidal");
+    assert_eq!(v["contact_angle"].as_f64(), Some(0.0));
+    let count = |m: BridgeModel| lib.bridges.iter().filter(|b| b.model == m).count() as u64;
+    assert_eq!(
+        v["counts"]["n_bridges"].as_u64(),
+        Some(lib.bridges.len() as u64)
+    );
+    assert_eq!(
+        v["counts"]["n_toroidal"].as_u64(),
+        Some(count(BridgeModel::Toroidal))
+    );
+    let volume: f64 = lib.bridges.iter().filter_map(|b| b.volume).sum();
+    assert_eq!(v["counts"]["pendular_volume"].as_f64(), Some(volume));
+    let wetted: Vec<f64> = lib
+        .particles
+        .iter()
+        .filter(|i| i.n_caps > 0)
+        .map(|i| i.force.length())
+        .collect();
+    let mean = wetted.iter().sum::<f64>() / wetted.len() as f64;
+    let got = v["capillary_force_mean"].as_f64().unwrap();
+    assert!((got - mean).abs() <= 1e-12 * mean, "{got} against {mean}");
+    assert!(v["capillary_force_anisotropy"]["a20"].as_f64().is_some());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

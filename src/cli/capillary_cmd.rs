@@ -3,14 +3,19 @@
 
 use super::refuse;
 use anyhow::Context;
+use glam::DVec3;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use unsatdem::capillary::{
-    BridgeModel, CapillaryModel, CapillaryOptions, CapillaryResult, Integration, LineCap,
-    NoToroidalRoot, TorqueMode,
+use unsatdem::analysis::{
+    AnalysisOptions, AngularDistribution, CapillaryCounts, analyse, capillary_counts,
 };
-use unsatdem::geometry::read_packing;
+use unsatdem::capillary::{
+    CapillaryModel, CapillaryOptions, CapillaryResult, Integration, LineCap, MAX_CONTACT_ANGLE,
+    NoToroidalRoot, Pendular, TorqueMode,
+};
+use unsatdem::geometry::{Aabb, Packing, read_packing};
+use unsatdem::snapshot::Snapshot;
 use unsatdem::table::{Exp, table_string};
 use unsatdem::units::{Dimension, parse_quantity};
 
@@ -40,16 +45,44 @@ pub struct Args {
     /// Integration of the interface: Fibonacci lattice or exact arcs.
     #[arg(long, value_enum, default_value = "lattice")]
     integration: IntegrationArg,
+    /// Contact angle θ, 0 to 80°, with a unit (`30deg`, `0.5rad`) or a bare number in rad.
+    #[arg(long, default_value = "0", allow_hyphen_values = true)]
+    contact_angle: String,
+    /// How isolated (pendular) bridges are recomputed.
+    #[arg(long, value_enum, default_value = "toroidal")]
+    pendular: PendularArg,
     /// Per-particle output CSV.
     #[arg(long)]
     out: PathBuf,
     /// Per-bridge output CSV.
     #[arg(long)]
     bridges: Option<PathBuf>,
+    /// Summary JSON: counts, pendular liquid volume, mean capillary force and its anisotropy.
+    #[arg(long)]
+    json: Option<PathBuf>,
+}
+
+/// `--pendular`: the names of `capillary.pendular`.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub(crate) enum PendularArg {
+    Toroidal,
+    #[value(name = "young_laplace")]
+    YoungLaplace,
+    Hemisphere,
+}
+
+impl From<PendularArg> for Pendular {
+    fn from(p: PendularArg) -> Self {
+        match p {
+            PendularArg::Toroidal => Pendular::Toroidal,
+            PendularArg::YoungLaplace => Pendular::YoungLaplace,
+            PendularArg::Hemisphere => Pendular::Hemisphere,
+        }
+    }
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
-enum NoRootArg {
+pub(crate) enum NoRootArg {
     Drop,
     Hemisphere,
 }
@@ -68,33 +101,57 @@ enum TorqueArg {
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
-enum IntegrationArg {
+pub(crate) enum IntegrationArg {
     Lattice,
     Exact,
 }
 
 /// A quantity on the command line: a bare number in SI, or a number with a unit of `dim`.
-fn quantity(flag: &str, text: &str, dim: Dimension) -> anyhow::Result<f64> {
+pub(crate) fn quantity(flag: &str, text: &str, dim: Dimension) -> anyhow::Result<f64> {
     if let Ok(v) = text.trim().parse::<f64>() {
         return Ok(v);
     }
     parse_quantity(text, dim).map_err(|e| refuse(format!("{flag}: {e}")))
 }
 
+/// A contact angle on the command line (rad): finite, 0 ≤ θ ≤ 80° (model.md §3.7), else refused naming `flag`.
+pub(crate) fn contact_angle(flag: &str, text: &str) -> anyhow::Result<f64> {
+    let t = quantity(flag, text, Dimension::Angle)?;
+    if !(t.is_finite() && (0.0..=MAX_CONTACT_ANGLE).contains(&t)) {
+        return Err(refuse(format!(
+            "{flag} {text}: must be finite, between 0 and 80 deg (got {t} rad)"
+        )));
+    }
+    Ok(t)
+}
+
+impl From<IntegrationArg> for Integration {
+    fn from(i: IntegrationArg) -> Self {
+        match i {
+            IntegrationArg::Lattice => Integration::Lattice,
+            IntegrationArg::Exact => Integration::Exact,
+        }
+    }
+}
+
+impl From<NoRootArg> for NoToroidalRoot {
+    fn from(n: NoRootArg) -> Self {
+        match n {
+            NoRootArg::Drop => NoToroidalRoot::Drop,
+            NoRootArg::Hemisphere => NoToroidalRoot::Hemisphere,
+        }
+    }
+}
+
 /// The options named on the command line.
 fn options(a: &Args) -> anyhow::Result<CapillaryOptions> {
     let surface_tension = quantity("--gamma", &a.gamma, Dimension::SurfaceTension)?;
+    let contact_angle = contact_angle("--contact-angle", &a.contact_angle)?;
     Ok(CapillaryOptions {
         surface_tension,
         lattice: a.lattice,
-        integration: match a.integration {
-            IntegrationArg::Lattice => Integration::Lattice,
-            IntegrationArg::Exact => Integration::Exact,
-        },
-        no_toroidal_root: match a.no_toroidal_root {
-            NoRootArg::Drop => NoToroidalRoot::Drop,
-            NoRootArg::Hemisphere => NoToroidalRoot::Hemisphere,
-        },
+        integration: a.integration.into(),
+        no_toroidal_root: a.no_toroidal_root.into(),
         line_cap: match a.line_cap {
             LineCapArg::Deepest => LineCap::Deepest,
             LineCapArg::Nearest => LineCap::Nearest,
@@ -104,11 +161,12 @@ fn options(a: &Args) -> anyhow::Result<CapillaryOptions> {
             TorqueArg::None => TorqueMode::None,
             TorqueArg::Lattice => TorqueMode::Lattice,
         },
-        ..CapillaryOptions::default()
+        contact_angle,
+        pendular: a.pendular.into(),
     })
 }
 
-fn check_output(flag: &str, path: &Path) -> anyhow::Result<()> {
+pub(crate) fn check_output(flag: &str, path: &Path) -> anyhow::Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -133,13 +191,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     let opts = options(&a)?;
     let model = CapillaryModel::new(opts).map_err(refuse)?;
-    check_output("--out", &a.out)?;
-    if let Some(b) = &a.bridges {
-        check_output("--bridges", b)?;
-        if *b == a.out {
-            return Err(refuse("--bridges and --out name the same file"));
-        }
-    }
+    check_outputs(&a)?;
     // Refuse an option combination this build cannot integrate before reading anything.
     model.compute(&[], &[], suction).map_err(refuse)?;
     let packing = read_packing(&a.packing)
@@ -151,10 +203,29 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     unsatdem::atomic::write_atomic(&a.out, forces_csv(&res).as_bytes())
         .with_context(|| format!("writing {}", a.out.display()))?;
     if let Some(b) = &a.bridges {
-        unsatdem::atomic::write_atomic(b, bridges_csv(&res).as_bytes())
+        unsatdem::atomic::write_atomic(b, bridges_csv(&res, opts.pendular).as_bytes())
             .with_context(|| format!("writing {}", b.display()))?;
     }
+    if let Some(j) = &a.json {
+        let json = serde_json::to_vec_pretty(&json_summary(&packing, &res, suction, &opts))?;
+        unsatdem::atomic::write_atomic(j, &json)
+            .with_context(|| format!("writing {}", j.display()))?;
+    }
     print!("{}", summary(&res, suction, &opts));
+    Ok(())
+}
+
+/// Every output's folder exists and no two outputs name the same file.
+fn check_outputs(a: &Args) -> anyhow::Result<()> {
+    let mut outs = vec![("--out", &a.out)];
+    outs.extend(a.bridges.iter().map(|b| ("--bridges", b)));
+    outs.extend(a.json.iter().map(|j| ("--json", j)));
+    for (k, (flag, path)) in outs.iter().enumerate() {
+        check_output(flag, path)?;
+        if let Some((other, _)) = outs[..k].iter().find(|(_, p)| p == path) {
+            return Err(refuse(format!("{other} and {flag} name the same file")));
+        }
+    }
     Ok(())
 }
 
@@ -195,6 +266,8 @@ struct BridgeRow {
     theta_j: Exp,
     r1: Exp,
     r2: Exp,
+    volume: Option<Exp>,
+    pendular: &'static str,
 }
 
 /// `particle,Fx,…,n_line`: one row per particle in packing order, f64 in round-trip form.
@@ -221,8 +294,9 @@ pub fn forces_csv(res: &CapillaryResult) -> String {
     }))
 }
 
-/// `i,j,gap,isolated,model,theta_i,theta_j,r1,r2`: one row per bridge, sorted by (i, j).
-pub fn bridges_csv(res: &CapillaryResult) -> String {
+/// `i,j,gap,isolated,model,theta_i,theta_j,r1,r2,volume,pendular`: one row per bridge, sorted by (i, j);
+/// `volume` empty where the bridge has none (hemisphere and cluster caps), `pendular` the option in force.
+pub fn bridges_csv(res: &CapillaryResult, pendular: Pendular) -> String {
     table_string(res.bridges.iter().map(|b| BridgeRow {
         i: b.i,
         j: b.j,
@@ -233,21 +307,17 @@ pub fn bridges_csv(res: &CapillaryResult) -> String {
         theta_j: Exp(b.theta_j),
         r1: Exp(b.r1),
         r2: Exp(b.r2),
+        volume: b.volume.map(Exp),
+        pendular: pendular.name(),
     }))
 }
 
-/// A few lines for the terminal: counts, mean caps, and the net capillary force (which need not vanish,
-/// model.md §3.6).
+/// A few lines for the terminal: counts, the pendular liquid volume, mean caps, and the net capillary force
+/// (which need not vanish, model.md §3.6).
 fn summary(res: &CapillaryResult, suction: f64, opts: &CapillaryOptions) -> String {
     let n = res.particles.len();
-    let count = |m: BridgeModel| res.bridges.iter().filter(|b| b.model == m).count();
-    let caps: u64 = res.particles.iter().map(|p| p.n_caps as u64).sum();
-    let wetted = res.particles.iter().filter(|p| p.fully_wetted).count();
-    let dry = res.particles.iter().filter(|p| p.n_caps == 0).count();
-    let net = res
-        .particles
-        .iter()
-        .fold(glam::DVec3::ZERO, |a, p| a + p.force);
+    let c = capillary_counts(res);
+    let net = net_force(res);
     let total: f64 = res.particles.iter().map(|p| p.force.length()).sum();
     let mut s = String::new();
     let _ = writeln!(
@@ -257,17 +327,32 @@ fn summary(res: &CapillaryResult, suction: f64, opts: &CapillaryOptions) -> Stri
     );
     let _ = writeln!(
         s,
-        "bridges {}: hemisphere {}, toroidal {}, ruptured {}, hemisphere_fallback {}",
-        res.bridges.len(),
-        count(BridgeModel::Hemisphere),
-        count(BridgeModel::Toroidal),
-        count(BridgeModel::Ruptured),
-        count(BridgeModel::HemisphereFallback)
+        "contact angle {} deg, pendular {}",
+        opts.contact_angle.to_degrees(),
+        opts.pendular.name()
     );
     let _ = writeln!(
         s,
-        "caps per particle {:.2}; fully wetted {wetted}, dry {dry}",
-        caps as f64 / n.max(1) as f64
+        "bridges {}: hemisphere {}, toroidal {}, young_laplace {}, pendular_hemisphere {}, ruptured {}, \
+         hemisphere_fallback {}",
+        c.n_bridges,
+        c.n_hemisphere,
+        c.n_toroidal,
+        c.n_young_laplace,
+        c.n_pendular_hemisphere,
+        c.n_ruptured,
+        c.n_hemisphere_fallback
+    );
+    let _ = writeln!(
+        s,
+        "pendular liquid volume {:e} m^3 ({} bridges with a volume)",
+        c.pendular_volume,
+        res.bridges.iter().filter(|b| b.volume.is_some()).count()
+    );
+    let _ = writeln!(
+        s,
+        "caps per particle {:.2}; fully wetted {}, dry {}",
+        c.mean_caps, c.n_fully_wetted, c.n_dry
     );
     let _ = writeln!(
         s,
@@ -292,11 +377,78 @@ fn summary(res: &CapillaryResult, suction: f64, opts: &CapillaryOptions) -> Stri
     s
 }
 
+fn net_force(res: &CapillaryResult) -> DVec3 {
+    res.particles.iter().fold(DVec3::ZERO, |a, p| a + p.force)
+}
+
+/// `--json`: what one capillary update of a packing amounts to, by the analysis of a run's snapshot
+/// (model.md §6): counts, pendular liquid volume, mean |F_cap| of wetted particles, the anisotropy of the
+/// capillary force directions (θ from z) and the mean capillary stress.
+#[derive(Serialize)]
+struct JsonSummary {
+    suction: f64,
+    surface_tension: f64,
+    contact_angle: f64,
+    pendular: &'static str,
+    integration: &'static str,
+    lattice: usize,
+    particles: usize,
+    counts: CapillaryCounts,
+    capillary_force_mean: f64,
+    capillary_force_anisotropy: AngularDistribution,
+    mean_capillary_stress: f64,
+    net_force: [f64; 3],
+}
+
+fn json_summary(
+    packing: &Packing,
+    res: &CapillaryResult,
+    suction: f64,
+    opts: &CapillaryOptions,
+) -> JsonSummary {
+    // The walls when the file names them, else the spheres' bounding box (the capillary stress's volume).
+    let bounds = packing.bounds.unwrap_or_else(|| {
+        let lo = packing.centres.iter().zip(&packing.radii);
+        let (lo, hi) = lo.fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), (c, &r)| (lo.min(*c - r), hi.max(*c + r)),
+        );
+        Aabb::new(lo, hi)
+    });
+    let snap = Snapshot {
+        bounds,
+        loading_axis: 2,
+        positions: packing.centres.clone(),
+        radii: packing.radii.clone(),
+        capillary_forces: res.particles.iter().map(|p| p.force).collect(),
+        suction,
+        capillary: Some(res.clone()),
+        ..Snapshot::default()
+    };
+    let a = analyse(&snap, &AnalysisOptions::default());
+    JsonSummary {
+        suction,
+        surface_tension: opts.surface_tension,
+        contact_angle: opts.contact_angle,
+        pendular: opts.pendular.name(),
+        integration: match opts.integration {
+            Integration::Lattice => "lattice",
+            Integration::Exact => "exact",
+        },
+        lattice: opts.lattice,
+        particles: res.particles.len(),
+        counts: capillary_counts(res),
+        capillary_force_mean: a.capillary_force_histogram.mean,
+        capillary_force_anisotropy: a.anisotropy.capillary_forces,
+        mean_capillary_stress: a.stress.capillary.symmetric.mean,
+        net_force: net_force(res).to_array(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::DVec3;
-    use unsatdem::capillary::{Bridge, ParticleInterface};
+    use unsatdem::capillary::{Bridge, BridgeModel, ParticleInterface};
 
     #[test]
     fn forces_and_bridges_csv_bytes() {
@@ -341,6 +493,18 @@ mod tests {
                     r2: 1e21,
                     volume: None,
                 },
+                Bridge {
+                    i: 2,
+                    j: 3,
+                    gap: 2.5e-7,
+                    isolated: true,
+                    model: BridgeModel::YoungLaplace,
+                    theta_i: 0.25,
+                    theta_j: 0.125,
+                    r1: 1e-6,
+                    r2: 4e-6,
+                    volume: Some(1.5e-19),
+                },
             ],
         };
         assert_eq!(
@@ -351,10 +515,11 @@ mod tests {
              1,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0,0,0\n"
         );
         assert_eq!(
-            bridges_csv(&res),
-            "i,j,gap,isolated,model,theta_i,theta_j,r1,r2\n\
-             0,1,-1e-6,true,hemisphere,5e-1,1e0,1e-5,-3e-6\n\
-             1,4,0e0,false,ruptured,1.5707963267948966e0,1e-17,1.2e1,1e21\n"
+            bridges_csv(&res, Pendular::YoungLaplace),
+            "i,j,gap,isolated,model,theta_i,theta_j,r1,r2,volume,pendular\n\
+             0,1,-1e-6,true,hemisphere,5e-1,1e0,1e-5,-3e-6,,young_laplace\n\
+             1,4,0e0,false,ruptured,1.5707963267948966e0,1e-17,1.2e1,1e21,,young_laplace\n\
+             2,3,2.5e-7,true,young_laplace,2.5e-1,1.25e-1,1e-6,4e-6,1.5e-19,young_laplace\n"
         );
         let dry = CapillaryResult::default();
         assert_eq!(
@@ -362,8 +527,8 @@ mod tests {
             "particle,Fx,Fy,Fz,Fpx,Fpy,Fpz,Ftx,Fty,Ftz,Tx,Ty,Tz,area,line_length,n_caps,n_inside,n_line\n"
         );
         assert_eq!(
-            bridges_csv(&dry),
-            "i,j,gap,isolated,model,theta_i,theta_j,r1,r2\n"
+            bridges_csv(&dry, Pendular::Toroidal),
+            "i,j,gap,isolated,model,theta_i,theta_j,r1,r2,volume,pendular\n"
         );
     }
 }

@@ -4,6 +4,7 @@
 pub mod alloc;
 mod bench_capillary;
 mod bench_cmd;
+mod bridge_cmd;
 mod campaign_cmd;
 mod capillary_cmd;
 mod pm_cmd;
@@ -52,6 +53,8 @@ enum Command {
     Bench(bench_cmd::Args),
     /// Capillary forces of a packing at one suction (model.md §3).
     Capillary(capillary_cmd::Args),
+    /// Force–gap curves of one pair of spheres from the capillary model (model.md §3).
+    Bridge(bridge_cmd::Args),
     /// Pore-morphology drainage curve (water retention) of a packing (model.md §4).
     Pm(pm_cmd::Args),
     /// Run a campaign: a matrix of tests over shared preparations, parallel and resumable (model.md §5.6).
@@ -93,6 +96,7 @@ pub fn main() -> ExitCode {
         Command::Check(a) => run_cmd::check(a),
         Command::Bench(a) => bench_cmd::run(a, cli.threads),
         Command::Capillary(a) => capillary_cmd::run(a),
+        Command::Bridge(a) => bridge_cmd::run(a),
         Command::Pm(a) => pm_cmd::run(a),
         Command::Report(a) => report_cmd::run(a),
         Command::Campaign(a) => campaign_cmd::run(a, cli.threads),

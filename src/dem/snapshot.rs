@@ -111,6 +111,7 @@ impl World {
             wall_stress: std::array::from_fn(|w| wall_force[w] / area[w / 2]),
             suction,
             capillary: None,
+            pendular: Default::default(),
         }
     }
 }

@@ -61,6 +61,12 @@ pub struct DesatRow {
     pub wetted_area: f64,
     /// Wetted area by the pore-morphology method (m²).
     pub wetted_area_pm: Option<f64>,
+    /// Bridges of the exact Young–Laplace model.
+    pub n_young_laplace: usize,
+    /// Pendular bridges that kept hemisphere caps (`pendular = "hemisphere"`).
+    pub n_pendular_hemisphere: usize,
+    /// Σ liquid volume of the pendular bridges (m³).
+    pub pendular_volume: f64,
 }
 
 /// A line of `desaturation.csv`: its fields are the columns, in order.
@@ -89,6 +95,9 @@ struct DesatLine {
     wetted_area: Exp,
     wetted_area_pm: Option<Exp>,
     step: u64,
+    n_young_laplace: usize,
+    n_pendular_hemisphere: usize,
+    pendular_volume: Exp,
 }
 
 impl From<&DesatRow> for DesatLine {
@@ -117,6 +126,9 @@ impl From<&DesatRow> for DesatLine {
             wetted_area: Exp(r.wetted_area),
             wetted_area_pm: r.wetted_area_pm.map(Exp),
             step: r.step,
+            n_young_laplace: r.n_young_laplace,
+            n_pendular_hemisphere: r.n_pendular_hemisphere,
+            pendular_volume: Exp(r.pendular_volume),
         }
     }
 }
@@ -148,6 +160,7 @@ impl Run {
             .result(&self.world)
             .map_err(|e| RunError::Other(e.to_string()))?
             .cloned();
+        snap.pendular = self.coupling.options.pendular;
         Ok(snap)
     }
 

@@ -51,6 +51,10 @@ struct BridgeRow {
     r2: Shortest,
     /// 1 when both hemisphere caps are isolated, else 0.
     isolated: u8,
+    /// Liquid volume (m³); empty for hemisphere and cluster caps.
+    volume: Option<Shortest>,
+    /// The `capillary.pendular` option in force.
+    pendular: &'static str,
 }
 
 /// contacts.csv: one row per inter-particle contact; f_t is |F_t| (N), force is the total force of i on j.
@@ -96,9 +100,10 @@ pub fn write_wall_contacts_csv(path: &Path, snap: &Snapshot) -> io::Result<()> {
 }
 
 /// bridges.csv: one row per liquid bridge of the last capillary update (header only when dry);
-/// angles in rad, lengths in m.
+/// angles in rad, lengths in m, volumes in m³.
 pub fn write_bridges_csv(path: &Path, snap: &Snapshot) -> io::Result<()> {
     let mut table = TableWriter::new(AtomicFile::create(path)?)?;
+    let pendular = snap.pendular.name();
     for b in snap.capillary.iter().flat_map(|r| &r.bridges) {
         table.row(&BridgeRow {
             i: b.i,
@@ -110,6 +115,8 @@ pub fn write_bridges_csv(path: &Path, snap: &Snapshot) -> io::Result<()> {
             r1: Shortest(b.r1),
             r2: Shortest(b.r2),
             isolated: u8::from(b.isolated),
+            volume: b.volume.map(Shortest),
+            pendular,
         })?;
     }
     table.finish()?.commit()
@@ -177,10 +184,11 @@ mod tests {
                         theta_j: 1e-17,
                         r1: 12.0,
                         r2: 1e300,
-                        volume: None,
+                        volume: Some(2.5e-18),
                     },
                 ],
             }),
+            pendular: crate::capillary::Pendular::YoungLaplace,
             ..Snapshot::default()
         }
     }
@@ -220,14 +228,14 @@ mod tests {
     fn bridges_csv_bytes() {
         assert_eq!(
             written("bridges.csv", write_bridges_csv, &snapshot()),
-            "i,j,gap,model,theta_i,theta_j,r1,r2,isolated\n\
-             1,2,-1e-6,hemisphere_fallback,0.5,1.0,1e-5,-3e-6,1\n\
-             2,9,0.0,toroidal,1.5707963267948966,1e-17,12.0,1e300,0\n"
+            "i,j,gap,model,theta_i,theta_j,r1,r2,isolated,volume,pendular\n\
+             1,2,-1e-6,hemisphere_fallback,0.5,1.0,1e-5,-3e-6,1,,young_laplace\n\
+             2,9,0.0,toroidal,1.5707963267948966,1e-17,12.0,1e300,0,2.5e-18,young_laplace\n"
         );
         let dry = Snapshot::default();
         assert_eq!(
             written("dry_bridges.csv", write_bridges_csv, &dry),
-            "i,j,gap,model,theta_i,theta_j,r1,r2,isolated\n"
+            "i,j,gap,model,theta_i,theta_j,r1,r2,isolated,volume,pendular\n"
         );
         assert_eq!(
             written("no_contacts.csv", write_contacts_csv, &dry),

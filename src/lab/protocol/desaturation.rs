@@ -105,6 +105,9 @@ impl DesaturationRun {
             z_m: a.coordination.z_m,
             wetted_area: counts.wetted_area,
             wetted_area_pm: sat.map(|s| s.wetted_area).filter(|x| x.is_finite()),
+            n_young_laplace: counts.n_young_laplace,
+            n_pendular_hemisphere: counts.n_pendular_hemisphere,
+            pendular_volume: counts.pendular_volume,
         };
         run.desat_rows.push(row);
         io.desaturation(run)?;

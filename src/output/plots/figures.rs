@@ -312,3 +312,31 @@ pub fn strength_envelope(title: &str, groups: &[EnvelopeGroup]) -> Chart {
         series,
     ))
 }
+
+/// One curve of [`force_gap`]: the points (gap, force) in m and N, the palette colour and the style.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceGapCurve {
+    /// The curve and its legend label.
+    pub curve: Curve,
+    /// Palette index (e.g. one per bridge model).
+    pub colour: usize,
+    /// How it is drawn (e.g. solid for θ = 0, dashed for θ > 0).
+    pub style: Style,
+}
+
+/// Capillary force of a sphere pair against the gap (negative: overlap); points (gap, F) in µm and µN.
+pub fn force_gap(title: &str, curves: &[ForceGapCurve]) -> Chart {
+    let series = curves
+        .iter()
+        .map(|c| {
+            let pts = c.curve.points.iter().map(|&(g, f)| (g * 1e6, f * MICRO_N));
+            Series::new(c.curve.label.clone(), pts.collect(), c.style).with_colour(c.colour)
+        })
+        .collect();
+    Chart::Xy(xy(
+        title,
+        "gap D (µm, negative: overlap)",
+        "capillary force (µN, attraction +)",
+        series,
+    ))
+}
