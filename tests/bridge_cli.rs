@@ -56,6 +56,8 @@ fn toroidal_rows_equal_the_closed_form_of_one_cap() {
         "10um,30um",
         "--suction",
         "50kPa",
+        "--contact-angle",
+        "0,40deg",
         "--gaps",
         "-0.5um:1.5um:9",
         "--pendular",
@@ -66,12 +68,16 @@ fn toroidal_rows_equal_the_closed_form_of_one_cap() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let (h, rows) = table(&out);
     assert_eq!(h, HEADER);
-    assert_eq!(rows.len(), 9);
-    let mut checked = 0;
+    assert_eq!(rows.len(), 2 * 9);
+    let mut checked = [0, 0];
     for row in &rows {
         assert_eq!(row[2], "toroidal");
         let theta: f64 = row[1].parse().unwrap();
-        assert_eq!(theta, 0.0);
+        let k = usize::from(theta > 0.0);
+        assert!(
+            (theta - [0.0, 40f64.to_radians()][k]).abs() <= 1e-15,
+            "{theta}"
+        );
         if row[3] != "toroidal" {
             // Past the toroidal rupture gap the bridge is dropped: no force, no caps.
             assert_eq!(row[3], "ruptured", "{row:?}");
@@ -93,9 +99,11 @@ fn toroidal_rows_equal_the_closed_form_of_one_cap() {
             (fb - wb).abs() <= 1e-12 * wb,
             "B: {fb} against {wb} ({row:?})"
         );
-        checked += 1;
+        let volume: f64 = row[8].parse().expect("a toroidal bridge has a volume");
+        assert!(volume > 0.0 && volume.is_finite(), "{row:?}");
+        checked[k] += 1;
     }
-    assert!(checked >= 5, "only {checked} toroidal rows");
+    assert!(checked.iter().all(|&c| c >= 5), "toroidal rows {checked:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
