@@ -258,7 +258,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .with_context(|| format!("writing {}", a.out.display()))?;
     if let Some(p) = &a.plot {
         let title = format!(
-            "Force on A: R_A = {} µm, R_B = {} µm, s = {} kPa",
+            "Force on sphere A: radii {} µm and {} µm, s = {} kPa",
             round(ra * 1e6),
             round(rb * 1e6),
             round(q.suction * 1e-3)
