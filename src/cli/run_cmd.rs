@@ -4,9 +4,8 @@ use super::progress::Progress;
 use super::refuse;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
-use unsatdem::lab::setup::initial_world;
 use unsatdem::lab::{Run, RunError, StopAt, WithProgress};
-use unsatdem::output::run_dir::{CHECKPOINT, RunDir};
+use unsatdem::output::run_dir::{RunDir, StartError, start_run};
 use unsatdem::scenario::Scenario;
 
 /// The embedded default of `unsatdem demo`: a preparation, then a desaturation test and a triaxial test
@@ -105,29 +104,10 @@ pub fn demo(a: DemoArgs) -> Result<()> {
 }
 
 fn start(s: Scenario, base: &Path, out: &Path, force: bool, abort: Option<u64>) -> Result<()> {
-    if out.join(CHECKPOINT).exists() && !force {
-        return Err(refuse(format!(
-            "--out {}: holds an earlier run (use `unsatdem resume {}` or --force)",
-            out.display(),
-            out.display()
-        )));
-    }
-    let mut run = match s.sample.from.clone() {
-        Some(from) => {
-            let dir = base.join(&from);
-            let previous = RunDir::open(&dir)
-                .load()
-                .map_err(|e| refuse(format!("sample.from = {from:?}: {e}")))?;
-            if !previous.finished {
-                return Err(refuse(format!(
-                    "sample.from = {from:?}: that run has not finished"
-                )));
-            }
-            Run::branch(s, previous)
-        }
-        None => Run::new(s.clone(), initial_world(&s, base).map_err(refuse)?),
-    };
-    let dir = RunDir::create(out, &run).with_context(|| format!("creating {}", out.display()))?;
+    let (mut run, dir) = start_run(s, base, out, force).map_err(|e| match e {
+        StartError::Refused(m) => refuse(m),
+        e => anyhow::Error::new(e),
+    })?;
     drive(&mut run, dir, abort)
 }
 

@@ -9,6 +9,8 @@ use crate::geometry::{Aabb, Packing, write_packing};
 use crate::lab::record::desaturation_csv;
 use crate::lab::run::{Run, RunError, RunIo};
 use crate::lab::series::series_csv;
+use crate::lab::setup::initial_world;
+use crate::scenario::Scenario;
 use crate::snapshot::Snapshot;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
@@ -80,6 +82,64 @@ impl RunDir {
         let text = serde_json::to_string_pretty(&summary_json(run)).expect("summary serialises");
         write_atomic(&self.path.join("summary.json"), text.as_bytes())
     }
+}
+
+/// Why a run cannot start in a folder.
+#[derive(Debug, thiserror::Error)]
+pub enum StartError {
+    /// A bad input (the folder holds a run, `sample.from` or the sample cannot be used), in words.
+    #[error("{0}")]
+    Refused(String),
+    /// The folder could not be created or written.
+    #[error("creating {}: {error}", path.display())]
+    Io {
+        /// The run folder.
+        path: PathBuf,
+        /// What the system said (in the message, not a `source`, so that a chain prints it once).
+        error: std::io::Error,
+    },
+}
+
+/// The run of scenario `s` ready to go in folder `out` (created, with its resolved scenario): its initial
+/// world from `sample.from` (a finished run's last checkpoint, a path relative to `base`), a packing file or a
+/// generated cloud. A folder that holds a checkpoint is refused unless `force`. `unsatdem run` and the Python
+/// package start every run through here.
+pub fn start_run(
+    s: Scenario,
+    base: &Path,
+    out: &Path,
+    force: bool,
+) -> Result<(Run, RunDir), StartError> {
+    if out.join(CHECKPOINT).exists() && !force {
+        return Err(StartError::Refused(format!(
+            "--out {}: holds an earlier run (use `unsatdem resume {}` or --force)",
+            out.display(),
+            out.display()
+        )));
+    }
+    let run = match s.sample.from.clone() {
+        Some(from) => {
+            let dir = base.join(&from);
+            let previous = RunDir::open(&dir)
+                .load()
+                .map_err(|e| StartError::Refused(format!("sample.from = {from:?}: {e}")))?;
+            if !previous.finished {
+                return Err(StartError::Refused(format!(
+                    "sample.from = {from:?}: that run has not finished"
+                )));
+            }
+            Run::branch(s, previous)
+        }
+        None => {
+            let world = initial_world(&s, base).map_err(|e| StartError::Refused(e.to_string()))?;
+            Run::new(s, world)
+        }
+    };
+    let dir = RunDir::create(out, &run).map_err(|error| StartError::Io {
+        path: out.to_path_buf(),
+        error,
+    })?;
+    Ok((run, dir))
 }
 
 impl RunIo for RunDir {
