@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The Python package (docs/python.md): a fresh virtual environment, the package built with the root's
+# CARGO_TARGET_DIR (which reuses the release build of the library that `cargo test --release` left), and
+# its tests, which compare it with target/release/unsatdem and execute the examples.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+venv=target/py-venv
+rm -rf "$venv"
+python3 -m venv "$venv"
+"$venv/bin/pip" install -q --disable-pip-version-check maturin numpy pytest pandas matplotlib nbclient nbformat ipykernel
+CARGO_TARGET_DIR="$PWD/target" "$venv/bin/pip" install -q --disable-pip-version-check --no-build-isolation ./python
+cargo fmt --manifest-path python/Cargo.toml -- --check
+"$venv/bin/pytest" -q python/tests
