@@ -506,3 +506,122 @@ fn young_laplace_table_within_its_bound() {
         "{worst:?}"
     );
 }
+
+/// The pendular dispatch: with `pendular = "young_laplace"` an isolated pair gets the Young–Laplace caps
+/// (model `young_laplace`, the volume, r1/r2 the meridian and neck radii) and, in exact integration, the
+/// force of an isolated cap of half-angle δ, (πR²s + 2πγR)·sin²δ, which is the neck force (model.md §3.9)
+/// to the table's bound; past the rupture gap it is ruptured; `pendular = "hemisphere"` keeps the hemisphere
+/// caps without a volume.
+#[test]
+fn pendular_dispatch_of_an_isolated_pair() {
+    use unsatdem::capillary::{
+        BridgeModel, Integration, Pendular, young_laplace_bridge, young_laplace_rupture,
+    };
+    let s = 50e3;
+    let opts = |pendular| CapillaryOptions {
+        pendular,
+        integration: Integration::Exact,
+        ..CapillaryOptions::default()
+    };
+    let yl = CapillaryModel::new(opts(Pendular::YoungLaplace)).unwrap();
+    let pair = |gap: f64| [DVec3::ZERO, DVec3::new(2.0 * R + gap, 0.0, 0.0)];
+    let gap = 0.05 * R;
+    let out = yl.compute(&pair(gap), &[R, R], s).unwrap();
+    let b = out.bridges[0];
+    let direct = young_laplace_bridge(R, R, gap, s, GAMMA, 0.0).unwrap();
+    assert_eq!(b.model, BridgeModel::YoungLaplace);
+    assert!((b.volume.unwrap() / direct.volume - 1.0).abs() <= 2e-5);
+    assert!(
+        (b.theta_i - direct.delta_a).abs() <= 1e-6 && (b.theta_j - direct.delta_b).abs() <= 1e-6
+    );
+    assert!(
+        (b.r2 / direct.neck - 1.0).abs() <= 1e-5 && (b.r1 / direct.meridian - 1.0).abs() <= 1e-5
+    );
+    let f = out.particles[0].force.x;
+    assert!(
+        (f / direct.force - 1.0).abs() <= 1e-5,
+        "{f:e} vs {:e}",
+        direct.force
+    );
+    let (d_star, _) = young_laplace_rupture(R, R, s, GAMMA, 0.0);
+    let out = yl.compute(&pair(1.01 * d_star), &[R, R], s).unwrap();
+    assert_eq!(out.bridges[0].model, BridgeModel::Ruptured);
+    assert_eq!(out.particles[0].n_caps, 0);
+    let hemi = CapillaryModel::new(opts(Pendular::Hemisphere)).unwrap();
+    let out = hemi.compute(&pair(gap), &[R, R], s).unwrap();
+    assert_eq!(out.bridges[0].model, BridgeModel::PendularHemisphere);
+    assert_eq!(out.bridges[0].volume, None);
+}
+
+/// The Young–Laplace model is deterministic: the same result, bit for bit, on 1 and 2 threads (its table is
+/// built in parallel), on the 404-sphere packing at 50 kPa.
+#[test]
+fn young_laplace_model_is_the_same_for_any_thread_count() {
+    use unsatdem::capillary::{BridgeModel, Pendular};
+    let pk = unsatdem::geometry::read_packing(
+        &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data/capillary/packing400.csv"),
+    )
+    .unwrap();
+    let run = |threads: usize| {
+        let model = CapillaryModel::new(CapillaryOptions {
+            pendular: Pendular::YoungLaplace,
+            ..CapillaryOptions::default()
+        })
+        .unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| model.compute(&pk.centres, &pk.radii, 50e3).unwrap())
+    };
+    let (a, b) = (run(1), run(2));
+    assert!(
+        a.bridges
+            .iter()
+            .any(|b| b.model == BridgeModel::YoungLaplace)
+    );
+    assert_eq!(a, b);
+}
+
+/// Prints the table of docs/capillary.md §4 (toroidal against Young–Laplace: force and filling angles at
+/// contact, rupture gap; 20/50/100 kPa, R_A = 10 µm, R_B/R_A = 1 and 3, θ = 0).
+#[test]
+fn print_toroidal_error_against_young_laplace() {
+    use unsatdem::capillary::{young_laplace_bridge, young_laplace_rupture};
+    println!(
+        "| R_B/R_A | s (kPa) | F YL (µN) | F toroidal | δ_A YL (°) | δ_A toroidal | δ_B YL (°) | δ_B toroidal | rupture YL (µm) | rupture toroidal |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for ratio in [1.0, 3.0] {
+        for s in [20e3, 50e3, 100e3] {
+            let (ra, rb) = (R, ratio * R);
+            let yl = young_laplace_bridge(ra, rb, 0.0, s, GAMMA, 0.0).unwrap();
+            let t = toroidal_bridge(ra, rb, ra + rb, s, GAMMA).unwrap();
+            let f_t = (PI * ra * ra * s + 2.0 * PI * GAMMA * ra) * t.theta_a.sin().powi(2);
+            let (d_yl, _) = young_laplace_rupture(ra, rb, s, GAMMA, 0.0);
+            let (mut lo, mut hi) = (0.0, d_yl);
+            for _ in 0..60 {
+                let m = 0.5 * (lo + hi);
+                if toroidal_bridge(ra, rb, ra + rb + m, s, GAMMA).is_some() {
+                    lo = m
+                } else {
+                    hi = m
+                }
+            }
+            let pct = |a: f64, b: f64| format!("{:+.2} %", 100.0 * (a / b - 1.0));
+            println!(
+                "| {ratio} | {:.0} | {:.4} | {} | {:.3} | {} | {:.3} | {} | {:.4} | {} |",
+                s / 1e3,
+                yl.force * 1e6,
+                pct(f_t, yl.force),
+                yl.delta_a.to_degrees(),
+                pct(t.theta_a, yl.delta_a),
+                yl.delta_b.to_degrees(),
+                pct(t.theta_b, yl.delta_b),
+                d_yl * 1e6,
+                pct(lo, d_yl)
+            );
+        }
+    }
+}
