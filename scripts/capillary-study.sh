@@ -42,8 +42,27 @@ for model in hemisphere toroidal young_laplace; do
 done
 
 python3 - "$out" <<'EOF'
-import json, math, sys
+import csv, json, math, sys
 out = sys.argv[1]
+print("| R_B/R_A | s (kPa) | θ | F(0) hemisphere (µN) | F(0) toroidal (µN) | F(0) Young–Laplace (µN) | toroidal / YL at D = 0 | V(0) toroidal / YL | last gap with a bridge: toroidal, YL (µm) |")
+print("|---|---|---|---|---|---|---|---|---|")
+for ratio in [1, 3]:
+    for s in [50, 200]:
+        rows = list(csv.DictReader(open(f"{out}/capillary-study-r{ratio}-{s}kPa.csv")))
+        for theta in sorted({r["contact_angle"] for r in rows}, key=float):
+            f0, v0, last = {}, {}, {}
+            for m in ["hemisphere", "toroidal", "young_laplace"]:
+                rs = [r for r in rows if r["pendular"] == m and r["contact_angle"] == theta]
+                at0 = min(rs, key=lambda r: abs(float(r["gap"])))
+                f0[m] = float(at0["force_a"])
+                v0[m] = float(at0["volume"]) if at0["volume"] else math.nan
+                wet = [float(r["gap"]) for r in rs if r["model"] not in ("ruptured", "none")]
+                last[m] = max(wet) if wet else math.nan
+            print(f"| {ratio} | {s} | {round(math.degrees(float(theta)))}° | {f0['hemisphere']*1e6:.3f} | "
+                  f"{f0['toroidal']*1e6:.3f} | {f0['young_laplace']*1e6:.3f} | "
+                  f"{f0['toroidal']/f0['young_laplace']:.3f} | {v0['toroidal']/v0['young_laplace']:.3f} | "
+                  f"{last['toroidal']*1e6:.3f}, {last['young_laplace']*1e6:.3f} |")
+print()
 print("| pendular | θ | bridges (pendular) | mean \\|F_cap\\| (µN) | a20 ± se | p^cap (kPa) | pendular volume (µm³) |")
 print("|---|---|---|---|---|---|---|")
 for model in ["hemisphere", "toroidal", "young_laplace"]:

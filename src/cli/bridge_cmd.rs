@@ -244,8 +244,14 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 rows.push(r);
             }
             curves.push(ForceGapCurve {
+                // The legend draws every line solid, so the label says which are dashed.
                 curve: Curve::new(
-                    format!("{} θ = {}°", pendular.name(), round(theta.to_degrees())),
+                    format!(
+                        "{} θ = {}°{}",
+                        pendular.name(),
+                        round(theta.to_degrees()),
+                        if k > 0 { " (dashed)" } else { "" }
+                    ),
                     points,
                 ),
                 colour: ALL.iter().position(|m| *m == pendular).unwrap_or(0),
