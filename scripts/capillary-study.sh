@@ -63,7 +63,7 @@ for ratio in [1, 3]:
                   f"{f0['toroidal']/f0['young_laplace']:.3f} | {v0['toroidal']/v0['young_laplace']:.3f} | "
                   f"{last['toroidal']*1e6:.3f}, {last['young_laplace']*1e6:.3f} |")
 print()
-print("| pendular | θ | bridges (pendular) | mean \\|F_cap\\| (µN) | a20 ± se | p^cap (kPa) | pendular volume (µm³) |")
+print("| pendular | θ | bridges (pendular, ruptured) | mean \\|F_cap\\| (µN) | a20 ± se | p^cap (kPa) | pendular volume (µm³) |")
 print("|---|---|---|---|---|---|---|")
 for model in ["hemisphere", "toroidal", "young_laplace"]:
     for angle in ["0deg", "40deg"]:
