@@ -7,6 +7,8 @@ cd "$(dirname "$0")/.."
 venv=target/py-venv
 rm -rf "$venv"
 python3 -m venv "$venv"
+# maturin (the build backend, installed here so that the build reuses this environment) must be on PATH.
+export PATH="$PWD/$venv/bin:$PATH"
 "$venv/bin/pip" install -q --disable-pip-version-check maturin numpy pytest pandas matplotlib nbclient nbformat ipykernel
 CARGO_TARGET_DIR="$PWD/target" "$venv/bin/pip" install -q --disable-pip-version-check --no-build-isolation ./python
 cargo fmt --manifest-path python/Cargo.toml -- --check

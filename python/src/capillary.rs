@@ -4,11 +4,13 @@
 use crate::packing::{points, vec3_array};
 use crate::{compute, input_error, refused};
 use glam::DVec3;
-use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{PyArray1, PyFixedUnicode, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde::de::DeserializeOwned;
-use unsatdem::capillary::{CapillaryError, CapillaryModel, CapillaryOptions, CapillaryResult};
+use unsatdem::capillary::{
+    BridgeModel, CapillaryError, CapillaryModel, CapillaryOptions, CapillaryResult,
+};
 use unsatdem::units::{Dimension, parse_quantity};
 
 /// A quantity: a number in SI, or a string with a unit of `dim` (`"50kPa"`), as on the command line.
@@ -117,6 +119,8 @@ pub fn capillary_forces<'py>(
         contact_angle,
         pendular,
     )?;
+    // Timed from here: what the CLI does too (the model and its lattice, the update).
+    let started = std::time::Instant::now();
     let model = CapillaryModel::new(opts).map_err(|e| capillary_error(py, e))?;
     // Refuse an option combination this build cannot integrate before any work, as the CLI does.
     model
@@ -126,7 +130,22 @@ pub fn capillary_forces<'py>(
     let radii = radii.as_slice()?.to_vec();
     let res = compute(py, threads, || model.compute(&centres, &radii, s))?
         .map_err(|e| capillary_error(py, e))?;
-    columns(py, &res)
+    let seconds = started.elapsed().as_secs_f64();
+    let d = columns(py, &res)?;
+    d.set_item("seconds", seconds)?;
+    Ok(d)
+}
+
+/// Characters of the longest bridge model name (`hemisphere_fallback`, `pendular_hemisphere`).
+const MODEL_NAME: usize = 19;
+
+/// A bridge model's table name as a numpy fixed-width unicode scalar (`<U19`).
+fn model_name(m: BridgeModel) -> PyFixedUnicode<MODEL_NAME> {
+    let mut text = [0; MODEL_NAME];
+    for (k, c) in m.name().chars().take(MODEL_NAME).enumerate() {
+        text[k] = u32::from(c);
+    }
+    PyFixedUnicode(text)
 }
 
 /// The per-particle and per-bridge columns, one pass over each list.
@@ -170,8 +189,9 @@ fn columns<'py>(py: Python<'py>, res: &CapillaryResult) -> PyResult<Bound<'py, P
         "isolated",
         PyArray1::from_vec(py, b.iter().map(|x| x.isolated).collect()),
     )?;
-    let models: Vec<&str> = b.iter().map(|x| x.model.name()).collect();
-    bridges.set_item("model", models)?;
+    // One fixed-width numpy string array, not a Python object per bridge.
+    let models: Vec<PyFixedUnicode<MODEL_NAME>> = b.iter().map(|x| model_name(x.model)).collect();
+    bridges.set_item("model", PyArray1::from_vec(py, models))?;
     bridges.set_item("theta_i", bf(|x| x.theta_i))?;
     bridges.set_item("theta_j", bf(|x| x.theta_j))?;
     bridges.set_item("r1", bf(|x| x.r1))?;

@@ -135,7 +135,8 @@ class CapillaryForces:
     - ``bridges``: the bridges table (bridges.csv) as a dict of arrays, one entry per bridge sorted by (i, j):
       ``i``, ``j`` (int64), ``gap`` (m), ``isolated`` (bool), ``model`` (str), ``theta_i``, ``theta_j`` (rad),
       ``r1``, ``r2`` (m);
-    - ``suction`` (Pa) and ``options`` (the capillary options used).
+    - ``suction`` (Pa) and ``options`` (the capillary options used); ``seconds``: wall time of the
+      library's work (s): the model with its lattice and the update, without the copies in and out.
     """
 
     force: np.ndarray
@@ -151,6 +152,7 @@ class CapillaryForces:
     bridges: Dict[str, np.ndarray]
     suction: float
     options: Dict[str, Any]
+    seconds: float
 
     _COLUMNS = ("force", "pressure_force", "tension_force", "torque", "area", "line_length",
                 "n_caps", "n_inside", "n_line", "fully_wetted")
@@ -158,11 +160,10 @@ class CapillaryForces:
     def __init__(self, columns: Dict[str, Any], suction: float, options: Dict[str, Any]) -> None:
         for name in self._COLUMNS:
             setattr(self, name, columns[name])
-        b = dict(columns["bridges"])
-        b["model"] = np.array(b["model"], dtype=str)
-        self.bridges = b
+        self.bridges = dict(columns["bridges"])
         self.suction = suction
         self.options = options
+        self.seconds = float(columns["seconds"])
 
     def __len__(self) -> int:
         return len(self.area)

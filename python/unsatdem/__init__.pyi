@@ -43,6 +43,7 @@ class CapillaryForces:
     bridges: Dict[str, np.ndarray]  # i, j (int64), gap (m), isolated (bool), model (str), theta_i, theta_j (rad), r1, r2 (m)
     suction: Union[float, str]
     options: Dict[str, Any]
+    seconds: float  # s, the library's model setup and update
     def __len__(self) -> int: ...
     def table(self) -> Dict[str, np.ndarray]: ...
 
