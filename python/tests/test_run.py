@@ -99,7 +99,7 @@ def test_run_dir_reads_back(py_run):
     assert report.name == "report.html" and report.stat().st_size > 10000
 
 
-def test_interrupt_then_resume_bitwise(cli_run, tmp_path):
+def test_interrupt_then_resume_bitwise(cli_run, tmp_path, capsys):
     out = tmp_path / "interrupted"
     fired = []
 
@@ -124,9 +124,13 @@ def test_interrupt_then_resume_bitwise(cli_run, tmp_path):
     with pytest.raises(unsatdem.InputError) as e:
         unsatdem.run(SCENARIO, out, progress=False)
     assert "earlier run" in str(e.value)
-    rd = unsatdem.resume(out, threads=1, progress=False)
+    started = time.time()
+    rd = unsatdem.resume(out, threads=1, progress=True)
     assert rd.finished
     assert manifest(out) == manifest(cli_run)
+    if time.time() - started > 1.5:
+        # The progress line, rewritten every second on sys.stderr.
+        assert "stage" in capsys.readouterr().err
 
 
 def test_refused_scenario_writes_nothing(tmp_path):

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import os
+from collections import abc
 from pathlib import Path
 from typing import Any, Dict, Iterator, Mapping, Optional, Sequence, Union
 
@@ -428,7 +429,7 @@ class Snapshot:
         return f"Snapshot({self.label!r})"
 
 
-class _Snapshots(Mapping):
+class _Snapshots(abc.Mapping):
     """Label → :class:`Snapshot`, in the order of their steps."""
 
     def __init__(self, root: Path) -> None:
