@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The Python package (docs/python.md): a fresh virtual environment, the package built with the root's
-# CARGO_TARGET_DIR (which reuses the release build of the library that `cargo test --release` left), and
-# its tests, which compare it with target/release/unsatdem and execute the examples.
+# The Python package (docs/python.md): a fresh virtual environment, the package built in the root's
+# CARGO_TARGET_DIR (the library itself is compiled again there, under the extension's features: see
+# BENCHMARKS.md for what this step costs), and its tests, which compare it with target/release/unsatdem
+# and execute the examples.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 venv=target/py-venv
