@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import os
+from collections import abc
 from pathlib import Path
 from typing import Any, Dict, Iterator, Mapping, Optional, Sequence, Union
 
@@ -135,7 +136,8 @@ class CapillaryForces:
     - ``bridges``: the bridges table (bridges.csv) as a dict of arrays, one entry per bridge sorted by (i, j):
       ``i``, ``j`` (int64), ``gap`` (m), ``isolated`` (bool), ``model`` (str), ``theta_i``, ``theta_j`` (rad),
       ``r1``, ``r2`` (m);
-    - ``suction`` (Pa) and ``options`` (the capillary options used).
+    - ``suction`` (Pa) and ``options`` (the capillary options used); ``seconds``: wall time of the
+      library's work (s): the model with its lattice and the update, without the copies in and out.
     """
 
     force: np.ndarray
@@ -151,6 +153,7 @@ class CapillaryForces:
     bridges: Dict[str, np.ndarray]
     suction: float
     options: Dict[str, Any]
+    seconds: float
 
     _COLUMNS = ("force", "pressure_force", "tension_force", "torque", "area", "line_length",
                 "n_caps", "n_inside", "n_line", "fully_wetted")
@@ -158,11 +161,10 @@ class CapillaryForces:
     def __init__(self, columns: Dict[str, Any], suction: float, options: Dict[str, Any]) -> None:
         for name in self._COLUMNS:
             setattr(self, name, columns[name])
-        b = dict(columns["bridges"])
-        b["model"] = np.array(b["model"], dtype=str)
-        self.bridges = b
+        self.bridges = dict(columns["bridges"])
         self.suction = suction
         self.options = options
+        self.seconds = float(columns["seconds"])
 
     def __len__(self) -> int:
         return len(self.area)
@@ -427,7 +429,7 @@ class Snapshot:
         return f"Snapshot({self.label!r})"
 
 
-class _Snapshots(Mapping):
+class _Snapshots(abc.Mapping):
     """Label → :class:`Snapshot`, in the order of their steps."""
 
     def __init__(self, root: Path) -> None:
