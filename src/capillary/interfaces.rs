@@ -171,7 +171,14 @@ pub fn interfaces_with_angle(
 ) -> Result<Interfaces, CapillaryError> {
     validate(centres, radii, suction)?;
     let pendular = (no_root, PendularSolver::Toroidal);
-    interfaces_valid(centres, radii, suction, gamma, pendular, Wetting::new(contact_angle))
+    interfaces_valid(
+        centres,
+        radii,
+        suction,
+        gamma,
+        pendular,
+        Wetting::new(contact_angle),
+    )
 }
 
 /// `interfaces` of sphere data and a suction that `validate` has accepted.
