@@ -8,6 +8,7 @@ use glam::DVec3;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use unsatdem::capillary::MAX_CONTACT_ANGLE;
 use unsatdem::geometry::Aabb;
 use unsatdem::pore::{
     Access, FACES, FaceBoundary, Opening, PmCurve, PmError, PmOptions, drainage_curve,
@@ -147,6 +148,7 @@ fn pm_options(
         sample_spacing,
         memory_limit: max_memory.or_else(available_memory),
         images: Vec::new(),
+        contact_angle: 0.0,
     })
 }
 
@@ -155,7 +157,7 @@ fn pm_options(
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
 #[pyo3(signature = (centres, radii, packing_box, bounds, voxel, suctions, access, walls, opening,
-    surface_tension, sample_spacing, max_memory, threads))]
+    surface_tension, sample_spacing, max_memory, threads, contact_angle))]
 pub fn pm_curve<'py>(
     py: Python<'py>,
     centres: PyReadonlyArray2<'py, f64>,
@@ -171,6 +173,7 @@ pub fn pm_curve<'py>(
     sample_spacing: f64,
     max_memory: Option<u64>,
     threads: Option<usize>,
+    contact_angle: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let packing = packing_of(&centres, &radii, packing_box)?;
     let bounds = sample_box(py, bounds, packing.bounds)?;
@@ -205,7 +208,17 @@ pub fn pm_curve<'py>(
     if !(gamma.is_finite() && gamma > 0.0) {
         return Err(refused(py, "surface_tension", gamma, "must be positive"));
     }
-    let opts = pm_options(
+    // model.md §4: a drying interface has the radius 2γ·cos θ/s; θ is checked as `pm --contact-angle`.
+    let theta = quantity(py, "contact_angle", contact_angle, Dimension::Angle)?;
+    if !(theta.is_finite() && (0.0..=MAX_CONTACT_ANGLE).contains(&theta)) {
+        return Err(refused(
+            py,
+            "contact_angle",
+            theta,
+            "must be finite, between 0 and 80deg",
+        ));
+    }
+    let mut opts = pm_options(
         py,
         voxel,
         access,
@@ -214,6 +227,7 @@ pub fn pm_curve<'py>(
         sample_spacing,
         max_memory,
     )?;
+    opts.contact_angle = theta;
     let curve = compute(py, threads, || {
         drainage_curve(&packing, &bounds, &suctions, gamma, &opts)
     })?

@@ -50,6 +50,23 @@ def test_shapes_and_dtypes():
     assert np.all((c.Sr >= 0) & (c.Sr <= 1))
 
 
+def test_contact_angle_is_the_cli_flag():
+    # model.md §4: the same flag of `unsatdem pm`, bitwise; and r = 2γ·cos θ/s.
+    c = unsatdem.pm_curve(CLUSTER, BOX, 2e-6, SUCTIONS, contact_angle="40deg")
+    assert np.allclose(c.radius_m, 2 * 0.0728 * np.cos(np.radians(40)) / c.suction_Pa, rtol=1e-12)
+
+
+def test_contact_angle_bitwise_equal_to_cli(tmp_path):
+    out = tmp_path / "swcc.csv"
+    cli("pm", "--packing", CLUSTER, "--box", "0,0,0,104um,88um,92um", "--voxel", "2um",
+        "--suctions", ",".join(str(s) for s in SUCTIONS), "--out", out, "--walls", "open",
+        "--contact-angle", "40deg")
+    c = unsatdem.pm_curve(CLUSTER, BOX, 2e-6, SUCTIONS, contact_angle="40deg")
+    cols = csv_columns(out)
+    for name in ("suction_Pa", "Sr", "interface_area_m2"):
+        assert bits(getattr(c, name)) == bits([float(v) for v in cols[name]]), name
+
+
 @pytest.mark.parametrize(
     "kwargs, field",
     [
@@ -62,6 +79,9 @@ def test_shapes_and_dtypes():
         (dict(box=None), "box"),
         (dict(surface_tension=-0.07), "surface_tension"),
         (dict(max_memory=1000), "voxel"),
+        (dict(contact_angle="85deg"), "contact_angle"),
+        (dict(contact_angle=-0.1), "contact_angle"),
+        (dict(contact_angle="30 grad"), "contact_angle"),
     ],
 )
 def test_refused_inputs_name_the_field(kwargs, field):

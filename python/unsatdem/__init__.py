@@ -282,6 +282,7 @@ def pm_curve(
     sample_spacing: float = 1.0,
     max_memory: Optional[int] = None,
     threads: Optional[int] = None,
+    contact_angle: Union[float, str] = 0.0,
 ) -> PmCurve:
     """The pore-morphology drainage curve of ``packing`` inside ``box`` ((2, 3) m; None: the packing's own
     box) on voxels of size ``voxel`` (m; None: R_min/6) at ``suctions`` (Pa, or strings with units), as
@@ -291,7 +292,9 @@ def pm_curve(
     ``"faces=x-,z+"``); ``walls``: ``"open"`` or ``"solid"`` box faces for the distance transform (note: the
     CLI's default is ``solid``); ``fit``: attach the van Genuchten fit as ``.fit``; ``surface_tension`` γ
     (N/m); ``opening`` ``"balls"`` or ``"thickness"``; ``sample_spacing`` of the surface samples (voxels);
-    ``max_memory`` refuse grids estimated above this many bytes (default: the available memory).
+    ``max_memory`` refuse grids estimated above this many bytes (default: the available memory);
+    ``contact_angle`` θ (rad, or a string such as ``"30deg"``; 0 to 80°): drying interfaces have the radius
+    2γ·cos θ/s (model.md §4).
     """
     p = _as_packing(packing)
     b = None if box is None else _array("box", box, (2, 3))
@@ -299,7 +302,7 @@ def pm_curve(
         suctions = [suctions]
     d = _unsatdem.pm_curve(
         p.centres, p.radii, p.box, b, voxel, list(suctions), access, walls, opening, surface_tension,
-        float(sample_spacing), max_memory, threads,
+        float(sample_spacing), max_memory, threads, contact_angle,
     )
     return PmCurve(d, fit)
 

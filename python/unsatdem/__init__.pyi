@@ -94,6 +94,7 @@ def pm_curve(
     sample_spacing: float = 1.0,
     max_memory: Optional[int] = None,
     threads: Optional[int] = None,
+    contact_angle: Union[float, str] = 0.0,
 ) -> PmCurve: ...
 
 class Scenario:
