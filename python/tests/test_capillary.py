@@ -137,12 +137,16 @@ def test_gil_released():
     t = threading.Thread(target=counter)
     t.start()
     time.sleep(0.05)
-    start = time.perf_counter()
-    unsatdem.capillary_forces(p, 5e4, lattice=4001, threads=1)
-    end = time.perf_counter()
+    # Calls until 0.3 s have been spent inside them, whatever the machine's speed.
+    calls = []
+    while sum(e - s for s, e in calls) < 0.3:
+        start = time.perf_counter()
+        unsatdem.capillary_forces(p, 5e4, lattice=4001, threads=1)
+        calls.append((start, time.perf_counter()))
     done.set()
     t.join()
-    during = [x for x in ticks if start < x < end]
-    # With the GIL held the counter would not tick at all while Rust computes.
-    assert end - start > 0.05, "the computation is too short to tell"
-    assert len(during) >= 10, (len(during), end - start)
+    inside = sum(e - s for s, e in calls)
+    during = [x for x in ticks if any(s < x < e for s, e in calls)]
+    # With the GIL held the counter could tick only in the calls' few Python statements; released, it ticks
+    # about once a millisecond while Rust computes.
+    assert len(during) >= 30, (len(during), inside, len(calls))
