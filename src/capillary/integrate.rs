@@ -177,20 +177,8 @@ pub fn lattice_interface_with(
     gamma: f64,
     line_cap: LineCap,
 ) -> ParticleInterface {
-    let build = Build::of(set).unwrap_or_else(|| panic!("{set:?} cannot run here"));
-    let problem = ParticleProblem {
-        caps,
-        radius,
-        suction,
-        gamma,
-        line_cap,
-        wetting: Wetting::new(0.0),
-    };
-    build.run(LatticePass {
-        scratch,
-        lattice,
-        problem,
-    })
+    let physics = (radius, suction, gamma);
+    lattice_interface_angle(set, scratch, lattice, caps, physics, line_cap, 0.0)
 }
 
 /// One particle's lattice integration, as the work of one build of the kernels (chosen once per particle).
