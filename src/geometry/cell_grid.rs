@@ -37,14 +37,17 @@ impl CellGrid {
         let extent = hi - lo;
         let max_cells = (MAX_CELLS_PER_POINT * points.len()).max(27);
         let mut cell = cell;
+        // Counted in f64, so that an extent of 1e300 cell sizes coarsens instead of wrapping around usize;
+        // for every extent below 2^53 cells the counts are the exact integers of the usize formula.
         let dims = loop {
-            let d = [
-                (extent.x / cell).floor() as usize + 1,
-                (extent.y / cell).floor() as usize + 1,
-                (extent.z / cell).floor() as usize + 1,
-            ];
-            if d[0].saturating_mul(d[1]).saturating_mul(d[2]) <= max_cells {
-                break d;
+            let d = [extent.x, extent.y, extent.z].map(|e| (e / cell).floor() + 1.0);
+            if d[0] * d[1] * d[2] <= max_cells as f64 {
+                break d.map(|v| v as usize);
+            }
+            if !cell.is_finite() || !extent.is_finite() {
+                // Points spread beyond f64's range of differences: one cell holds them all.
+                cell = f64::INFINITY;
+                break [1, 1, 1];
             }
             cell *= 1.5;
         };

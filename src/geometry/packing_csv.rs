@@ -141,6 +141,10 @@ fn header_columns(fields: &[&str]) -> Result<[usize; 4], PackingError> {
 }
 
 /// x, y, z and the radius of one sphere line (metres), from the columns `cols`: finite, radius positive.
+/// The largest coordinate or radius a packing may hold (m): far beyond any sample, and small enough that
+/// differences and cell counts stay finite.
+pub const MAX_LENGTH: f64 = 1e6;
+
 fn sphere_row(
     fields: &[&str],
     cols: &[usize; 4],
@@ -158,6 +162,15 @@ fn sphere_row(
                 reason: format!("non-finite value `{}`", fields[ci]),
             });
         }
+        if slot.abs() > MAX_LENGTH {
+            return Err(PackingError::Line {
+                line: line_no,
+                reason: format!(
+                    "`{}` m is beyond ±{MAX_LENGTH:e} m (the file is in metres)",
+                    fields[ci]
+                ),
+            });
+        }
     }
     if v[3] <= 0.0 {
         return Err(PackingError::Line {
@@ -171,7 +184,7 @@ fn sphere_row(
 fn parse_box(text: &str, line: usize) -> Result<Aabb, PackingError> {
     let v: Result<Vec<f64>, _> = text.split(',').map(|s| s.trim().parse::<f64>()).collect();
     match v {
-        Ok(v) if v.len() == 6 && v.iter().all(|x| x.is_finite()) => {
+        Ok(v) if v.len() == 6 && v.iter().all(|x| x.is_finite() && x.abs() <= MAX_LENGTH) => {
             let b = Aabb::new(DVec3::new(v[0], v[1], v[2]), DVec3::new(v[3], v[4], v[5]));
             if b.is_valid() {
                 Ok(b)
@@ -184,7 +197,7 @@ fn parse_box(text: &str, line: usize) -> Result<Aabb, PackingError> {
         }
         _ => Err(PackingError::Line {
             line,
-            reason: "`# box` needs six numbers x0,y0,z0,x1,y1,z1".into(),
+            reason: format!("`# box` needs six numbers x0,y0,z0,x1,y1,z1 within ±{MAX_LENGTH:e} m"),
         }),
     }
 }

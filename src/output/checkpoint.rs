@@ -68,7 +68,12 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 
 /// Encode `state` with the header.
 pub fn encode<T: Serialize>(state: &T) -> Vec<u8> {
-    let payload = postcard::to_stdvec(state).expect("state serialises");
+    frame(&postcard::to_stdvec(state).expect("state serialises"))
+}
+
+/// The checkpoint file of an encoded payload: this build's header (magic, build, length, checksum) and the
+/// payload. The fuzz targets frame arbitrary payloads with it, so that they reach the decoder itself.
+pub fn frame(payload: &[u8]) -> Vec<u8> {
     let build = build_id();
     let version = build.as_bytes();
     let mut out = Vec::with_capacity(payload.len() + 64);
@@ -76,8 +81,8 @@ pub fn encode<T: Serialize>(state: &T) -> Vec<u8> {
     out.extend_from_slice(&(version.len() as u32).to_le_bytes());
     out.extend_from_slice(version);
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    out.extend_from_slice(&fnv1a(&payload).to_le_bytes());
-    out.extend_from_slice(&payload);
+    out.extend_from_slice(&fnv1a(payload).to_le_bytes());
+    out.extend_from_slice(payload);
     out
 }
 
@@ -96,7 +101,17 @@ pub fn read_checkpoint<T: DeserializeOwned>(path: &Path) -> Result<T, Checkpoint
         path: p.clone(),
         source,
     })?;
-    decode(&bytes).map_err(|e| match e {
+    decode_checkpoint(&bytes, &p)
+}
+
+/// Verify and decode the bytes of a checkpoint file; `origin` names it in errors. Damaged or hostile bytes
+/// give an error, never a panic (the fuzz targets in `fuzz/` check it).
+pub fn decode_checkpoint<T: DeserializeOwned>(
+    bytes: &[u8],
+    origin: &str,
+) -> Result<T, CheckpointError> {
+    let p = origin.to_string();
+    decode(bytes).map_err(|e| match e {
         DecodeFail::Header => CheckpointError::BadHeader { path: p },
         DecodeFail::Version(found) => CheckpointError::Version {
             path: p,
