@@ -48,6 +48,7 @@ fn run_jobs(
     slots: usize,
 ) -> Result<Vec<String>, CampaignError> {
     let per_job = (cores / slots).max(1);
+    let _lock = c::lock(out)?;
     let actions = c::actions(plan, out, force)?;
     if actions.iter().all(|a| *a == Action::Skip) {
         if !out.join("campaign.csv").is_file() {

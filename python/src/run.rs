@@ -198,7 +198,10 @@ pub fn resume(
     threads: Option<usize>,
     progress: bool,
 ) -> PyResult<bool> {
-    let dir = RunDir::open(&out);
+    let dir = RunDir::resume(&out).map_err(|e| match e {
+        StartError::Refused(m) => input_error(py, Some("out"), m),
+        e => pyo3::exceptions::PyOSError::new_err(e.to_string()),
+    })?;
     let mut run = py
         .detach(|| dir.load())
         .map_err(|e| input_error(py, Some("out"), e.to_string()))?;

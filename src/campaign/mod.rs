@@ -18,7 +18,9 @@ pub use estimate::{
 };
 pub use identity::{JobRecord, JobStatus, RECORD, fnv1a128, job_identity, read_record};
 pub use plan::{Job, JobKind, Plan, kpa};
-pub use schedule::{Action, Observer, Options, Outcome, actions, describe, job_dir, run_plan};
+pub use schedule::{
+    Action, Observer, Options, Outcome, actions, describe, job_dir, lock, run_plan,
+};
 pub use slurm::{JOB_SCENARIO, SCRIPT, export_slurm, script, slurm_time};
 pub use spec::{Axis, CampaignSpec, DesatSpec, Level, Matrix, Templates};
 pub use summary::{Collected, JobState, PLAN, PlanFile, PlannedJob, TestRow, collect};

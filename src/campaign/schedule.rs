@@ -10,6 +10,7 @@ use super::identity::{JobRecord, JobStatus, RECORD, read_record, write_record};
 use super::plan::{Job, JobKind, Plan};
 use crate::lab::run::{Run, RunError, StopAt, WithProgress};
 use crate::lab::setup::initial_world;
+use crate::output::lock::DirLock;
 use crate::output::run_dir::{CHECKPOINT, RunDir};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
@@ -139,19 +140,6 @@ pub fn actions(plan: &Plan, out: &Path, force: bool) -> Result<Vec<Action>, Camp
     Ok(out_actions)
 }
 
-/// Temporary files a killed writer left (`.<name>.<pid>.tmp`, see `output::atomic`).
-fn remove_stale_temporaries(dir: &Path) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
-    for e in entries.flatten() {
-        let name = e.file_name().to_string_lossy().into_owned();
-        if name.starts_with('.') && name.ends_with(".tmp") && e.path().is_file() {
-            let _ = std::fs::remove_file(e.path());
-        }
-    }
-}
-
 fn io_err(path: &Path) -> impl Fn(std::io::Error) -> String + '_ {
     move |e| format!("{}: {e}", path.display())
 }
@@ -208,18 +196,21 @@ fn run_job(
         _ => None,
     };
     let was_resumed = resumed.is_some();
-    let (mut run, mut record) = match resumed {
+    // Every job folder is locked by the process that writes it (output::lock), as a run folder is.
+    let (mut run, mut record, run_dir) = match resumed {
         Some(run) => {
-            remove_stale_temporaries(&dir);
-            (run, previous.expect("resumed from a record"))
+            let run_dir = RunDir::resume(&dir).map_err(|e| e.to_string())?;
+            (run, previous.expect("resumed from a record"), run_dir)
         }
         None => {
             let run = fresh_run(plan, out, job, &dir)?;
+            let lock = DirLock::acquire(&dir).map_err(|e| e.to_string())?;
             let record = JobRecord::new(plan, job, JobStatus::Running, run.world.step);
             // The record first: a folder without one is not recognised as this job's on a rerun.
             write_record(&dir, &record).map_err(|e| e.to_string())?;
-            RunDir::create(&dir, &run).map_err(io_err(&dir))?;
-            (run, record)
+            drop(lock);
+            let run_dir = RunDir::create(&dir, &run).map_err(|e| e.to_string())?;
+            (run, record, run_dir)
         }
     };
     record.status = JobStatus::Running;
@@ -232,7 +223,7 @@ fn run_job(
     let start_step = record.start_step;
     let mut io = StopAt {
         io: WithProgress {
-            io: RunDir::open(&dir),
+            io: run_dir,
             on_progress: |r: &Run| observer.progress(k, job, r, r.world.step - start_step),
         },
         step: abort.map_or(u64::MAX, |a| start_step + a),
@@ -353,6 +344,19 @@ fn skip_descendants(plan: &Plan, k: usize, progress: &mut [Progress], observer: 
             progress[d] = Progress::Done(o);
         }
     }
+}
+
+/// Lock campaign folder `out` (created if needed) for this process while it runs jobs there: a second
+/// campaign on the same folder is refused with the PID of the first (output::lock).
+pub fn lock(out: &Path) -> Result<DirLock, CampaignError> {
+    std::fs::create_dir_all(out).map_err(CampaignError::io(out))?;
+    DirLock::acquire(out).map_err(|e| match e {
+        crate::output::lock::LockError::Held { .. } => CampaignError::Conflict(e.to_string()),
+        crate::output::lock::LockError::Io { dir, error } => CampaignError::Io {
+            path: dir,
+            source: error,
+        },
+    })
 }
 
 /// Run the jobs that need it, in dependency order, longest remaining chain first (by `rank`).

@@ -132,6 +132,7 @@ fn run_jobs(
     slots: usize,
 ) -> Result<()> {
     let per_job = (cores / slots).max(1);
+    let _lock = campaign::lock(out).map_err(lift)?;
     let actions = campaign::actions(plan, out, a.force).map_err(lift)?;
     let todo = actions.iter().filter(|x| **x != Action::Skip).count();
     if todo == 0 {

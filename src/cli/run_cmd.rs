@@ -5,7 +5,7 @@ use super::refuse;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 use unsatdem::lab::{Run, RunError, StopAt, WithProgress};
-use unsatdem::output::run_dir::{RunDir, StartError, start_run};
+use unsatdem::output::run_dir::{RunDir, StartError, start_run, written_by_run};
 use unsatdem::scenario::Scenario;
 
 /// The embedded default of `unsatdem demo`: a preparation, then a desaturation test and a triaxial test
@@ -65,6 +65,7 @@ pub fn check(a: CheckArgs) -> Result<()> {
 }
 
 pub fn run(a: RunArgs) -> Result<()> {
+    refuse_own_input(&a.scenario, &a.out)?;
     let s = Scenario::load(&a.scenario).map_err(refuse)?;
     let base = a.scenario.parent().unwrap_or(Path::new("."));
     start(s, base, &a.out, a.force, a.abort_at_step)
@@ -103,16 +104,46 @@ pub fn demo(a: DemoArgs) -> Result<()> {
     Ok(())
 }
 
-fn start(s: Scenario, base: &Path, out: &Path, force: bool, abort: Option<u64>) -> Result<()> {
-    let (mut run, dir) = start_run(s, base, out, force).map_err(|e| match e {
+/// Refuse `run FILE --out DIR` where FILE is one of the files the run writes in DIR (a folder's own
+/// scenario.toml run again into it): the run would overwrite its input.
+fn refuse_own_input(scenario: &Path, out: &Path) -> Result<()> {
+    let file = unsatdem::atomic::canonical(scenario);
+    if let Ok(rest) = file.strip_prefix(unsatdem::atomic::canonical(out))
+        && let Some(first) = rest.components().next()
+        && written_by_run(
+            &first.as_os_str().to_string_lossy(),
+            rest.components().count() > 1,
+        )
+    {
+        return Err(refuse(format!(
+            "--out {}: the run would overwrite its own scenario file {}; copy it elsewhere first",
+            out.display(),
+            scenario.display()
+        )));
+    }
+    Ok(())
+}
+
+fn start_error(e: StartError) -> anyhow::Error {
+    match e {
         StartError::Refused(m) => refuse(m),
         e => anyhow::Error::new(e),
-    })?;
+    }
+}
+
+fn start(s: Scenario, base: &Path, out: &Path, force: bool, abort: Option<u64>) -> Result<()> {
+    let (mut run, dir) = start_run(s, base, out, force).map_err(start_error)?;
+    for note in &dir.notes {
+        eprintln!("note: {note}");
+    }
     drive(&mut run, dir, abort)
 }
 
 pub fn resume(a: ResumeArgs) -> Result<()> {
-    let dir = RunDir::open(&a.dir);
+    let dir = RunDir::resume(&a.dir).map_err(start_error)?;
+    for note in &dir.notes {
+        eprintln!("note: {note}");
+    }
     let mut run = dir.load().map_err(refuse)?;
     if run.finished {
         eprintln!("{}: the run has already finished", a.dir.display());

@@ -4,7 +4,8 @@
 use serde::{Serialize, de::DeserializeOwned};
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"UNSATCK1";
+/// The first bytes of every checkpoint.
+pub(crate) const MAGIC: &[u8; 8] = b"UNSATCK1";
 
 /// A checkpoint that could not be written or read back.
 #[derive(Debug, thiserror::Error)]

@@ -1,6 +1,7 @@
 //! Everything the program writes: tables, summaries, checkpoints, VTK, plots and reports.
 
 pub mod checkpoint;
+pub mod lock;
 pub mod plots;
 pub mod report;
 pub mod run_dir;

@@ -1,7 +1,9 @@
 //! The folder of a run: `scenario.toml` (resolved), `series.csv`, `summary.json`, `packing.csv` and
-//! `checkpoint.bin`, each written atomically as the run goes.
+//! `checkpoint.bin`, each written atomically as the run goes, by the one process that holds the folder's
+//! lock (output::lock).
 
 use super::checkpoint::{CheckpointError, read_checkpoint, write_checkpoint};
+use super::lock::{DirLock, LOCK, LockError};
 use super::snapshot_files::write_snapshot;
 use crate::analysis::Analysis;
 use crate::atomic::write_atomic;
@@ -18,31 +20,138 @@ use std::path::{Path, PathBuf};
 /// The checkpoint's file name in a run folder.
 pub const CHECKPOINT: &str = "checkpoint.bin";
 
+/// Files a run writes at the top of its folder (the report's included), which `--force` replaces.
+const RUN_FILES: [&str; 7] = [
+    CHECKPOINT,
+    "scenario.toml",
+    "series.csv",
+    "summary.json",
+    "packing.csv",
+    "desaturation.csv",
+    "report.html",
+];
+
+/// Folders a run writes: snapshots, the report's figures, VTK frames.
+const RUN_FOLDERS: [&str; 3] = ["snapshots", "plots", "vtk"];
+
+/// Extensions of the VTK collections and frames a run writes at the top of its folder.
+const RUN_EXTENSIONS: [&str; 4] = ["pvd", "vtp", "vtu", "vti"];
+
+/// Whether the entry `name` at the top of a run folder is one a run writes (and `--force` removes).
+pub fn written_by_run(name: &str, is_dir: bool) -> bool {
+    if is_dir {
+        return RUN_FOLDERS.contains(&name);
+    }
+    RUN_FILES.contains(&name)
+        || crate::atomic::is_temporary(name)
+        || name == LOCK
+        || Path::new(name)
+            .extension()
+            .is_some_and(|e| RUN_EXTENSIONS.iter().any(|x| e == *x))
+}
+
 /// Writes a run's files into its folder.
 pub struct RunDir {
     /// The run folder.
     pub path: PathBuf,
+    /// The folder's lock while this process writes it (`None` for a folder opened to read).
+    lock: Option<DirLock>,
+    /// What starting here did that the user should hear of (a stale lock taken over, files removed by
+    /// `--force`, orphaned temporaries removed), one sentence each.
+    pub notes: Vec<String>,
+}
+
+fn io_error(path: &Path) -> impl Fn(std::io::Error) -> StartError + '_ {
+    move |error| StartError::Io {
+        path: path.to_path_buf(),
+        error,
+    }
+}
+
+fn lock_error(e: LockError) -> StartError {
+    match e {
+        LockError::Held { .. } => StartError::Refused(e.to_string()),
+        LockError::Io { dir, error } => StartError::Io { path: dir, error },
+    }
+}
+
+/// Lock `dir` for writing, with a note when the lock of a process that ended was taken over.
+fn lock(dir: &Path, notes: &mut Vec<String>) -> Result<DirLock, StartError> {
+    let lock = DirLock::acquire(dir).map_err(lock_error)?;
+    if let Some(pid) = lock.taken_over {
+        notes.push(format!(
+            "{}: took over the lock of process {pid}, which is no longer running",
+            dir.display()
+        ));
+    }
+    Ok(lock)
 }
 
 impl RunDir {
-    /// Create the folder (and parents) and write the resolved scenario.
-    pub fn create(path: &Path, run: &Run) -> std::io::Result<Self> {
-        std::fs::create_dir_all(path)?;
+    /// Create the folder (and parents), lock it for this process and write the resolved scenario.
+    pub fn create(path: &Path, run: &Run) -> Result<Self, StartError> {
+        std::fs::create_dir_all(path).map_err(io_error(path))?;
+        let mut notes = Vec::new();
+        let lock = lock(path, &mut notes)?;
+        Self::locked(path, lock, notes, run)
+    }
+
+    fn locked(
+        path: &Path,
+        lock: DirLock,
+        notes: Vec<String>,
+        run: &Run,
+    ) -> Result<Self, StartError> {
         let dir = Self {
             path: path.to_path_buf(),
+            lock: Some(lock),
+            notes,
         };
         write_atomic(
             &dir.path.join("scenario.toml"),
             run.scenario.to_toml().as_bytes(),
-        )?;
+        )
+        .map_err(io_error(path))?;
         Ok(dir)
     }
 
-    /// An existing run folder, to resume or read.
+    /// An existing run folder, to read (not locked: see `resume` to write it).
     pub fn open(path: &Path) -> Self {
         Self {
             path: path.to_path_buf(),
+            lock: None,
+            notes: Vec::new(),
         }
+    }
+
+    /// An existing run folder to continue writing: locked for this process (refused while another one
+    /// writes it), with the temporary files of killed writers removed.
+    pub fn resume(path: &Path) -> Result<Self, StartError> {
+        if !path.is_dir() {
+            return Err(StartError::Refused(format!(
+                "{}: no such run folder",
+                path.display()
+            )));
+        }
+        let mut notes = Vec::new();
+        let lock = lock(path, &mut notes)?;
+        let removed = crate::atomic::remove_temporaries(path).map_err(io_error(path))?;
+        if removed > 0 {
+            notes.push(format!(
+                "{}: removed {removed} temporary file(s) left by an interrupted writer",
+                path.display()
+            ));
+        }
+        Ok(Self {
+            path: path.to_path_buf(),
+            lock: Some(lock),
+            notes,
+        })
+    }
+
+    /// Whether this process holds the folder's lock.
+    pub fn is_locked(&self) -> bool {
+        self.lock.is_some()
     }
 
     /// The run as its last checkpoint left it.
@@ -100,23 +209,48 @@ pub enum StartError {
     },
 }
 
-/// The run of scenario `s` ready to go in folder `out` (created, with its resolved scenario): its initial
-/// world from `sample.from` (a finished run's last checkpoint, a path relative to `base`), a packing file or a
-/// generated cloud. A folder that holds a checkpoint is refused unless `force`. `unsatdem run` and the Python
-/// package start every run through here.
+/// The run of scenario `s` ready to go in folder `out` (created, locked for this process, with its resolved
+/// scenario): its initial world from `sample.from` (a finished run's last checkpoint, a path relative to
+/// `base`), a packing file or a generated cloud. `unsatdem run`, campaigns' callers and the Python package
+/// start every run through here.
+///
+/// The folder must be new, empty, or hold an earlier run; an earlier run is refused unless `force`, which
+/// then removes every file that run wrote (`written_by_run`) before anything is written, and keeps the
+/// others. A folder of other files is refused even with `force`: it never deletes what it did not write.
+/// A folder another process is writing (its lock, output::lock) is refused with that process's PID.
+/// Nothing is removed or written before the sample has been built.
 pub fn start_run(
     s: Scenario,
     base: &Path,
     out: &Path,
     force: bool,
 ) -> Result<(Run, RunDir), StartError> {
-    if out.join(CHECKPOINT).exists() && !force {
+    check_inputs(&s, base, out)?;
+    if out.exists() && !out.is_dir() {
         return Err(StartError::Refused(format!(
-            "--out {}: holds an earlier run (use `unsatdem resume {}` or --force)",
-            out.display(),
+            "--out {}: is a file, not a folder",
             out.display()
         )));
     }
+    let existed = out.exists();
+    std::fs::create_dir_all(out).map_err(io_error(out))?;
+    let started = start_locked(s, base, out, force);
+    if started.is_err() && !existed {
+        // Only the folder this call created, and only if it is still empty.
+        let _ = std::fs::remove_dir(out);
+    }
+    started
+}
+
+fn start_locked(
+    s: Scenario,
+    base: &Path,
+    out: &Path,
+    force: bool,
+) -> Result<(Run, RunDir), StartError> {
+    let mut notes = Vec::new();
+    let lock = lock(out, &mut notes)?;
+    let earlier = earlier_files(out, force)?;
     let run = match s.sample.from.clone() {
         Some(from) => {
             let dir = base.join(&from);
@@ -135,11 +269,147 @@ pub fn start_run(
             Run::new(s, world)
         }
     };
-    let dir = RunDir::create(out, &run).map_err(|error| StartError::Io {
-        path: out.to_path_buf(),
-        error,
-    })?;
+    if let Some(earlier) = earlier {
+        notes.push(earlier.remove(out).map_err(io_error(out))?);
+    }
+    let dir = RunDir::locked(out, lock, notes, &run)?;
     Ok((run, dir))
+}
+
+/// What a folder that `--force` reuses holds: the earlier run's entries and the user's own.
+struct Earlier {
+    ours: Vec<std::fs::DirEntry>,
+    kept: Vec<String>,
+}
+
+impl Earlier {
+    /// Remove the earlier run's entries; the note says what went and what stayed.
+    fn remove(self, out: &Path) -> std::io::Result<String> {
+        let mut files = 0usize;
+        for e in &self.ours {
+            if e.file_type()?.is_dir() {
+                files += crate::atomic::count_files(&e.path());
+                std::fs::remove_dir_all(e.path())?;
+            } else {
+                files += 1;
+                std::fs::remove_file(e.path())?;
+            }
+        }
+        let mut note = format!(
+            "--force: removed the earlier run's {files} file(s) from {}",
+            out.display()
+        );
+        if !self.kept.is_empty() {
+            note.push_str(&format!(
+                "; kept {} file(s) it did not write: {}",
+                self.kept.len(),
+                self.kept.join(", ")
+            ));
+        }
+        Ok(note)
+    }
+}
+
+/// Whether `dir` holds a run of this program: a checkpoint with its magic, or the resolved scenario it
+/// writes (which reads back to itself, as no hand-written file does).
+pub fn is_run_folder(dir: &Path) -> bool {
+    let checkpoint = std::fs::File::open(dir.join(CHECKPOINT)).is_ok_and(|mut f| {
+        let mut magic = [0u8; 8];
+        std::io::Read::read_exact(&mut f, &mut magic).is_ok() && magic == *super::checkpoint::MAGIC
+    });
+    checkpoint
+        || std::fs::read_to_string(dir.join("scenario.toml")).is_ok_and(|text| {
+            Scenario::from_toml(&text, "scenario.toml").is_ok_and(|s| s.to_toml() == text)
+        })
+}
+
+/// The earlier run in `out` that `force` lets this one replace (`None`: the folder is empty), or why the
+/// folder cannot be used.
+fn earlier_files(out: &Path, force: bool) -> Result<Option<Earlier>, StartError> {
+    let mut ours = Vec::new();
+    let mut kept = Vec::new();
+    for e in std::fs::read_dir(out).map_err(io_error(out))? {
+        let e = e.map_err(io_error(out))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name == LOCK {
+            continue;
+        }
+        let is_dir = e.file_type().map_err(io_error(out))?.is_dir();
+        if written_by_run(&name, is_dir) {
+            ours.push(e);
+        } else {
+            kept.push(name);
+        }
+    }
+    kept.sort();
+    if ours.is_empty() && kept.is_empty() {
+        return Ok(None);
+    }
+    if !is_run_folder(out) {
+        let mut names: Vec<String> = ours
+            .iter()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .chain(kept)
+            .collect();
+        names.sort();
+        let more = names.len().saturating_sub(5);
+        names.truncate(5);
+        let list = names.join(", ")
+            + &if more > 0 {
+                format!(", … ({more} more)")
+            } else {
+                String::new()
+            };
+        return Err(StartError::Refused(format!(
+            "--out {}: is not empty and holds no run of unsatdem ({list}); {}",
+            out.display(),
+            if force {
+                "--force replaces only an earlier run's files, never files it did not write: choose a new \
+                 or empty folder"
+            } else {
+                "choose a new or empty folder"
+            }
+        )));
+    }
+    if !force {
+        return Err(StartError::Refused(format!(
+            "--out {}: holds an earlier run (use `unsatdem resume {}` or --force)",
+            out.display(),
+            out.display()
+        )));
+    }
+    Ok(Some(Earlier { ours, kept }))
+}
+
+/// Refuse a run whose output folder would destroy one of its inputs: the folder `sample.from` branches
+/// from, or a packing file among the files a run writes there (paths compared after canonicalisation).
+fn check_inputs(s: &Scenario, base: &Path, out: &Path) -> Result<(), StartError> {
+    let out_c = crate::atomic::canonical(out);
+    if let Some(from) = &s.sample.from
+        && crate::atomic::canonical(&base.join(from)) == out_c
+    {
+        return Err(StartError::Refused(format!(
+            "--out {}: is the folder sample.from = {from:?} branches from; a run cannot replace the run \
+             it starts from (choose another output folder)",
+            out.display()
+        )));
+    }
+    if let Some(packing) = &s.sample.packing {
+        let p = crate::atomic::canonical(&base.join(packing));
+        if let Ok(rest) = p.strip_prefix(&out_c)
+            && let Some(first) = rest.components().next()
+        {
+            let name = first.as_os_str().to_string_lossy();
+            if written_by_run(&name, rest.components().count() > 1) {
+                return Err(StartError::Refused(format!(
+                    "sample.packing = {packing:?}: is a file this run writes in --out {}; copy it elsewhere \
+                     first",
+                    out.display()
+                )));
+            }
+        }
+    }
+    Ok(())
 }
 
 impl RunIo for RunDir {
