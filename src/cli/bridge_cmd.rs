@@ -221,6 +221,18 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             return Err(refuse("--plot and --out name the same file"));
         }
     }
+    // Outputs that are folders, or the same file by another path, are refused before any work.
+    unsatdem::atomic::check_outputs(
+        &[],
+        &[
+            Some(("--out", a.out.as_path())),
+            a.plot.as_deref().map(|p| ("--plot", p)),
+        ]
+        .into_iter()
+        .flatten()
+        .collect::<Vec<_>>(),
+    )
+    .map_err(refuse)?;
     let [ra, rb] = q.radii;
     let radii = [ra, rb];
     let mut rows = Vec::with_capacity(q.angles.len() * q.models.len() * q.gaps.len());

@@ -132,6 +132,12 @@ fn run_jobs(
     slots: usize,
 ) -> Result<()> {
     let per_job = (cores / slots).max(1);
+    // The folder's copy of the campaign file must not be the campaign file itself.
+    unsatdem::atomic::check_outputs(
+        &[("campaign file", file)],
+        &[("--out DIR/campaign.toml", &out.join("campaign.toml"))],
+    )
+    .map_err(refuse)?;
     let _lock = campaign::lock(out).map_err(lift)?;
     let actions = campaign::actions(plan, out, a.force).map_err(lift)?;
     let todo = actions.iter().filter(|x| **x != Action::Skip).count();

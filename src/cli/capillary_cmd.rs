@@ -192,6 +192,19 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let opts = options(&a)?;
     let model = CapillaryModel::new(opts).map_err(refuse)?;
     check_outputs(&a)?;
+    // No output over the input packing or over another output (paths compared after canonicalisation).
+    unsatdem::atomic::check_outputs(
+        &[("--packing", a.packing.as_path())],
+        &[
+            Some(("--out", a.out.as_path())),
+            a.bridges.as_deref().map(|b| ("--bridges", b)),
+            a.json.as_deref().map(|j| ("--json", j)),
+        ]
+        .into_iter()
+        .flatten()
+        .collect::<Vec<_>>(),
+    )
+    .map_err(refuse)?;
     // Refuse an option combination this build cannot integrate before reading anything.
     model.compute(&[], &[], suction).map_err(refuse)?;
     let packing = read_packing(&a.packing)

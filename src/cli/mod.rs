@@ -84,6 +84,16 @@ pub fn main() -> ExitCode {
             eprintln!("error: --threads 0: must be at least 1");
             return ExitCode::from(2);
         }
+        // More threads than 4 per CPU only slow a run down, and a huge count never starts (each thread
+        // reserves its stack): refused before the pool is built.
+        let cpus = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+        if n > cpus * 4 {
+            eprintln!(
+                "error: --threads {n}: more than 4 × the {cpus} CPUs of this machine ({}); use at most {cpus}",
+                cpus * 4
+            );
+            return ExitCode::from(2);
+        }
         rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build_global()

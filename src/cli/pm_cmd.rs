@@ -227,6 +227,20 @@ fn voxel_size(args: &PmArgs, packing: &Packing) -> Result<f64> {
 }
 
 /// Refuse an output whose folder does not exist.
+/// The outputs' folders exist, and no output is the input packing or another output (paths compared after
+/// canonicalisation).
+fn check_paths(args: &PmArgs, json_path: &PathBuf) -> Result<()> {
+    check_folders(&[&args.out, json_path])?;
+    unsatdem::atomic::check_outputs(
+        &[("--packing", args.packing.as_path())],
+        &[
+            ("--out", args.out.as_path()),
+            ("--json", json_path.as_path()),
+        ],
+    )
+    .map_err(refuse)
+}
+
 fn check_folders(paths: &[&PathBuf]) -> Result<()> {
     for p in paths {
         let dir = p
@@ -307,7 +321,7 @@ pub fn run(args: Args) -> Result<()> {
         .json
         .clone()
         .unwrap_or_else(|| args.out.with_extension("json"));
-    check_folders(&[&args.out, &json_path])?;
+    check_paths(&args, &json_path)?;
     let images = phase_images(&args, &suctions)?;
     let limit = match &args.max_memory {
         Some(t) => Some(parse_bytes(t)?),

@@ -4,7 +4,7 @@ use super::progress::Progress;
 use super::refuse;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
-use unsatdem::lab::{Run, RunError, StopAt, WithProgress};
+use unsatdem::lab::{Run, RunError, StopAt, WithProgress, memory};
 use unsatdem::output::run_dir::{RunDir, StartError, start_run, written_by_run};
 use unsatdem::scenario::Scenario;
 
@@ -32,6 +32,10 @@ pub struct RunArgs {
     /// Overwrite an existing output folder's results.
     #[arg(long)]
     pub force: bool,
+    /// Refuse a run whose estimated peak memory exceeds this, e.g. `8GB`, `512MiB` (default: the
+    /// memory available now).
+    #[arg(long)]
+    pub max_memory: Option<String>,
     /// Testing aid: exit abruptly at this step, as if killed.
     #[arg(long, hide = true)]
     pub abort_at_step: Option<u64>,
@@ -49,6 +53,10 @@ pub struct ResumeArgs {
 pub struct CheckArgs {
     /// Scenario file (TOML).
     pub scenario: PathBuf,
+    /// Refuse a scenario whose estimated peak memory exceeds this, e.g. `8GB`, `512MiB` (default: the
+    /// memory available now).
+    #[arg(long)]
+    pub max_memory: Option<String>,
 }
 
 #[derive(clap::Args)]
@@ -60,14 +68,55 @@ pub struct DemoArgs {
 
 pub fn check(a: CheckArgs) -> Result<()> {
     let s = Scenario::load(&a.scenario).map_err(refuse)?;
+    let base = a.scenario.parent().unwrap_or(Path::new("."));
+    let est = memory_gate(&s, base, a.max_memory.as_deref())?;
     print!("{}", s.to_toml());
+    if let Some(e) = est {
+        let mb = |b: u64| b as f64 / 1e6;
+        eprintln!(
+            "estimated peak memory: {:.1} MB (process {:.1} MB, DEM {:.1} MB for {} particles, capillary \
+             model {:.1} MB, pore morphology {:.1} MB for {} voxels)",
+            mb(e.total),
+            mb(e.process),
+            mb(e.dem),
+            e.particles,
+            mb(e.capillary),
+            mb(e.pm),
+            e.pm_voxels
+        );
+    }
     Ok(())
+}
+
+/// The run's peak memory estimated from its scenario before anything is allocated (lab::memory), refused
+/// above `--max-memory` (default: the available memory). `None` when the sample's size cannot be read
+/// (a missing `sample.from` or packing, which the run refuses itself with its own message).
+fn memory_gate(
+    s: &Scenario,
+    base: &Path,
+    max: Option<&str>,
+) -> Result<Option<memory::MemoryEstimate>> {
+    let limit = match max {
+        Some(t) => {
+            Some(memory::parse_bytes(t).map_err(|e| refuse(format!("--max-memory {t}: {e}")))?)
+        }
+        None => memory::available_memory(),
+    };
+    let Ok(sample) = memory::SampleSize::of(s, base) else {
+        return Ok(None);
+    };
+    let est = memory::estimate(s, &sample);
+    if let Some(limit) = limit {
+        memory::check(&est, limit).map_err(refuse)?;
+    }
+    Ok(Some(est))
 }
 
 pub fn run(a: RunArgs) -> Result<()> {
     refuse_own_input(&a.scenario, &a.out)?;
     let s = Scenario::load(&a.scenario).map_err(refuse)?;
     let base = a.scenario.parent().unwrap_or(Path::new("."));
+    memory_gate(&s, base, a.max_memory.as_deref())?;
     start(s, base, &a.out, a.force, a.abort_at_step)
 }
 

@@ -3,6 +3,7 @@
 
 pub mod coupling;
 pub mod generate;
+pub mod memory;
 pub mod protocol;
 pub mod record;
 pub mod run;
