@@ -10,11 +10,12 @@
 //!   the state (180 B per particle and 56 B per pair): a checkpoint being encoded, or the old list beside the
 //!   new one while the Verlet list is rebuilt, or a snapshot;
 //! - the capillary model, when a stage has a suction: its lattice (84 B per point while it is built:
-//!   points, order, sorted points, coordinates and index) and an update's short-lived vectors (candidate
-//!   pairs, caps, bridges and per-particle results), measured per particle;
-//! - the pore-morphology grid, when Sr is computed (`pm.enabled` and a triaxial or desaturation stage):
-//!   the bound of `pore::memory_estimate_for` (9.5 B per voxel and the surface index) at the voxel the
-//!   run will use, on the box of a prepared sample.
+//!   points, order, sorted points, coordinates and index) and 3 KB per particle (an update's candidate
+//!   pairs, caps, bridges and results, the forces held between updates), measured;
+//! - the pore-morphology grid, when Sr is computed (`pm.enabled`, a triaxial or desaturation stage and a
+//!   suction): the terms of `pore::memory_estimate_for` (9.5 B per voxel, 12 B per surface sample) at the
+//!   voxel the run will use, on the box of a prepared sample, without that bound's allowance for a surface
+//!   index of a quarter of the voxels.
 //!
 //! BENCHMARKS.md compares the estimate with the measured peak resident memory of the demo's runs and of a
 //! 10,000-grain run (tests/reliability/resources.rs keeps those figures and checks the 30 % bound).
@@ -38,8 +39,10 @@ const COPY_PER_PARTICLE: u64 = 180;
 const COPY_PER_PAIR: u64 = 56;
 /// Copies of the state that may coexist with the world (see the module docs).
 const COPIES: u64 = 2;
-/// A capillary update's short-lived vectors, per particle (BENCHMARKS.md).
-const CAPILLARY_PER_PARTICLE: u64 = 2048;
+/// The capillary model per particle: an update's short-lived vectors (about 2 KB, BENCHMARKS.md), the
+/// forces and torques it holds between updates and the allocator's slack; 3.1 KB measured above the DEM
+/// in the 10,000-grain run of BENCHMARKS.md.
+const CAPILLARY_PER_PARTICLE: u64 = 3072;
 /// The capillary lattice while it is built, per point.
 const LATTICE_PER_POINT: u64 = 84;
 /// Porosity assumed for the box of a sample that is prepared in the same run (a dense silt: 0.36–0.42).
@@ -221,9 +224,11 @@ fn pm_grid(s: &Scenario, sample: &SampleSize) -> (u64, u64) {
     }
     let voxels = voxels as u64;
     let face = (side * side) as u64;
-    // The terms of pore::memory_estimate_for, without its list of radii: voxel arrays, the surface index,
-    // the fill's frontier, and per sphere its samples (4πr²/h² at most, taken at the mean radius from
-    // the solid volume: an upper bound, as r² ≤ (r³)^(2/3) on average) and its per-step areas.
+    // The terms of pore::memory_estimate_for, without its list of radii: voxel arrays, the fill's
+    // frontier, and per sphere its surface samples (4πr²/h², taken at the mean radius of the solid volume:
+    // r² ≤ (r³)^(2/3) on average) and its per-step areas. That bound also counts a surface index of up to
+    // a quarter of the voxels, which is what makes it an upper bound (1.6 × the measured peak of the
+    // 1.27e8-voxel drainage in BENCHMARKS.md); the index holds about the surface samples, already counted.
     let mean_r3 =
         sample.solid_volume / (sample.particles.max(1) as f64 * 4.0 / 3.0 * std::f64::consts::PI);
     let samples_per_sphere =
@@ -233,7 +238,6 @@ fn pm_grid(s: &Scenario, sample: &SampleSize) -> (u64, u64) {
         .saturating_mul(9)
         .saturating_add(voxels / 2)
         .saturating_add(samples.saturating_mul(12))
-        .saturating_add((voxels / 4).saturating_mul(9))
         .saturating_add(face.saturating_mul(24))
         .saturating_add(sample.particles.saturating_mul(44));
     (bytes, voxels)

@@ -201,7 +201,7 @@ suction_path = "jump"
 strain_per_step = 4e-7
 target_axial_strain = 0.002
 "#;
-const TEN_THOUSAND_PEAK_KIB: u64 = 0;
+const TEN_THOUSAND_PEAK_KIB: u64 = 52_388;
 
 #[test]
 fn the_estimate_is_within_30_percent_of_the_measured_peaks() {
