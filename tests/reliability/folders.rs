@@ -333,13 +333,18 @@ fn capillary_and_pm_never_write_over_their_inputs() {
     assert!(stderr(&out).contains("is this command's input --packing"));
     assert_eq!(std::fs::read(&p).unwrap(), original);
 
-    // pm --out s.csv --json s.csv
+    // pm --out s.csv --json s.csv (on the packing with its box recorded)
+    let boxed = format!(
+        "# box 0,0,0,1.72e-4,1.72e-4,1.72e-4\n{}",
+        String::from_utf8(original.clone()).unwrap()
+    );
+    write(&root, "q.csv", &boxed);
     let out = bin()
         .current_dir(&root)
         .args([
             "pm",
             "--packing",
-            "p.csv",
+            "q.csv",
             "--suctions",
             "10kPa",
             "--out",
@@ -350,7 +355,11 @@ fn capillary_and_pm_never_write_over_their_inputs() {
         .output()
         .unwrap();
     expect_code(&out, 2);
-    assert!(stderr(&out).contains("two outputs cannot share a file"));
+    assert!(
+        stderr(&out).contains("two outputs cannot share a file"),
+        "{}",
+        stderr(&out)
+    );
     assert!(!root.join("s.csv").exists());
 
     // capillary --out DIR: refused, no temporary left in DIR.
@@ -371,7 +380,7 @@ fn capillary_and_pm_never_write_over_their_inputs() {
         .unwrap();
     expect_code(&out, 2);
     assert!(listing(&folder).is_empty());
-    assert_eq!(listing(&root), ["p.csv"]);
+    assert_eq!(listing(&root), ["p.csv", "q.csv"]);
 }
 
 #[test]
