@@ -4,8 +4,8 @@ use super::progress::Progress;
 use super::refuse;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
-use unsatdem::lab::{Run, RunError, StopAt, WithProgress};
-use unsatdem::output::run_dir::{RunDir, StartError, start_run};
+use unsatdem::lab::{Run, RunError, StopAt, WithProgress, memory};
+use unsatdem::output::run_dir::{RunDir, StartError, start_run, written_by_run};
 use unsatdem::scenario::Scenario;
 
 /// The embedded default of `unsatdem demo`: a preparation, then a desaturation test and a triaxial test
@@ -32,6 +32,10 @@ pub struct RunArgs {
     /// Overwrite an existing output folder's results.
     #[arg(long)]
     pub force: bool,
+    /// Refuse a run whose estimated peak memory exceeds this, e.g. `8GB`, `512MiB` (default: the
+    /// memory available now).
+    #[arg(long)]
+    pub max_memory: Option<String>,
     /// Testing aid: exit abruptly at this step, as if killed.
     #[arg(long, hide = true)]
     pub abort_at_step: Option<u64>,
@@ -49,6 +53,10 @@ pub struct ResumeArgs {
 pub struct CheckArgs {
     /// Scenario file (TOML).
     pub scenario: PathBuf,
+    /// Refuse a scenario whose estimated peak memory exceeds this, e.g. `8GB`, `512MiB` (default: the
+    /// memory available now).
+    #[arg(long)]
+    pub max_memory: Option<String>,
 }
 
 #[derive(clap::Args)]
@@ -60,13 +68,55 @@ pub struct DemoArgs {
 
 pub fn check(a: CheckArgs) -> Result<()> {
     let s = Scenario::load(&a.scenario).map_err(refuse)?;
+    let base = a.scenario.parent().unwrap_or(Path::new("."));
+    let est = memory_gate(&s, base, a.max_memory.as_deref())?;
     print!("{}", s.to_toml());
+    if let Some(e) = est {
+        let mb = |b: u64| b as f64 / 1e6;
+        eprintln!(
+            "estimated peak memory: {:.1} MB (process {:.1} MB, DEM {:.1} MB for {} particles, capillary \
+             model {:.1} MB, pore morphology {:.1} MB for {} voxels)",
+            mb(e.total),
+            mb(e.process),
+            mb(e.dem),
+            e.particles,
+            mb(e.capillary),
+            mb(e.pm),
+            e.pm_voxels
+        );
+    }
     Ok(())
 }
 
+/// The run's peak memory estimated from its scenario before anything is allocated (lab::memory), refused
+/// above `--max-memory` (default: the available memory). `None` when the sample's size cannot be read
+/// (a missing `sample.from` or packing, which the run refuses itself with its own message).
+fn memory_gate(
+    s: &Scenario,
+    base: &Path,
+    max: Option<&str>,
+) -> Result<Option<memory::MemoryEstimate>> {
+    let limit = match max {
+        Some(t) => {
+            Some(memory::parse_bytes(t).map_err(|e| refuse(format!("--max-memory {t}: {e}")))?)
+        }
+        None => memory::available_memory(),
+    };
+    let Ok(sample) = memory::SampleSize::of(s, base) else {
+        return Ok(None);
+    };
+    let est = memory::estimate(s, &sample);
+    if let Some(limit) = limit {
+        memory::check(&est, limit).map_err(refuse)?;
+    }
+    Ok(Some(est))
+}
+
 pub fn run(a: RunArgs) -> Result<()> {
+    refuse_own_input(&a.scenario, &a.out)?;
     let s = Scenario::load(&a.scenario).map_err(refuse)?;
     let base = a.scenario.parent().unwrap_or(Path::new("."));
+    memory_gate(&s, base, a.max_memory.as_deref())?;
     start(s, base, &a.out, a.force, a.abort_at_step)
 }
 
@@ -103,16 +153,46 @@ pub fn demo(a: DemoArgs) -> Result<()> {
     Ok(())
 }
 
-fn start(s: Scenario, base: &Path, out: &Path, force: bool, abort: Option<u64>) -> Result<()> {
-    let (mut run, dir) = start_run(s, base, out, force).map_err(|e| match e {
+/// Refuse `run FILE --out DIR` where FILE is one of the files the run writes in DIR (a folder's own
+/// scenario.toml run again into it): the run would overwrite its input.
+fn refuse_own_input(scenario: &Path, out: &Path) -> Result<()> {
+    let file = unsatdem::atomic::canonical(scenario);
+    if let Ok(rest) = file.strip_prefix(unsatdem::atomic::canonical(out))
+        && let Some(first) = rest.components().next()
+        && written_by_run(
+            &first.as_os_str().to_string_lossy(),
+            rest.components().count() > 1,
+        )
+    {
+        return Err(refuse(format!(
+            "--out {}: the run would overwrite its own scenario file {}; copy it elsewhere first",
+            out.display(),
+            scenario.display()
+        )));
+    }
+    Ok(())
+}
+
+fn start_error(e: StartError) -> anyhow::Error {
+    match e {
         StartError::Refused(m) => refuse(m),
         e => anyhow::Error::new(e),
-    })?;
+    }
+}
+
+fn start(s: Scenario, base: &Path, out: &Path, force: bool, abort: Option<u64>) -> Result<()> {
+    let (mut run, dir) = start_run(s, base, out, force).map_err(start_error)?;
+    for note in &dir.notes {
+        eprintln!("note: {note}");
+    }
     drive(&mut run, dir, abort)
 }
 
 pub fn resume(a: ResumeArgs) -> Result<()> {
-    let dir = RunDir::open(&a.dir);
+    let dir = RunDir::resume(&a.dir).map_err(start_error)?;
+    for note in &dir.notes {
+        eprintln!("note: {note}");
+    }
     let mut run = dir.load().map_err(refuse)?;
     if run.finished {
         eprintln!("{}: the run has already finished", a.dir.display());
