@@ -6,7 +6,9 @@ use super::run::{Run, RunError};
 use super::series::SeriesRow;
 use crate::analysis::{Analysis, AnalysisOptions, analyse};
 use crate::geometry::{Aabb, Packing};
-use crate::pore::{Access, FaceBoundary, PmOptions, drainage_curve};
+use crate::pore::{
+    Access, FaceBoundary, FitError, PmOptions, VgFit, drainage_curve, fit_van_genuchten,
+};
 use crate::scenario::PmWalls;
 use crate::snapshot::Snapshot;
 use crate::table::{Exp, table_string};
@@ -67,6 +69,37 @@ pub struct DesatRow {
     pub n_pendular_hemisphere: usize,
     /// Σ liquid volume of the pendular bridges (m³).
     pub pendular_volume: f64,
+}
+
+/// The fewest resolved points (s > 0, Sr by pore morphology) the water-retention curve of a desaturation
+/// test is fitted through (model.md §4): the two parameters of van Genuchten pass through any three points
+/// (R² = 1 says nothing there), so below five the test has no fitted curve and no extrapolated Sr.
+pub const SWCC_FIT_MIN_POINTS: usize = 5;
+
+/// Why a desaturation test has no fitted water-retention curve.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SwccFitError {
+    /// Fewer resolved points with s > 0 than [`SWCC_FIT_MIN_POINTS`] (the number there are).
+    #[error("{0} resolved points with s > 0, at least {SWCC_FIT_MIN_POINTS} needed for a fit")]
+    TooFewPoints(usize),
+    /// The least-squares fit itself failed.
+    #[error(transparent)]
+    Fit(#[from] FitError),
+}
+
+/// The van Genuchten fit (model.md §4) of the resolved rows with s > 0 of a desaturation test: the one curve
+/// that both gives the Sr of its extrapolated rows (r < 2h, fitted through the rows recorded before them) and
+/// is reported and drawn as the test's water-retention curve.
+pub fn swcc_fit(rows: &[DesatRow]) -> Result<VgFit, SwccFitError> {
+    let points: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.suction > 0.0 && !r.sr_extrapolated)
+        .filter_map(|r| r.sr.map(|sr| (r.suction, sr)))
+        .collect();
+    if points.len() < SWCC_FIT_MIN_POINTS {
+        return Err(SwccFitError::TooFewPoints(points.len()));
+    }
+    Ok(fit_van_genuchten(&points)?)
 }
 
 /// A line of `desaturation.csv`: its fields are the columns, in order.

@@ -189,15 +189,14 @@ impl RunIo for RunDir {
     }
 }
 
-/// Van Genuchten fit of the desaturation's resolved Sr points with s > 0 (model.md §4), if there are enough.
+/// The desaturation test's van Genuchten fit (model.md §4, `lab::record::swcc_fit`, the curve its
+/// extrapolated rows come from), or null with the reason when there is none (no test, fewer than
+/// `SWCC_FIT_MIN_POINTS` resolved points).
 fn swcc_fit(run: &Run) -> Value {
-    let points: Vec<(f64, f64)> = run
-        .desat_rows
-        .iter()
-        .filter(|r| r.suction > 0.0 && !r.sr_extrapolated)
-        .filter_map(|r| r.sr.map(|sr| (r.suction, sr)))
-        .collect();
-    match crate::pore::fit_van_genuchten(&points) {
+    if run.desat_rows.is_empty() {
+        return Value::Null;
+    }
+    match crate::lab::record::swcc_fit(&run.desat_rows) {
         Ok(f) => json!({
             "alpha": f.alpha,
             "n": f.n,
@@ -209,6 +208,16 @@ fn swcc_fit(run: &Run) -> Value {
         }),
         Err(_) => Value::Null,
     }
+}
+
+/// Why the desaturation test has no van Genuchten fit; null where it has one or there is no test.
+fn swcc_fit_error(run: &Run) -> Value {
+    if run.desat_rows.is_empty() {
+        return Value::Null;
+    }
+    crate::lab::record::swcc_fit(&run.desat_rows)
+        .err()
+        .map_or(Value::Null, |e| Value::String(e.to_string()))
 }
 
 /// The run summary (model.md §7): program, resolved scenario, box, stages, final state and timings.
@@ -236,6 +245,7 @@ pub fn summary_json(run: &Run) -> Value {
         "box": {"lo": w.walls.lo.to_array(), "hi": w.walls.hi.to_array()},
         "finished": run.finished,
         "swcc_fit": swcc_fit(run),
+        "swcc_fit_error": swcc_fit_error(run),
         "stages": run.summaries,
         "final": last.map(|s| json!({
             "step": s.end_step,

@@ -4,9 +4,10 @@
 use super::Flow;
 use super::settings_as_toml;
 use super::shared::Frame;
-use crate::lab::record::DesatRow;
+use crate::lab::record::{DesatRow, swcc_fit};
 use crate::lab::run::{Run, RunError, RunIo};
 use crate::lab::summary::StageSummary;
+use crate::pore::vg_saturation;
 use crate::scenario::{Desaturation, StageKind};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -82,7 +83,16 @@ impl DesaturationRun {
             suction: run.coupling.suction,
             volumetric_strain: run.volumetric_strain(),
             void_ratio: run.void_ratio(),
-            sr: sat.map(|s| s.sr),
+            sr: sat.and_then(|s| {
+                // model.md §4: beyond the voxel resolution Sr comes from the test's own curve (the one
+                // reported and drawn), not from a fit of this packing alone; none below enough points.
+                if s.extrapolated {
+                    let fit = swcc_fit(&run.desat_rows).ok()?;
+                    Some(vg_saturation(run.coupling.suction, fit.alpha, fit.n))
+                } else {
+                    Some(s.sr)
+                }
+            }),
             sr_extrapolated: sat.is_some_and(|s| s.extrapolated),
             capillary_force_mean: a.capillary_force_histogram.mean,
             n_fully_wetted: if saturated {

@@ -5,8 +5,11 @@
 pub enum Style {
     /// A solid line through the points.
     Line,
-    /// Markers at the points.
+    /// Filled markers at the points.
     Points,
+    /// Hollow markers at the points, a little larger than the filled ones so that both stay visible where
+    /// they coincide (extrapolated values, a second quantity over a first).
+    Hollow,
     /// A solid line with markers.
     LinePoints,
     /// A dashed line (reference lines, fits).
@@ -61,6 +64,8 @@ pub struct XyChart {
     pub x_range: Option<(f64, f64)>,
     /// Fixed y range; None: from the data.
     pub y_range: Option<(f64, f64)>,
+    /// Warnings and remarks printed under the plot (e.g. a fit refused, two series that coincide).
+    pub notes: Vec<String>,
 }
 
 /// A bar chart of bins (lower edge, upper edge, height).

@@ -1,5 +1,6 @@
 //! Rose diagrams: θ bins as wedges in a meridian plane (loading axis up, mirrored about it) with a
-//! curve r(θ) and an optional reference circle; concentric rings mark the radius scale.
+//! curve r(θ) and an optional reference circle; concentric rings mark the radius scale, drawn over the wedges
+//! with their labels on white boxes.
 
 use super::chart::RoseChart;
 use super::draw_xy::{PALETTE, trim};
@@ -7,6 +8,7 @@ use super::font::FAMILY;
 use super::render::DrawResult;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
+use plotters::element::ComposedElement;
 use plotters::prelude::*;
 use std::f64::consts::PI;
 
@@ -47,7 +49,6 @@ where
     let (mx, my) = ((w as i32 - side) / 2, (h as i32 - side) / 2);
     let area = below.margin(my, my, mx, mx);
     let mut chart = ChartBuilder::on(&area).build_cartesian_2d(-lim..lim, -lim..lim)?;
-    draw_scale(&mut chart, c, r_max, lim)?;
     // Opaque, so adjacent wedges leave no seams.
     let fill = RGBColor(150, 190, 225).filled();
     let wedges = c.bins.iter().flat_map(|&(t0, t1, r)| {
@@ -61,6 +62,8 @@ where
         .draw_series(wedges)?
         .label(&c.bins_label)
         .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], fill));
+    // Over the opaque wedges, so that the rings and their labels stay readable.
+    draw_scale(&mut chart, c, r_max, lim)?;
     let style = PALETTE[3].stroke_width(2);
     let mut curve: Vec<_> = c.curve.iter().map(|&(t, r)| polar(t, r, 1.0)).collect();
     curve.extend(c.curve.iter().rev().map(|&(t, r)| polar(t, r, -1.0)));
@@ -111,24 +114,38 @@ where
             .map(|i| polar(2.0 * PI * i as f64 / 120.0, r, 1.0))
             .collect();
         chart.draw_series(LineSeries::new(ring, grey))?;
-        chart.draw_series(std::iter::once(Text::new(
+        chart.draw_series(std::iter::once(boxed_label(
             format!("{}", trim(r)),
             (0.02 * lim, -r),
-            (FAMILY, 13),
+            13,
         )))?;
         k += 1.0;
     }
     chart.draw_series(LineSeries::new([(0.0, -lim), (0.0, lim)], grey))?;
     chart.draw_series(LineSeries::new([(-lim, 0.0), (lim, 0.0)], grey))?;
-    chart.draw_series(std::iter::once(Text::new(
-        "loading axis (θ = 0)",
+    chart.draw_series(std::iter::once(boxed_label(
+        "loading axis (θ = 0)".into(),
         (0.03 * lim, 0.97 * lim),
-        (FAMILY, 14),
+        14,
     )))?;
-    chart.draw_series(std::iter::once(Text::new(
+    chart.draw_series(std::iter::once(boxed_label(
         c.radius_label.clone(),
         (-0.98 * lim, -0.92 * lim),
-        (FAMILY, 14),
+        14,
     )))?;
     Ok(())
+}
+
+/// A text on a box, placed at a data point.
+type BoxedLabel<DB> =
+    ComposedElement<(f64, f64), DB, Rectangle<(i32, i32)>, Text<'static, (i32, i32), String>>;
+
+/// Text at `at` (its top-left corner) on a translucent white box, readable over the wedges and the rings.
+fn boxed_label<DB: DrawingBackend>(text: String, at: (f64, f64), size: u32) -> BoxedLabel<DB> {
+    // DejaVu Sans averages about 0.6 em per character.
+    let width = (0.62 * size as f64 * text.chars().count() as f64).ceil() as i32 + 4;
+    let h = size as i32 + 3;
+    EmptyElement::at(at)
+        + Rectangle::new([(-2, -1), (width, h)], WHITE.mix(0.85).filled())
+        + Text::new(text, (0, 0), (FAMILY, size))
 }

@@ -1,10 +1,11 @@
-//! x–y charts: lines, markers, dashed lines, a legend; optionally a logarithmic x axis (drawn in
-//! log10 space with decade labels).
+//! x–y charts: lines, filled and hollow markers, dashed lines, a legend, notes under the plot; optionally a
+//! logarithmic x axis (drawn in log10 space, ticks labelled at 1-2-5 per decade, light lines at 1…9).
 
 use super::chart::{Series, Style, XyChart};
 use super::font::FAMILY;
 use super::render::DrawResult;
 use plotters::coord::Shift;
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
@@ -48,17 +49,50 @@ fn transformed(s: &Series, log_x: bool) -> Vec<(f64, f64)> {
         .collect()
 }
 
-fn decade_label(v: f64) -> String {
-    if (v - v.round()).abs() > 1e-6 {
-        return String::new();
+/// Tick values m·10^k, m ∈ {1, 2, 5}, in [lo, hi] (lo > 0): the labelled ticks of a logarithmic axis.
+pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    per_decade(lo, hi, &[1.0, 2.0, 5.0])
+}
+
+/// Values m·10^k for the multipliers `ms` in [lo, hi] (a relative tolerance keeps the ends).
+fn per_decade(lo: f64, hi: f64, ms: &[f64]) -> Vec<f64> {
+    if !(lo > 0.0 && hi >= lo && hi.is_finite()) {
+        return Vec::new();
     }
-    let x = 10f64.powi(v.round() as i32);
-    if (1e-3..1e6).contains(&x) {
-        format!("{x}")
+    let (k0, k1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let eps = 1e-9;
+    (k0..=k1)
+        .flat_map(|k| ms.iter().map(move |m| m * 10f64.powi(k)))
+        .filter(|&v| v >= lo * (1.0 - eps) && v <= hi * (1.0 + eps))
+        .collect()
+}
+
+/// A range over `values` padded by `pad` of its span and widened about its centre to at least `min_span`,
+/// so that noise on a constant (a servo-held wall stress) is not drawn as a swing across the whole plot.
+pub fn range_with_min_span(
+    values: impl Iterator<Item = f64>,
+    pad: f64,
+    min_span: f64,
+) -> (f64, f64) {
+    let (lo, hi) = padded_range(values, pad);
+    if hi - lo >= min_span {
+        return (lo, hi);
+    }
+    let mid = 0.5 * (lo + hi);
+    (mid - 0.5 * min_span, mid + 0.5 * min_span)
+}
+
+/// The label of a tick at `v` on a logarithmic axis: plain in [1e-3, 1e6), else e-notation.
+fn log_label(v: f64) -> String {
+    if (1e-3..1e6).contains(&v.abs()) {
+        format!("{}", trim(v))
     } else {
-        format!("1e{}", v.round() as i32)
+        format!("{:e}", trim(v))
     }
 }
+
+/// The colour of the notes under a plot (warnings).
+const NOTE: RGBColor = RGBColor(166, 96, 0);
 
 pub fn draw<DB: DrawingBackend>(c: &XyChart, root: &DrawingArea<DB, Shift>) -> DrawResult
 where
@@ -66,38 +100,103 @@ where
 {
     let data: Vec<Vec<(f64, f64)>> = c.series.iter().map(|s| transformed(s, c.log_x)).collect();
     let ((x0, x1), (y0, y1)) = axis_ranges(c, &data);
-    let mut chart = ChartBuilder::on(root)
+    let plot = if c.notes.is_empty() {
+        root.clone()
+    } else {
+        let (_, h) = root.dim_in_pixel();
+        let strip = 22 * c.notes.len() as u32 + 8;
+        let (plot, below) = root.split_vertically(h.saturating_sub(strip));
+        for (k, note) in c.notes.iter().enumerate() {
+            let font = (FAMILY, 15).into_font().color(&NOTE);
+            below.draw(&Text::new(note.clone(), (24, 2 + 22 * k as i32), font))?;
+        }
+        plot
+    };
+    let mut builder = ChartBuilder::on(&plot);
+    builder
         .caption(&c.title, (FAMILY, 24))
         .margin(16)
         .x_label_area_size(55)
-        .y_label_area_size(80)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    let log_x = c.log_x;
-    let n_decades = ((x1 - x0).round() as usize).max(1);
-    let x_fmt = move |v: &f64| {
-        if log_x {
-            decade_label(*v)
+        .y_label_area_size(80);
+    let ranges = ((x0, x1), (y0, y1));
+    if c.log_x {
+        let (lo, hi) = (10f64.powf(x0), 10f64.powf(x1));
+        let bold: Vec<f64> = log_ticks(lo, hi).iter().map(|v| v.log10()).collect();
+        let ms: Vec<f64> = (1..10).map(f64::from).collect();
+        let light: Vec<f64> = per_decade(lo, hi, &ms).iter().map(|v| v.log10()).collect();
+        let x = LogTicks {
+            inner: (x0..x1).into(),
+            bold,
+            light,
+        };
+        let chart = builder.build_cartesian_2d(x, y0..y1)?;
+        finish(chart, c, &data, ranges, &|v| log_label(10f64.powf(*v)))
+    } else {
+        let chart = builder.build_cartesian_2d(x0..x1, y0..y1)?;
+        finish(chart, c, &data, ranges, &|v| format!("{}", trim(*v)))
+    }
+}
+
+/// A log10-space x coordinate whose ticks are given: labelled ones at 1-2-5 per decade, light lines at
+/// 1…9 (plotters' own ticks of a log10-space range fall at fractions of a decade).
+struct LogTicks {
+    inner: RangedCoordf64,
+    bold: Vec<f64>,
+    light: Vec<f64>,
+}
+
+impl Ranged for LogTicks {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.inner.map(value, limit)
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            self.light.clone()
         } else {
-            format!("{}", trim(*v))
+            self.bold.clone()
         }
-    };
-    let mut mesh = chart.configure_mesh();
-    mesh.x_desc(&c.x_label)
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.inner.range()
+    }
+}
+
+/// Ranges of a chart: ((x0, x1), (y0, y1)), x in log10 space on a logarithmic axis.
+type Ranges = ((f64, f64), (f64, f64));
+
+/// The mesh, the series and the legend of `c` on `chart`, x tick labels by `x_fmt`.
+fn finish<'a, DB, X>(
+    mut chart: ChartContext<'a, DB, Cartesian2d<X, RangedCoordf64>>,
+    c: &XyChart,
+    data: &[Vec<(f64, f64)>],
+    ((x0, x1), (y0, y1)): Ranges,
+    x_fmt: &dyn Fn(&f64) -> String,
+) -> DrawResult
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    chart
+        .configure_mesh()
+        .x_desc(&c.x_label)
         .y_desc(&c.y_label)
         .label_style((FAMILY, 15))
         .axis_desc_style((FAMILY, 17))
-        .x_label_formatter(&x_fmt)
+        .x_label_formatter(x_fmt)
         .y_label_formatter(&|v| format!("{}", trim(*v)))
-        .light_line_style(RGBColor(235, 235, 235));
-    if log_x {
-        mesh.x_labels(n_decades + 1);
-    }
-    mesh.draw()?;
-    if draw_series(&mut chart, c, &data)? {
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    if draw_series(&mut chart, c, data)? {
         chart
             .configure_series_labels()
             .label_font((FAMILY, 15))
-            .position(legend_corner(&data, (x0, x1), (y0, y1)))
+            .position(legend_corner(data, (x0, x1), (y0, y1)))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .draw()?;
@@ -125,8 +224,8 @@ fn axis_ranges(c: &XyChart, data: &[Vec<(f64, f64)>]) -> ((f64, f64), (f64, f64)
 }
 
 /// Draws every series of `c` (points `data`, already transformed); whether any has a legend label.
-fn draw_series<DB: DrawingBackend>(
-    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+fn draw_series<DB: DrawingBackend, X: Ranged<ValueType = f64>>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<X, RangedCoordf64>>,
     c: &XyChart,
     data: &[Vec<(f64, f64)>],
 ) -> Result<bool, Box<dyn std::error::Error>>
@@ -160,6 +259,14 @@ where
                 if labelled {
                     a.label(&s.label)
                         .legend(move |(x, y)| Circle::new((x + 11, y), 4, colour.filled()));
+                }
+            }
+            Style::Hollow => {
+                let ring = colour.stroke_width(2);
+                let a = chart.draw_series(pts.iter().map(|&p| Circle::new(p, 6, ring)))?;
+                if labelled {
+                    a.label(&s.label)
+                        .legend(move |(x, y)| Circle::new((x + 11, y), 6, ring));
                 }
             }
         }

@@ -47,6 +47,7 @@ fn xy(title: &str, x: &str, y: &str, series: Vec<Series>) -> XyChart {
         log_x: false,
         x_range: None,
         y_range: None,
+        notes: Vec::new(),
     }
 }
 
@@ -89,18 +90,30 @@ pub fn void_ratio_suction(curves: &[Curve]) -> Chart {
     ))
 }
 
-/// Degree of saturation against suction (linear axis); points (s, Sr).
-pub fn sr_suction(curves: &[Curve]) -> Chart {
-    let s = scaled(curves, KPA, 1.0, Style::LinePoints);
+/// Degree of saturation against suction (linear axis): one line through every point (s, Sr) in order,
+/// the extrapolated ones (r < 2h, from the fit) marked by hollow rings.
+pub fn sr_suction(points: &[(f64, f64)], extrapolated: &[(f64, f64)]) -> Chart {
+    let kpa = |p: &[(f64, f64)]| p.iter().map(|&(s, sr)| (s * KPA, sr)).collect();
+    let mut series = vec![Series::new(
+        "Sr (pore morphology)",
+        kpa(points),
+        Style::LinePoints,
+    )];
+    if !extrapolated.is_empty() {
+        series.push(Series::new(EXTRAPOLATED, kpa(extrapolated), Style::Hollow).with_colour(1));
+    }
     let mut c = xy(
         "Degree of saturation",
         SUCTION,
         "degree of saturation Sr (–)",
-        s,
+        series,
     );
     c.y_range = Some((0.0, 1.05));
     Chart::Xy(c)
 }
+
+/// The legend of extrapolated Sr values.
+const EXTRAPOLATED: &str = "extrapolated (r < 2h): Sr from the fit";
 
 /// Coordination number against suction; one curve per quantity or test, points (s, Z).
 pub fn coordination_suction(curves: &[Curve]) -> Chart {
@@ -123,56 +136,61 @@ pub fn against_suction(title: &str, y_label: &str, curves: &[Curve], y_scale: f6
     ))
 }
 
-/// Water-retention curve on a logarithmic suction axis: resolved and extrapolated points (s, Sr) and the
-/// van Genuchten fit when given.
+/// The fewest points a water-retention fit is drawn through without a warning (model.md §4; the desaturation
+/// test refuses to fit below it: `lab::record::SWCC_FIT_MIN_POINTS`).
+pub const SWCC_MIN_POINTS: usize = crate::lab::record::SWCC_FIT_MIN_POINTS;
+
+/// Water-retention curve on a logarithmic suction axis: resolved points (filled), extrapolated points
+/// (hollow) and the van Genuchten curve `fit` with the number of points it went through. Notes under the
+/// plot say when there is no fit, when it rests on fewer than [`SWCC_MIN_POINTS`] points, and when an
+/// extrapolated point is not on the curve drawn.
 pub fn swcc(
     resolved: &[(f64, f64)],
     extrapolated: &[(f64, f64)],
-    fit: Option<&SwccSummary>,
+    fit: Option<(&SwccSummary, usize)>,
 ) -> Chart {
+    let n_resolved = resolved.iter().filter(|p| p.0 > 0.0).count();
     let mut series = vec![Series::new(
-        "pore-morphology Sr",
+        format!("pore morphology, resolved (r ≥ 2h): {n_resolved} points"),
         resolved.iter().map(|&(s, sr)| (s * KPA, sr)).collect(),
         Style::Points,
     )];
     if !extrapolated.is_empty() {
-        series.push(Series::new(
-            "beyond voxel resolution (from the fit)",
-            extrapolated.iter().map(|&(s, sr)| (s * KPA, sr)).collect(),
-            Style::Points,
-        ));
+        series.push(
+            Series::new(
+                EXTRAPOLATED,
+                extrapolated.iter().map(|&(s, sr)| (s * KPA, sr)).collect(),
+                Style::Hollow,
+            )
+            .with_colour(1),
+        );
     }
-    let xs: Vec<f64> = resolved
-        .iter()
-        .chain(extrapolated)
-        .map(|p| p.0)
-        .filter(|s| *s > 0.0)
-        .collect();
-    if let Some(f) = fit {
-        let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = xs.iter().copied().fold(0.0_f64, f64::max);
-        let (lo, hi) = if lo.is_finite() && hi > lo {
-            (lo, hi)
-        } else {
-            (0.01 / f.alpha, 100.0 / f.alpha)
-        };
-        let k = 200;
-        let pts = (0..=k)
-            .map(|i| {
-                let s = lo * (hi / lo).powf(i as f64 / k as f64);
-                (s * KPA, f.sr(s))
-            })
-            .collect();
-        series.push(Series::new(
+    let mut notes = Vec::new();
+    match fit {
+        Some((f, points)) => {
+            series.push(swcc_curve(resolved, extrapolated, f, points));
+            if points < SWCC_MIN_POINTS {
+                notes.push(format!(
+                    "Warning: the fit goes through only {points} points (at least {SWCC_MIN_POINTS} needed): the curve is not determined by the data."
+                ));
+            }
+            let off = extrapolated
+                .iter()
+                .filter(|&&(s, sr)| (f.sr(s) - sr).abs() > 1e-6)
+                .count();
+            if off > 0 {
+                notes.push(format!(
+                    "Warning: {off} extrapolated point(s) are not on the curve drawn (they come from another fit)."
+                ));
+            }
+        }
+        None => notes.push(if n_resolved < SWCC_MIN_POINTS {
             format!(
-                "van Genuchten α = {:.3e} 1/kPa, n = {:.3}, R² = {:.4}",
-                f.alpha / KPA,
-                f.n,
-                f.r2
-            ),
-            pts,
-            Style::Line,
-        ));
+                "No van Genuchten fit: {n_resolved} resolved points with s > 0, at least {SWCC_MIN_POINTS} needed."
+            )
+        } else {
+            "No van Genuchten fit could be made through the resolved points.".into()
+        }),
     }
     let mut c = xy(
         "Soil-water characteristic curve",
@@ -182,7 +200,49 @@ pub fn swcc(
     );
     c.log_x = true;
     c.y_range = Some((0.0, 1.05));
+    c.notes = notes;
     Chart::Xy(c)
+}
+
+/// The van Genuchten curve of `f` (through `points` points) over the suctions of the points, log-spaced.
+fn swcc_curve(
+    resolved: &[(f64, f64)],
+    extrapolated: &[(f64, f64)],
+    f: &SwccSummary,
+    points: usize,
+) -> Series {
+    let xs = || {
+        resolved
+            .iter()
+            .chain(extrapolated)
+            .map(|p| p.0)
+            .filter(|s| *s > 0.0)
+    };
+    let lo = xs().fold(f64::INFINITY, f64::min);
+    let hi = xs().fold(0.0_f64, f64::max);
+    let (lo, hi) = if lo.is_finite() && hi > lo {
+        (lo, hi)
+    } else {
+        (0.01 / f.alpha, 100.0 / f.alpha)
+    };
+    let k = 200;
+    let pts = (0..=k)
+        .map(|i| {
+            let s = lo * (hi / lo).powf(i as f64 / k as f64);
+            (s * KPA, f.sr(s))
+        })
+        .collect();
+    Series::new(
+        format!(
+            "van Genuchten fit of {points} points: α = {:.3} 1/kPa, n = {:.3}, R² = {:.4}",
+            f.alpha / KPA,
+            f.n,
+            f.r2
+        ),
+        pts,
+        Style::Line,
+    )
+    .with_colour(2)
 }
 
 /// χ against Sr with the line χ = Sr; points (Sr, χ).
@@ -196,6 +256,77 @@ pub fn chi_sr(curves: &[Curve]) -> Chart {
         series,
     );
     c.x_range = Some((0.0, 1.0));
+    Chart::Xy(c)
+}
+
+/// One point of a desaturation test on the χ–Sr plane: Sr, χ and χᶜᵃᵖ (None where undefined, s = 0) and
+/// whether Sr is extrapolated (r < 2h).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChiPoint {
+    /// Degree of saturation.
+    pub sr: f64,
+    /// χ = (pᶜ − pₙₑₜ)/s.
+    pub chi: Option<f64>,
+    /// χᶜᵃᵖ = −pᶜᵃᵖ/s.
+    pub chi_cap: Option<f64>,
+    /// Sr comes from the fit.
+    pub extrapolated: bool,
+}
+
+/// Largest |χ − χᶜᵃᵖ| under which the two are said to coincide (a note under the plot): about one marker
+/// radius on the unit χ axis.
+pub const CHI_COINCIDE: f64 = 0.01;
+
+/// χ and χᶜᵃᵖ against Sr of a desaturation test with the line χ = Sr: χ filled, χᶜᵃᵖ hollow (so both show
+/// where they coincide, and a note says so), points at an extrapolated Sr in a colour and legend of their own.
+pub fn chi_chi_cap_sr(points: &[ChiPoint]) -> Chart {
+    let pick = |extrapolated: bool, v: fn(&ChiPoint) -> Option<f64>| -> Vec<(f64, f64)> {
+        points
+            .iter()
+            .filter(|p| p.extrapolated == extrapolated)
+            .filter_map(|p| v(p).map(|y| (p.sr, y)))
+            .collect()
+    };
+    let chi = |p: &ChiPoint| p.chi;
+    let cap = |p: &ChiPoint| p.chi_cap;
+    let mut series = Vec::new();
+    let kinds = [
+        (false, "χ = (pᶜ − pₙₑₜ)/s", "χᶜᵃᵖ = −pᶜᵃᵖ/s", 0, 1),
+        (
+            true,
+            "χ at extrapolated Sr",
+            "χᶜᵃᵖ at extrapolated Sr",
+            3,
+            4,
+        ),
+    ];
+    for (extrapolated, l_chi, l_cap, c_chi, c_cap) in kinds {
+        let (a, b) = (pick(extrapolated, chi), pick(extrapolated, cap));
+        if !a.is_empty() {
+            series.push(Series::new(l_chi, a, Style::Points).with_colour(c_chi));
+        }
+        if !b.is_empty() {
+            series.push(Series::new(l_cap, b, Style::Hollow).with_colour(c_cap));
+        }
+    }
+    series.push(Series::new("χ = Sr", vec![(0.0, 0.0), (1.0, 1.0)], Style::Dashed).with_colour(7));
+    let diffs: Vec<f64> = points
+        .iter()
+        .filter_map(|p| Some((p.chi? - p.chi_cap?).abs()))
+        .collect();
+    let max_diff = diffs.iter().copied().fold(0.0_f64, f64::max);
+    let mut c = xy(
+        "Effective stress parameter",
+        "degree of saturation Sr (–)",
+        "effective stress parameter χ (–)",
+        series,
+    );
+    c.x_range = Some((0.0, 1.0));
+    if !diffs.is_empty() && max_diff < CHI_COINCIDE {
+        c.notes.push(format!(
+            "χ and χᶜᵃᵖ coincide at every point (largest difference {max_diff:.1e}): each hollow ring holds its dot."
+        ));
+    }
     Chart::Xy(c)
 }
 

@@ -12,6 +12,7 @@ mod font;
 mod render;
 
 pub use chart::{BarsChart, Chart, RoseChart, Series, Style, XyChart};
+pub use draw_xy::{log_ticks, range_with_min_span};
 pub use figures::Curve;
 pub use render::{PlotError, render_png, render_svg, write_png, write_svg};
 

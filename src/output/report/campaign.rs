@@ -255,7 +255,7 @@ fn desaturation_jobs(dir: &Path) -> Result<(Vec<ReportFigure>, String), ReportEr
             continue;
         };
         let fit = super::read_summary(&folder)?.and_then(|s| s.swcc_fit);
-        let (f, h) = super::run::desaturation_figures(&t, fit.as_ref())?;
+        let (f, h) = super::run::desaturation_figures(&t, fit.as_ref(), None)?;
         figs.extend(f.into_iter().map(|mut x| {
             x.id = format!("{job}-{}", x.id);
             x.caption = format!("{job}: {}", x.caption);

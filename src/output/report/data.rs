@@ -132,7 +132,22 @@ pub struct Summary {
     pub final_values: Option<serde_json::Map<String, serde_json::Value>>,
     /// Van Genuchten fit of the desaturation test.
     #[serde(default)]
-    pub swcc_fit: Option<SwccSummary>,
+    pub swcc_fit: Option<SwccFit>,
+    /// Why the desaturation test has no fit (e.g. too few resolved points).
+    #[serde(default)]
+    pub swcc_fit_error: Option<String>,
+}
+
+/// summary.json's `swcc_fit`: the curve and the number of points it went through (absent in folders
+/// written before it was recorded).
+#[derive(Debug, Clone, Copy, Deserialize)]
+pub struct SwccFit {
+    /// The fitted curve.
+    #[serde(flatten)]
+    pub curve: SwccSummary,
+    /// Points fitted.
+    #[serde(default)]
+    pub points: Option<usize>,
 }
 
 /// DIR/summary.json, or None where there is none.

@@ -86,4 +86,5 @@ table{border-collapse:collapse;margin:.6em 0;font-size:.9em}td,th{border:1px sol
 th{background:#f0f0f0}td:first-child,th:first-child{text-align:left}\
 pre{background:#f7f7f7;border:1px solid #ddd;padding:.6em;overflow:auto;max-height:30em;font-size:.85em}\
 figure{margin:1.2em 0}figure img{max-width:100%;border:1px solid #eee}figcaption{font-size:.9em;color:#444}\
-.files{color:#888}.note{color:#a60}";
+.files{color:#888}.note{color:#a60}\
+.warn{color:#8a3b00;background:#fff3e0;border-left:4px solid #e67e00;padding:.3em .6em}";

@@ -7,7 +7,8 @@ mod data;
 mod html;
 mod run;
 
-pub use data::{SnapshotAnalysis, Summary, Table, read_snapshots, read_summary};
+pub use data::{SnapshotAnalysis, Summary, SwccFit, Table, read_snapshots, read_summary};
+pub use run::{BALANCE_BOUND, WALL_STRESS_MIN_SPAN, residual_flagged};
 
 use crate::atomic::write_atomic;
 use crate::output::plots::{self, Chart, PlotError};
@@ -96,9 +97,11 @@ pub fn build_report(dir: &Path) -> Result<Report, ReportError> {
     let mut results = summary_tables(summary.as_ref());
     let mut notes = Vec::new();
     let fit = summary.as_ref().and_then(|s| s.swcc_fit);
+    let fit_error = summary.as_ref().and_then(|s| s.swcc_fit_error.as_deref());
+    let scenario = summary.as_ref().and_then(|s| s.scenario.as_ref());
     match data::Table::read(&dir.join("series.csv"))? {
         Some(t) => {
-            let (f, h) = run::series_figures(&t)?;
+            let (f, h) = run::series_figures(&t, scenario)?;
             figures.extend(f);
             results.push_str(&h);
         }
@@ -106,7 +109,7 @@ pub fn build_report(dir: &Path) -> Result<Report, ReportError> {
     }
     let mut desat_html = String::new();
     if let Some(t) = data::Table::read(&dir.join("desaturation.csv"))? {
-        let (f, h) = run::desaturation_figures(&t, fit.as_ref())?;
+        let (f, h) = run::desaturation_figures(&t, fit.as_ref(), fit_error)?;
         figures.extend(f);
         desat_html = h;
     }
@@ -153,27 +156,53 @@ pub fn build_report(dir: &Path) -> Result<Report, ReportError> {
     })
 }
 
-/// The tables of summary.json: the final state and the van Genuchten fit of the water-retention curve.
+/// A final-state value of summary.json in the report's units: its label with the unit and the factor
+/// from SI (stresses in kPa, times in s); unknown keys are shown as they are.
+fn final_quantity(key: &str) -> (String, f64) {
+    let (label, scale) = match key {
+        "step" => ("step", 1.0),
+        "time_s" => ("time (s)", 1.0),
+        "sigma_x" => ("σx, net wall stress (kPa)", 1e-3),
+        "sigma_y" => ("σy, net wall stress (kPa)", 1e-3),
+        "sigma_z" => ("σz, net wall stress (kPa)", 1e-3),
+        "void_ratio" => ("void ratio e (–)", 1.0),
+        "porosity" => ("porosity n (–)", 1.0),
+        "void_ratio_interior" => ("void ratio of the interior (–)", 1.0),
+        "porosity_interior" => ("porosity of the interior (–)", 1.0),
+        "z" => ("coordination number Z (–)", 1.0),
+        "z_w" => ("coordination number with walls Z_w (–)", 1.0),
+        "ufr" => ("unbalanced force ratio (–)", 1.0),
+        other => (other, 1.0),
+    };
+    (label.to_string(), scale)
+}
+
+/// The tables of summary.json: the final state (kPa) and the van Genuchten fit of the water-retention
+/// curve, or why there is none.
 fn summary_tables(summary: Option<&Summary>) -> String {
     let mut results = String::new();
     if let Some(fin) = summary.and_then(|s| s.final_values.as_ref()) {
         let rows: Vec<Vec<String>> = fin
             .iter()
             .map(|(k, v)| {
-                vec![
-                    k.clone(),
-                    v.as_f64()
-                        .map_or_else(|| v.to_string(), |x| html::sig(x, 7)),
-                ]
+                let (label, scale) = final_quantity(k);
+                let value = match v.as_f64() {
+                    Some(x) if k == "step" => format!("{x}"),
+                    Some(x) => html::sig(x * scale, 7),
+                    None => v.to_string(),
+                };
+                vec![label, value]
             })
             .collect();
         results.push_str("<h3>Final state</h3>\n");
-        results.push_str(&html::table(&["quantity (SI units)", "value"], &rows));
+        results.push_str(&html::table(&["quantity", "value"], &rows));
     }
-    if let Some(f) = summary.and_then(|s| s.swcc_fit.as_ref()) {
-        results.push_str("<h3>Water-retention curve (van Genuchten fit)</h3>\n");
+    if let Some(fit) = summary.and_then(|s| s.swcc_fit.as_ref()) {
+        let f = &fit.curve;
+        results.push_str("<h3>Water-retention curve (van Genuchten fit, model.md §4)</h3>\n");
         results.push_str(&html::table(
             &[
+                "points fitted",
                 "α (1/kPa)",
                 "n",
                 "m",
@@ -182,6 +211,7 @@ fn summary_tables(summary: Option<&Summary>) -> String {
                 "residual suction (kPa)",
             ],
             &[vec![
+                fit.points.map_or("–".into(), |p| p.to_string()),
                 num(f.alpha * 1e3),
                 num(f.n),
                 num(f.m),
@@ -190,6 +220,12 @@ fn summary_tables(summary: Option<&Summary>) -> String {
                 num(f.residual_suction * 1e-3),
             ]],
         ));
+    } else if let Some(e) = summary.and_then(|s| s.swcc_fit_error.as_ref()) {
+        let _ = writeln!(
+            results,
+            "<h3>Water-retention curve</h3>\n<p class=\"note\">No van Genuchten fit: {}.</p>",
+            escape(e)
+        );
     }
     results
 }

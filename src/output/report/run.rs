@@ -1,12 +1,13 @@
 //! Figures and tables of one run folder: series.csv, desaturation.csv, snapshots/*/analysis.json.
 
-use super::data::{SnapshotAnalysis, Table};
+use super::data::{SnapshotAnalysis, SwccFit, Table};
 use super::html::{num, opt, table};
 use super::{ReportError, ReportFigure};
-use crate::analysis::{SwccSummary, peak_and_residual};
-use crate::output::plots::figures::{self, Curve};
-use crate::output::plots::{Chart, Series, Style, XyChart};
+use crate::analysis::peak_and_residual;
+use crate::output::plots::figures::{self, ChiPoint, Curve};
+use crate::output::plots::{Chart, Series, Style, XyChart, range_with_min_span};
 use crate::scenario::StageKind;
+use serde_json::Value;
 
 /// Rows of `t` grouped by `stage` in order of first appearance, restricted to `keep`.
 fn stages(t: &Table, keep: impl Fn(usize) -> bool) -> Vec<(String, Vec<usize>)> {
@@ -49,14 +50,61 @@ fn fig(id: &str, caption: &str, chart: Chart) -> ReportFigure {
     }
 }
 
-/// series.csv: triaxial curves against axial strain, and the whole run against step.
-pub fn series_figures(t: &Table) -> Result<(Vec<ReportFigure>, String), ReportError> {
+/// The legend of a triaxial stage: its name, σ3 and s (from the resolved scenario's stage of that kind and
+/// rank, else from the stage's first row) and the initial void ratio e0 (the density of the sample sheared).
+fn triaxial_labels(
+    t: &Table,
+    tri: &[(String, Vec<usize>)],
+    scenario: Option<&Value>,
+) -> Result<Vec<(String, Vec<usize>)>, ReportError> {
+    let stages: &[Value] = scenario
+        .and_then(|s| s.get("stages"))
+        .and_then(Value::as_array)
+        .map_or(&[], Vec::as_slice);
+    let (sig3, suction, e) = (t.num("sigma_3")?, t.num("suction")?, t.num("void_ratio")?);
+    let first = |col: &[Option<f64>], rows: &[usize]| rows.iter().find_map(|&k| col[k]);
+    let mut out = Vec::new();
+    for (rank, (name, rows)) in tri.iter().enumerate() {
+        let same = tri[..rank].iter().filter(|(n, _)| n == name).count();
+        let stage = stages
+            .iter()
+            .filter(|s| s.get("type").and_then(Value::as_str) == Some(name.as_str()))
+            .nth(same);
+        let setting = |key: &str| stage.and_then(|s| s.get(key)).and_then(Value::as_f64);
+        let mut parts = Vec::new();
+        if let Some(v) = setting("sigma3").or_else(|| first(&sig3, rows)) {
+            parts.push(format!("σ3 = {} kPa", num(v * 1e-3)));
+        }
+        if let Some(v) = setting("suction").or_else(|| first(&suction, rows)) {
+            parts.push(format!("s = {} kPa", num(v * 1e-3)));
+        }
+        if let Some(v) = first(&e, rows) {
+            parts.push(format!("e0 = {v:.3}"));
+        }
+        let name = if name.is_empty() { "run" } else { name };
+        let label = if parts.is_empty() {
+            name.to_string()
+        } else {
+            format!("{name}: {}", parts.join(", "))
+        };
+        out.push((label, rows.clone()));
+    }
+    Ok(out)
+}
+
+/// series.csv: triaxial curves against axial strain (legends from `scenario`, summary.json's resolved
+/// scenario), and the whole run against step.
+pub fn series_figures(
+    t: &Table,
+    scenario: Option<&Value>,
+) -> Result<(Vec<ReportFigure>, String), ReportError> {
     let axial = t.num("axial_strain")?;
     let tri = stages(t, |k| axial[k].is_some());
     let mut figs = Vec::new();
     let mut html = String::new();
     if !tri.is_empty() {
-        let q = curves(t, &tri, "axial_strain", "q")?;
+        let labelled = triaxial_labels(t, &tri, scenario)?;
+        let q = curves(t, &labelled, "axial_strain", "q")?;
         if !q.is_empty() {
             figs.push(fig(
                 "triaxial-q",
@@ -64,7 +112,7 @@ pub fn series_figures(t: &Table) -> Result<(Vec<ReportFigure>, String), ReportEr
                 figures::deviator_stress(&q),
             ));
         }
-        let ev = curves(t, &tri, "axial_strain", "volumetric_strain")?;
+        let ev = curves(t, &labelled, "axial_strain", "volumetric_strain")?;
         if !ev.is_empty() {
             figs.push(fig(
                 "triaxial-ev",
@@ -72,7 +120,7 @@ pub fn series_figures(t: &Table) -> Result<(Vec<ReportFigure>, String), ReportEr
                 figures::volumetric_strain_axial(&ev),
             ));
         }
-        let e = curves(t, &tri, "axial_strain", "void_ratio")?;
+        let e = curves(t, &labelled, "axial_strain", "void_ratio")?;
         if !e.is_empty() {
             figs.push(fig(
                 "triaxial-e",
@@ -80,7 +128,7 @@ pub fn series_figures(t: &Table) -> Result<(Vec<ReportFigure>, String), ReportEr
                 figures::void_ratio_axial(&e),
             ));
         }
-        html.push_str(&strength_table(t, &tri, &axial)?);
+        html.push_str(&strength_table(t, &labelled, &axial)?);
     }
     let all = stages(t, |_| true);
     let e_step = curves(t, &all, "step", "void_ratio")?;
@@ -102,7 +150,7 @@ pub fn series_figures(t: &Table) -> Result<(Vec<ReportFigure>, String), ReportEr
         figs.push(fig(
             "run-wall-stress",
             "Pair-mean net wall stresses over the whole run.",
-            xy_step("Wall stresses", "net wall stress (kPa)", &walls, 1e-3),
+            wall_stress_chart(&walls),
         ));
     }
     Ok((figs, html))
@@ -140,14 +188,31 @@ fn strength_table(
                 "stage",
                 "peak q (kPa)",
                 "at εa (%)",
-                "p^c at peak (kPa)",
+                "pᶜ at peak (kPa)",
                 "residual q (kPa)",
-                "residual p^c (kPa)",
+                "residual pᶜ (kPa)",
             ],
             &rows,
         ));
     }
     Ok(html)
+}
+
+/// The smallest span of the wall-stress axis as a fraction of the largest stress drawn: a servo holds the
+/// walls to about 0.1 % of their target, and that noise must not fill the plot.
+pub const WALL_STRESS_MIN_SPAN: f64 = 0.2;
+
+/// Wall stresses against step (kPa), the axis at least [`WALL_STRESS_MIN_SPAN`] of the largest stress wide.
+fn wall_stress_chart(walls: &[Curve]) -> Chart {
+    let mut chart = xy_step("Wall stresses", "net wall stress (kPa)", walls, 1e-3);
+    if let Chart::Xy(c) = &mut chart {
+        let ys = || c.series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
+        let peak = ys()
+            .filter(|y| y.is_finite())
+            .fold(0.0_f64, |m, y| m.max(y.abs()));
+        c.y_range = Some(range_with_min_span(ys(), 0.05, WALL_STRESS_MIN_SPAN * peak));
+    }
+    chart
 }
 
 fn xy_step(title: &str, y_label: &str, curves: &[Curve], y_scale: f64) -> Chart {
@@ -165,13 +230,15 @@ fn xy_step(title: &str, y_label: &str, curves: &[Curve], y_scale: f64) -> Chart 
         log_x: false,
         x_range: None,
         y_range: None,
+        notes: Vec::new(),
     })
 }
 
-/// desaturation.csv (and the SWCC fit of summary.json).
+/// desaturation.csv (and the SWCC fit of summary.json, or why there is none: `fit_error`).
 pub fn desaturation_figures(
     t: &Table,
-    fit: Option<&SwccSummary>,
+    fit: Option<&SwccFit>,
+    fit_error: Option<&str>,
 ) -> Result<(Vec<ReportFigure>, String), ReportError> {
     let mut figs = Vec::new();
     let one = |y: &str, label: &str| suction_curve(t, y, label);
@@ -196,33 +263,90 @@ pub fn desaturation_figures(
     let resolved = t.pairs("suction", "sr", |k| !extrapolated(k))?;
     let beyond = t.pairs("suction", "sr", extrapolated)?;
     if !resolved.is_empty() || !beyond.is_empty() {
-        let sr_all: Vec<_> = resolved.iter().chain(&beyond).copied().collect();
+        let all = t.pairs("suction", "sr", |_| true)?;
         figs.push(fig(
             "desat-sr",
-            "Degree of saturation (pore-morphology method) against suction.",
-            figures::sr_suction(&[Curve::new("Sr", sr_all)]),
+            "Degree of saturation (pore-morphology method) against suction; hollow rings: extrapolated (r < 2h), from the van Genuchten fit.",
+            figures::sr_suction(&all, &beyond),
         ));
-        figs.push(fig("swcc", "Soil-water characteristic curve: pore-morphology points and the van Genuchten fit (points beyond the voxel resolution come from the fit).", figures::swcc(&resolved, &beyond, fit)));
+        let n_resolved = resolved.iter().filter(|p| p.0 > 0.0).count();
+        let curve = fit.map(|f| (&f.curve, f.points.unwrap_or(n_resolved)));
+        figs.push(fig(
+            "swcc",
+            &swcc_caption(curve.map(|c| c.1), n_resolved, beyond.len(), fit_error),
+            figures::swcc(&resolved, &beyond, curve),
+        ));
     }
-    let mut chi = Vec::new();
-    for (col, label) in [
-        ("chi", "χ = (p^c − p_net)/s"),
-        ("chi_cap", "χ_cap = −p^cap/s"),
-    ] {
-        let pts = t.pairs("sr", col, |_| true)?;
-        if !pts.is_empty() {
-            chi.push(Curve::new(label, pts));
-        }
-    }
-    if !chi.is_empty() {
+    let points = chi_points(t, &extrapolated)?;
+    if points
+        .iter()
+        .any(|p| p.chi.is_some() || p.chi_cap.is_some())
+    {
         figs.push(fig(
             "desat-chi",
-            "Effective stress parameter against degree of saturation, with the line χ = Sr.",
-            figures::chi_sr(&chi),
+            "Effective stress parameter against degree of saturation, with the line χ = Sr: χ from the contact stress (filled), χᶜᵃᵖ from the capillary stress (hollow); points at an extrapolated Sr in their own colours.",
+            figures::chi_chi_cap_sr(&points),
         ));
     }
     figs.extend(grain_scale_figures(t)?);
     Ok((figs, desaturation_table(t)?))
+}
+
+/// The caption of the water-retention figure: what the points are, how many the fit used (`fit_points`),
+/// or why there is no fit.
+fn swcc_caption(
+    fit_points: Option<usize>,
+    n_resolved: usize,
+    n_extrapolated: usize,
+    fit_error: Option<&str>,
+) -> String {
+    let mut c = format!(
+        "Soil-water characteristic curve: {n_resolved} pore-morphology points resolved by the voxels (filled)"
+    );
+    match fit_points {
+        Some(k) => {
+            c.push_str(&format!(
+                " and the van Genuchten fit through {k} of them (model.md §4)"
+            ));
+            if n_extrapolated > 0 {
+                c.push_str(&format!(
+                    "; the {n_extrapolated} hollow point(s) beyond the voxel resolution (r < 2h) take their Sr from this curve"
+                ));
+            }
+        }
+        None => {
+            c.push_str(&format!(
+                "; no van Genuchten fit ({})",
+                fit_error.unwrap_or("none in summary.json")
+            ));
+            if n_extrapolated > 0 {
+                c.push_str(&format!(
+                    "; {n_extrapolated} extrapolated point(s) (r < 2h) hollow"
+                ));
+            }
+        }
+    }
+    c.push('.');
+    c
+}
+
+/// The rows of desaturation.csv with an Sr as points of the χ–Sr plane.
+fn chi_points(
+    t: &Table,
+    extrapolated: &dyn Fn(usize) -> bool,
+) -> Result<Vec<ChiPoint>, ReportError> {
+    let (sr, chi, cap) = (t.num("sr")?, t.num("chi")?, t.num("chi_cap")?);
+    let finite = |v: Option<f64>| v.filter(|x| x.is_finite());
+    Ok((0..t.rows.len())
+        .filter_map(|k| {
+            Some(ChiPoint {
+                sr: finite(sr[k])?,
+                chi: finite(chi[k]),
+                chi_cap: finite(cap[k]),
+                extrapolated: extrapolated(k),
+            })
+        })
+        .collect())
 }
 
 /// Column `y` of desaturation.csv against suction as one curve `label`; none when the column is empty.
@@ -284,8 +408,8 @@ fn grain_scale_figures(t: &Table) -> Result<Vec<ReportFigure>, ReportError> {
     }
     let mut stress = Vec::new();
     for (col, label) in [
-        ("mean_contact_stress", "p^c (contact)"),
-        ("mean_capillary_stress", "p^cap (capillary)"),
+        ("mean_contact_stress", "pᶜ (contact)"),
+        ("mean_capillary_stress", "pᶜᵃᵖ (capillary)"),
     ] {
         stress.extend(one(col, label)?);
     }
@@ -346,10 +470,36 @@ fn desaturation_table(t: &Table) -> Result<String, ReportError> {
     Ok(html)
 }
 
-/// Per snapshot: force histograms and rose diagrams; a table of the key numbers.
+/// The largest stress balance residual (relative, docs/analysis.md) of a snapshot in equilibrium: model.md §8
+/// asks ≤ 2 %; above it the snapshot's stresses, χ and fabric describe a sample still moving.
+pub const BALANCE_BOUND: f64 = 0.02;
+
+/// Whether a snapshot's relative balance residual is above [`BALANCE_BOUND`].
+pub fn residual_flagged(balance_relative: Option<f64>) -> bool {
+    balance_relative.is_some_and(|r| r > BALANCE_BOUND || r.is_nan())
+}
+
+/// A warning paragraph per flagged snapshot (label, relative residual); empty when none is.
+fn residual_warnings(flagged: &[(String, f64)]) -> String {
+    flagged
+        .iter()
+        .map(|(label, r)| {
+            format!(
+                "<p class=\"warn\">⚠ Snapshot <code>{}</code>: stress balance residual {} %, above the {} % of model.md §8 (docs/analysis.md): the sample was not in equilibrium, so its stresses, χ and fabric are approximate.</p>\n",
+                super::html::escape(label),
+                num(r * 100.0),
+                num(BALANCE_BOUND * 100.0)
+            )
+        })
+        .collect()
+}
+
+/// Per snapshot: force histograms and rose diagrams; a table of the key numbers with the snapshots whose
+/// balance residual is above [`BALANCE_BOUND`] flagged (⚠ in the table, a warning above it).
 pub fn snapshot_figures(snaps: &[SnapshotAnalysis]) -> (Vec<ReportFigure>, String) {
     let mut figs = Vec::new();
     let mut rows = Vec::new();
+    let mut warnings = Vec::new();
     for s in snaps {
         let a = &s.analysis;
         let l = &s.label;
@@ -390,32 +540,43 @@ pub fn snapshot_figures(snaps: &[SnapshotAnalysis]) -> (Vec<ReportFigure>, Strin
             num(a.coordination.rattler_fraction),
             num(an.contact_normals.a20),
             num(an.contact_forces_weighted.a20),
-            opt(st.balance_relative),
+            st.balance_relative.map_or("–".into(), |r| {
+                let pct = num(r * 100.0);
+                if residual_flagged(Some(r)) {
+                    format!("{pct} ⚠")
+                } else {
+                    pct
+                }
+            }),
         ]);
+        if residual_flagged(st.balance_relative) {
+            warnings.push((l.clone(), st.balance_relative.unwrap_or(f64::NAN)));
+        }
     }
     let html = if rows.is_empty() {
         String::new()
     } else {
-        table(
-            &[
-                "snapshot",
-                "step",
-                "s (kPa)",
-                "p_net (kPa)",
-                "p^c (kPa)",
-                "q^c (kPa)",
-                "χ",
-                "χ_cap",
-                "Z",
-                "Z_w",
-                "Z_m",
-                "rattlers",
-                "a20 normals",
-                "a20 forces (|f|-w.)",
-                "balance residual",
-            ],
-            &rows,
-        )
+        residual_warnings(&warnings)
+            + &table(
+                &[
+                    "snapshot",
+                    "step",
+                    "s (kPa)",
+                    "p_net (kPa)",
+                    "p^c (kPa)",
+                    "q^c (kPa)",
+                    "χ",
+                    "χ_cap",
+                    "Z",
+                    "Z_w",
+                    "Z_m",
+                    "rattlers",
+                    "a20 normals",
+                    "a20 forces (|f|-w.)",
+                    "balance residual (%)",
+                ],
+                &rows,
+            )
     };
     (figs, html)
 }
