@@ -7,8 +7,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+# BITWISE_OUT=DIR keeps the outputs in DIR (CI renders the demo's reports from it); else a temporary folder.
+if [ -n "${BITWISE_OUT:-}" ]; then
+  out=$BITWISE_OUT
+  rm -rf "$out"
+  mkdir -p "$out"
+else
+  out=$(mktemp -d)
+  trap 'rm -rf "$out"' EXIT
+fi
 run() {
   local name=$1
   shift

@@ -201,8 +201,13 @@ fn log_axis_ticks_fall_at_1_2_5_per_decade() {
         .map(|&s: &f64| (s, 1.0 / (1.0 + (s / 4e4).powi(3))))
         .collect();
     let svg = render_svg(&figures::swcc(&sr, &[], None), 900, 600).unwrap();
-    for label in [">10<", ">20<", ">50<", ">100<"] {
-        assert!(svg.contains(label), "tick label {label} in the SWCC figure");
+    // plotters writes each text on its own line.
+    let texts: Vec<&str> = svg.lines().map(str::trim).collect();
+    for label in ["10", "20", "50", "100"] {
+        assert!(
+            texts.contains(&label),
+            "tick label {label} in the SWCC figure"
+        );
     }
 }
 

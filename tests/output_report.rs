@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use unsatdem::analysis::{AnalysisOptions, analyse};
-use unsatdem::output::report::{build_report, write_report};
+use unsatdem::output::report::{BALANCE_BOUND, build_report, residual_flagged, write_report};
 use unsatdem::output::snapshot_files::write_snapshot;
 
 fn temp_dir(name: &str) -> PathBuf {
@@ -194,8 +194,10 @@ fn run_folder_report_embeds_every_listed_figure() {
     assert!(html.contains("Water-retention curve"));
     // Triaxial strength table: peak 50 kPa at 3 %.
     assert!(
-        html.contains("<td>triaxial</td><td>50</td><td>3</td>"),
-        "strength row"
+        html.contains(
+            "<td>triaxial: σ3 = 10 kPa, s = 40 kPa, e0 = 0.660</td><td>50</td><td>3</td>"
+        ),
+        "strength row, its stage named with σ3, s and e0"
     );
     // Nothing external: every image is a data URI.
     assert!(!html.contains("<img alt=\"") || !html.contains("src=\"plots/"));
@@ -291,6 +293,115 @@ fn cli_report_writes_the_page_and_refuses_bad_input() {
     assert!(
         err.contains("series.csv") && err.contains("void_ratio") && err.contains("seven"),
         "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Sets `stress.balance_relative` of snapshot `label`'s analysis.json to `r`.
+fn set_residual(dir: &Path, label: &str, r: f64) {
+    let path = dir.join("snapshots").join(label).join("analysis.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    v["stress"]["balance_relative"] = serde_json::json!(r);
+    std::fs::write(&path, serde_json::to_string(&v).unwrap()).unwrap();
+}
+
+#[test]
+fn snapshots_above_the_balance_bound_are_flagged() {
+    assert_eq!(BALANCE_BOUND, 0.02, "docs/analysis.md's bound");
+    assert!(!residual_flagged(Some(0.0195)) && !residual_flagged(Some(0.02)));
+    assert!(residual_flagged(Some(0.047)) && residual_flagged(Some(f64::NAN)));
+    assert!(
+        !residual_flagged(None),
+        "no residual (no wall stress): nothing to flag"
+    );
+    let dir = temp_dir("residual");
+    make_run(&dir);
+    set_residual(&dir, "s0", 0.0123);
+    set_residual(&dir, "s1", 0.0487);
+    let html = build_report(&dir).unwrap().html;
+    assert!(
+        html.contains(
+            "<p class=\"warn\">⚠ Snapshot <code>s1</code>: stress balance residual 4.87 %"
+        ),
+        "warning naming the snapshot and its residual"
+    );
+    assert!(
+        !html.contains("<code>s0</code>: stress balance"),
+        "s0 within the bound"
+    );
+    assert!(html.contains("<td>4.87 ⚠</td>") && html.contains("<td>1.23</td>"));
+    assert!(html.contains("balance residual (%)"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn report_tables_in_kpa_and_a_refused_fit_says_why() {
+    let dir = temp_dir("kpa");
+    let summary = r#"{"version": "0.1.0-test",
+ "final": {"sigma_x": 10197.0, "sigma_y": 56796.2, "sigma_z": 10238.0, "step": 471901, "void_ratio": 0.76},
+ "swcc_fit": null, "swcc_fit_error": "3 resolved points with s > 0, at least 5 needed for a fit"}"#;
+    std::fs::write(dir.join("summary.json"), summary).unwrap();
+    std::fs::write(dir.join("desaturation.csv"), desaturation_csv()).unwrap();
+    let report = build_report(&dir).unwrap();
+    let html = &report.html;
+    assert!(
+        html.contains("<td>σy, net wall stress (kPa)</td><td>56.7962</td>"),
+        "kPa"
+    );
+    assert!(html.contains("<td>step</td><td>471901</td>"));
+    assert!(!html.contains("(SI units)"));
+    assert!(
+        html.contains("No van Genuchten fit: 3 resolved points with s &gt; 0, at least 5 needed")
+    );
+    // The SWCC figure draws no curve and says so under the plot; its caption says why.
+    let swcc = report.figures.iter().find(|f| f.id == "swcc").unwrap();
+    assert!(
+        swcc.caption
+            .contains("no van Genuchten fit (3 resolved points"),
+        "{}",
+        swcc.caption
+    );
+    let unsatdem::output::plots::Chart::Xy(c) = &swcc.chart else {
+        panic!("x–y chart")
+    };
+    assert!(
+        c.series
+            .iter()
+            .all(|s| !s.label.starts_with("van Genuchten"))
+    );
+    assert!(
+        c.notes.iter().any(|n| n.contains("No van Genuchten fit")),
+        "{:?}",
+        c.notes
+    );
+    // Extrapolated points (100 and 200 kPa) are hollow in the SWCC and the Sr–s figure, and χ at them is
+    // drawn apart.
+    let hollow = |id: &str| {
+        let f = report.figures.iter().find(|f| f.id == id).unwrap();
+        let unsatdem::output::plots::Chart::Xy(c) = &f.chart else {
+            panic!("x–y chart")
+        };
+        c.series
+            .iter()
+            .filter(|s| s.style == unsatdem::output::plots::Style::Hollow)
+            .map(|s| (s.label.clone(), s.points.len()))
+            .collect::<Vec<_>>()
+    };
+    assert!(
+        hollow("swcc")
+            .iter()
+            .any(|(l, n)| l.contains("extrapolated") && *n == 2)
+    );
+    assert!(
+        hollow("desat-sr")
+            .iter()
+            .any(|(l, n)| l.contains("extrapolated") && *n == 2)
+    );
+    assert!(
+        hollow("desat-chi")
+            .iter()
+            .any(|(l, n)| l.contains("extrapolated") && *n == 2)
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
