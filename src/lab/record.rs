@@ -283,3 +283,36 @@ fn parse_access(text: &str) -> Access {
         }
     }
 }
+
+#[cfg(test)]
+mod swcc_tests {
+    use super::{DesatRow, SWCC_FIT_MIN_POINTS, SwccFitError, swcc_fit};
+    use crate::pore::vg_saturation;
+
+    fn row(suction: f64, sr: f64, extrapolated: bool) -> DesatRow {
+        DesatRow {
+            suction,
+            sr: Some(sr),
+            sr_extrapolated: extrapolated,
+            ..DesatRow::default()
+        }
+    }
+
+    #[test]
+    fn the_fit_needs_five_resolved_points_and_ignores_extrapolated_rows() {
+        let (alpha, n) = (1.0 / 30e3, 3.0);
+        let on = |s: f64| row(s, vg_saturation(s, alpha, n), false);
+        let mut rows = vec![row(0.0, 1.0, false), on(10e3), on(20e3), on(30e3), on(45e3)];
+        // s = 0 and extrapolated rows do not count, whatever their Sr.
+        rows.push(row(200e3, 0.9, true));
+        assert_eq!(swcc_fit(&rows), Err(SwccFitError::TooFewPoints(4)));
+        assert_eq!(SWCC_FIT_MIN_POINTS, 5);
+        rows.push(on(60e3));
+        let f = swcc_fit(&rows).unwrap();
+        assert_eq!(f.points, 5);
+        assert!(
+            (f.alpha - alpha).abs() < 1e-6 * alpha && (f.n - n).abs() < 1e-6,
+            "{f:?}"
+        );
+    }
+}

@@ -494,6 +494,54 @@ fn residual_warnings(flagged: &[(String, f64)]) -> String {
         .collect()
 }
 
+/// The columns of the snapshot table, in the order of [`snapshot_row`].
+const SNAPSHOT_COLUMNS: [&str; 15] = [
+    "snapshot",
+    "step",
+    "s (kPa)",
+    "pₙₑₜ (kPa)",
+    "pᶜ (kPa)",
+    "qᶜ (kPa)",
+    "χ",
+    "χᶜᵃᵖ",
+    "Z",
+    "Z_w",
+    "Z_m",
+    "rattlers",
+    "a20 normals",
+    "a20 forces (|f|-w.)",
+    "balance residual (%)",
+];
+
+/// A snapshot's row of the snapshot table, stresses in kPa, the residual in % (⚠ above the bound).
+fn snapshot_row(s: &SnapshotAnalysis) -> Vec<String> {
+    let (a, st, an) = (&s.analysis, &s.analysis.stress, &s.analysis.anisotropy);
+    vec![
+        s.label.clone(),
+        a.step.to_string(),
+        num(a.suction * 1e-3),
+        num(st.wall.mean * 1e-3),
+        num(st.contact.mean * 1e-3),
+        num(st.contact.q * 1e-3),
+        opt(st.chi),
+        opt(st.chi_cap),
+        num(a.coordination.z),
+        num(a.coordination.z_w),
+        num(a.coordination.z_m),
+        num(a.coordination.rattler_fraction),
+        num(an.contact_normals.a20),
+        num(an.contact_forces_weighted.a20),
+        st.balance_relative.map_or("–".into(), |r| {
+            let pct = num(r * 100.0);
+            if residual_flagged(Some(r)) {
+                format!("{pct} ⚠")
+            } else {
+                pct
+            }
+        }),
+    ]
+}
+
 /// Per snapshot: force histograms and rose diagrams; a table of the key numbers with the snapshots whose
 /// balance residual is above [`BALANCE_BOUND`] flagged (⚠ in the table, a warning above it).
 pub fn snapshot_figures(snaps: &[SnapshotAnalysis]) -> (Vec<ReportFigure>, String) {
@@ -525,30 +573,7 @@ pub fn snapshot_figures(snaps: &[SnapshotAnalysis]) -> (Vec<ReportFigure>, Strin
             figs.push(fig(&id("rose-capillary"), &format!("Snapshot {l}: angular distribution of capillary force directions, number-weighted."), figures::rose(&an.capillary_forces, "capillary forces")));
         }
         let st = &a.stress;
-        rows.push(vec![
-            l.clone(),
-            a.step.to_string(),
-            num(a.suction * 1e-3),
-            num(st.wall.mean * 1e-3),
-            num(st.contact.mean * 1e-3),
-            num(st.contact.q * 1e-3),
-            opt(st.chi),
-            opt(st.chi_cap),
-            num(a.coordination.z),
-            num(a.coordination.z_w),
-            num(a.coordination.z_m),
-            num(a.coordination.rattler_fraction),
-            num(an.contact_normals.a20),
-            num(an.contact_forces_weighted.a20),
-            st.balance_relative.map_or("–".into(), |r| {
-                let pct = num(r * 100.0);
-                if residual_flagged(Some(r)) {
-                    format!("{pct} ⚠")
-                } else {
-                    pct
-                }
-            }),
-        ]);
+        rows.push(snapshot_row(s));
         if residual_flagged(st.balance_relative) {
             warnings.push((l.clone(), st.balance_relative.unwrap_or(f64::NAN)));
         }
@@ -556,27 +581,7 @@ pub fn snapshot_figures(snaps: &[SnapshotAnalysis]) -> (Vec<ReportFigure>, Strin
     let html = if rows.is_empty() {
         String::new()
     } else {
-        residual_warnings(&warnings)
-            + &table(
-                &[
-                    "snapshot",
-                    "step",
-                    "s (kPa)",
-                    "pₙₑₜ (kPa)",
-                    "pᶜ (kPa)",
-                    "qᶜ (kPa)",
-                    "χ",
-                    "χᶜᵃᵖ",
-                    "Z",
-                    "Z_w",
-                    "Z_m",
-                    "rattlers",
-                    "a20 normals",
-                    "a20 forces (|f|-w.)",
-                    "balance residual (%)",
-                ],
-                &rows,
-            )
+        residual_warnings(&warnings) + &table(&SNAPSHOT_COLUMNS, &rows)
     };
     (figs, html)
 }
