@@ -6,7 +6,9 @@ use super::run::{Run, RunError};
 use super::series::SeriesRow;
 use crate::analysis::{Analysis, AnalysisOptions, analyse};
 use crate::geometry::{Aabb, Packing};
-use crate::pore::{Access, FaceBoundary, PmOptions, drainage_curve};
+use crate::pore::{
+    Access, FaceBoundary, FitError, PmOptions, VgFit, drainage_curve, fit_van_genuchten,
+};
 use crate::scenario::PmWalls;
 use crate::snapshot::Snapshot;
 use crate::table::{Exp, table_string};
@@ -67,6 +69,37 @@ pub struct DesatRow {
     pub n_pendular_hemisphere: usize,
     /// Σ liquid volume of the pendular bridges (m³).
     pub pendular_volume: f64,
+}
+
+/// The fewest resolved points (s > 0, Sr by pore morphology) the water-retention curve of a desaturation
+/// test is fitted through (model.md §4): the two parameters of van Genuchten pass through any three points
+/// (R² = 1 says nothing there), so below five the test has no fitted curve and no extrapolated Sr.
+pub const SWCC_FIT_MIN_POINTS: usize = 5;
+
+/// Why a desaturation test has no fitted water-retention curve.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SwccFitError {
+    /// Fewer resolved points with s > 0 than [`SWCC_FIT_MIN_POINTS`] (the number there are).
+    #[error("{0} resolved points with s > 0, at least {SWCC_FIT_MIN_POINTS} needed for a fit")]
+    TooFewPoints(usize),
+    /// The least-squares fit itself failed.
+    #[error(transparent)]
+    Fit(#[from] FitError),
+}
+
+/// The van Genuchten fit (model.md §4) of the resolved rows with s > 0 of a desaturation test: the one curve
+/// that both gives the Sr of its extrapolated rows (r < 2h, fitted through the rows recorded before them) and
+/// is reported and drawn as the test's water-retention curve.
+pub fn swcc_fit(rows: &[DesatRow]) -> Result<VgFit, SwccFitError> {
+    let points: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.suction > 0.0 && !r.sr_extrapolated)
+        .filter_map(|r| r.sr.map(|sr| (r.suction, sr)))
+        .collect();
+    if points.len() < SWCC_FIT_MIN_POINTS {
+        return Err(SwccFitError::TooFewPoints(points.len()));
+    }
+    Ok(fit_van_genuchten(&points)?)
 }
 
 /// A line of `desaturation.csv`: its fields are the columns, in order.
@@ -248,5 +281,38 @@ fn parse_access(text: &str) -> Access {
             }
             Access::Faces(faces)
         }
+    }
+}
+
+#[cfg(test)]
+mod swcc_tests {
+    use super::{DesatRow, SWCC_FIT_MIN_POINTS, SwccFitError, swcc_fit};
+    use crate::pore::vg_saturation;
+
+    fn row(suction: f64, sr: f64, extrapolated: bool) -> DesatRow {
+        DesatRow {
+            suction,
+            sr: Some(sr),
+            sr_extrapolated: extrapolated,
+            ..DesatRow::default()
+        }
+    }
+
+    #[test]
+    fn the_fit_needs_five_resolved_points_and_ignores_extrapolated_rows() {
+        let (alpha, n) = (1.0 / 30e3, 3.0);
+        let on = |s: f64| row(s, vg_saturation(s, alpha, n), false);
+        let mut rows = vec![row(0.0, 1.0, false), on(10e3), on(20e3), on(30e3), on(45e3)];
+        // s = 0 and extrapolated rows do not count, whatever their Sr.
+        rows.push(row(200e3, 0.9, true));
+        assert_eq!(swcc_fit(&rows), Err(SwccFitError::TooFewPoints(4)));
+        assert_eq!(SWCC_FIT_MIN_POINTS, 5);
+        rows.push(on(60e3));
+        let f = swcc_fit(&rows).unwrap();
+        assert_eq!(f.points, 5);
+        assert!(
+            (f.alpha - alpha).abs() < 1e-6 * alpha && (f.n - n).abs() < 1e-6,
+            "{f:?}"
+        );
     }
 }
