@@ -22,22 +22,70 @@ pub struct Shortest(pub f64);
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Exp(pub f64);
 
+// A non-finite cell goes out as the f64 it is, so that `finite_cells` sees it for what it is (a table
+// refuses it before it writes the row).
 impl Serialize for Plain {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        if !self.0.is_finite() {
+            return s.serialize_f64(self.0);
+        }
         formatted(s, format_args!("{}", self.0))
     }
 }
 
 impl Serialize for Shortest {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        if !self.0.is_finite() {
+            return s.serialize_f64(self.0);
+        }
         formatted(s, format_args!("{:?}", self.0))
     }
 }
 
 impl Serialize for Exp {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        if !self.0.is_finite() {
+            return s.serialize_f64(self.0);
+        }
         formatted(s, format_args!("{:e}", self.0))
     }
+}
+
+/// Why a table is not written.
+#[derive(Debug, thiserror::Error)]
+pub enum TableError {
+    /// A number cell that is NaN or infinite: every number column of a table holds finite values (a
+    /// missing value is an empty cell, as `plain_if_finite` and `Option` fields write it).
+    #[error(
+        "data row {row}, column `{column}`: {value} is not a finite number; the table is not written"
+    )]
+    NonFinite {
+        /// The row, from 1 (the header is not counted).
+        row: usize,
+        /// The column's name.
+        column: &'static str,
+        /// The value refused.
+        value: f64,
+    },
+    /// Writing failed.
+    #[error(transparent)]
+    Io(#[from] io::Error),
+}
+
+impl From<TableError> for io::Error {
+    fn from(e: TableError) -> Self {
+        match e {
+            TableError::Io(e) => e,
+            e => io::Error::new(io::ErrorKind::InvalidData, e),
+        }
+    }
+}
+
+/// The first cell of `row` that is a non-finite number: its column and value.
+pub fn first_non_finite<R: Serialize>(row: &R) -> Option<(&'static str, f64)> {
+    let mut found = None;
+    let _ = row.serialize(RowProbe(&mut found));
+    found
 }
 
 /// For `#[serde(serialize_with)]` on an `f64` or `Option<f64>` field: `Display` of a finite value, an
@@ -102,6 +150,7 @@ pub fn columns<R: Serialize + Default>() -> Vec<&'static str> {
 /// is csv's (only cells holding a comma, a quote or a line break are quoted); lines end in `\n`.
 pub struct TableWriter<W: io::Write, R> {
     csv: csv::Writer<W>,
+    rows: usize,
     row: PhantomData<fn(&R)>,
 }
 
@@ -114,13 +163,23 @@ impl<W: io::Write, R: Serialize + Default> TableWriter<W, R> {
         csv.write_record(columns::<R>())?;
         Ok(Self {
             csv,
+            rows: 0,
             row: PhantomData,
         })
     }
 
-    /// Write one row.
-    pub fn row(&mut self, row: &R) -> io::Result<()> {
-        Ok(self.csv.serialize(row)?)
+    /// Write one row; a non-finite number in it is refused, naming the row and the column, and nothing of
+    /// the row is written.
+    pub fn row(&mut self, row: &R) -> Result<(), TableError> {
+        self.rows += 1;
+        if let Some((column, value)) = first_non_finite(row) {
+            return Err(TableError::NonFinite {
+                row: self.rows,
+                column,
+                value,
+            });
+        }
+        Ok(self.csv.serialize(row).map_err(io::Error::from)?)
     }
 
     /// Flush the table and hand back its writer.
@@ -129,14 +188,233 @@ impl<W: io::Write, R: Serialize + Default> TableWriter<W, R> {
     }
 }
 
-/// Table rows as text: the header and every row.
-pub fn table_string<R: Serialize + Default>(rows: impl IntoIterator<Item = R>) -> String {
-    let mut table = TableWriter::new(Vec::new()).expect("writing to memory");
+/// Table rows as text: the header and every row; refused at the first non-finite number.
+pub fn table_string<R: Serialize + Default>(
+    rows: impl IntoIterator<Item = R>,
+) -> Result<String, TableError> {
+    let mut table = TableWriter::new(Vec::new())?;
     for row in rows {
-        table.row(&row).expect("a table row serializes as cells");
+        table.row(&row)?;
     }
-    let bytes = table.finish().expect("writing to memory");
-    String::from_utf8(bytes).expect("cells are text")
+    let bytes = table.finish()?;
+    Ok(String::from_utf8(bytes).expect("cells are text"))
+}
+
+/// Why a probed cell stops the probe: a non-finite number, or a value that is no cell (left to the
+/// table's own serializer to refuse).
+#[derive(Debug)]
+enum Probe {
+    NonFinite(f64),
+    NotACell,
+}
+
+impl fmt::Display for Probe {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{self:?}")
+    }
+}
+
+impl std::error::Error for Probe {}
+
+impl ser::Error for Probe {
+    fn custom<T: fmt::Display>(_: T) -> Self {
+        Probe::NotACell
+    }
+}
+
+/// A serializer that visits a row's fields and records the first non-finite number among them.
+struct RowProbe<'a>(&'a mut Option<(&'static str, f64)>);
+
+/// A serializer of one cell that fails on a non-finite number and accepts any other cell.
+struct CellProbe;
+
+macro_rules! probe_accepts {
+    ($($method:ident($($arg:ty),*)),* $(,)?) => {
+        $(fn $method(self, $(_: $arg),*) -> Result<(), Probe> {
+            Ok(())
+        })*
+    };
+}
+
+macro_rules! probe_no_compound {
+    () => {
+        fn serialize_newtype_variant<T: ?Sized + Serialize>(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: &T,
+        ) -> Result<(), Probe> {
+            Err(Probe::NotACell)
+        }
+        fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, Probe> {
+            Err(Probe::NotACell)
+        }
+        fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, Probe> {
+            Err(Probe::NotACell)
+        }
+        fn serialize_tuple_struct(
+            self,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleStruct, Probe> {
+            Err(Probe::NotACell)
+        }
+        fn serialize_tuple_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleVariant, Probe> {
+            Err(Probe::NotACell)
+        }
+        fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, Probe> {
+            Err(Probe::NotACell)
+        }
+        fn serialize_struct_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeStructVariant, Probe> {
+            Err(Probe::NotACell)
+        }
+    };
+}
+
+impl Serializer for CellProbe {
+    type Ok = ();
+    type Error = Probe;
+    type SerializeSeq = Impossible<(), Probe>;
+    type SerializeTuple = Impossible<(), Probe>;
+    type SerializeTupleStruct = Impossible<(), Probe>;
+    type SerializeTupleVariant = Impossible<(), Probe>;
+    type SerializeMap = Impossible<(), Probe>;
+    type SerializeStruct = Impossible<(), Probe>;
+    type SerializeStructVariant = Impossible<(), Probe>;
+
+    probe_accepts!(
+        serialize_bool(bool),
+        serialize_i8(i8),
+        serialize_i16(i16),
+        serialize_i32(i32),
+        serialize_i64(i64),
+        serialize_u8(u8),
+        serialize_u16(u16),
+        serialize_u32(u32),
+        serialize_u64(u64),
+        serialize_char(char),
+        serialize_str(&str),
+        serialize_bytes(&[u8]),
+        serialize_none(),
+        serialize_unit(),
+        serialize_unit_struct(&'static str),
+        serialize_unit_variant(&'static str, u32, &'static str),
+    );
+    probe_no_compound!();
+
+    fn serialize_f32(self, v: f32) -> Result<(), Probe> {
+        self.serialize_f64(f64::from(v))
+    }
+
+    fn serialize_f64(self, v: f64) -> Result<(), Probe> {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(Probe::NonFinite(v))
+        }
+    }
+
+    fn serialize_some<T: ?Sized + Serialize>(self, v: &T) -> Result<(), Probe> {
+        v.serialize(self)
+    }
+
+    fn serialize_newtype_struct<T: ?Sized + Serialize>(
+        self,
+        _: &'static str,
+        v: &T,
+    ) -> Result<(), Probe> {
+        v.serialize(self)
+    }
+
+    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeStruct, Probe> {
+        Err(Probe::NotACell)
+    }
+}
+
+impl Serializer for RowProbe<'_> {
+    type Ok = ();
+    type Error = Probe;
+    type SerializeSeq = Impossible<(), Probe>;
+    type SerializeTuple = Impossible<(), Probe>;
+    type SerializeTupleStruct = Impossible<(), Probe>;
+    type SerializeTupleVariant = Impossible<(), Probe>;
+    type SerializeMap = Impossible<(), Probe>;
+    type SerializeStruct = Self;
+    type SerializeStructVariant = Impossible<(), Probe>;
+
+    probe_accepts!(
+        serialize_bool(bool),
+        serialize_i8(i8),
+        serialize_i16(i16),
+        serialize_i32(i32),
+        serialize_i64(i64),
+        serialize_u8(u8),
+        serialize_u16(u16),
+        serialize_u32(u32),
+        serialize_u64(u64),
+        serialize_f32(f32),
+        serialize_f64(f64),
+        serialize_char(char),
+        serialize_str(&str),
+        serialize_bytes(&[u8]),
+        serialize_none(),
+        serialize_unit(),
+        serialize_unit_struct(&'static str),
+        serialize_unit_variant(&'static str, u32, &'static str),
+    );
+    probe_no_compound!();
+
+    fn serialize_some<T: ?Sized + Serialize>(self, v: &T) -> Result<(), Probe> {
+        v.serialize(self)
+    }
+
+    fn serialize_newtype_struct<T: ?Sized + Serialize>(
+        self,
+        _: &'static str,
+        v: &T,
+    ) -> Result<(), Probe> {
+        v.serialize(self)
+    }
+
+    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self, Probe> {
+        Ok(self)
+    }
+}
+
+impl SerializeStruct for RowProbe<'_> {
+    type Ok = ();
+    type Error = Probe;
+
+    fn serialize_field<T: ?Sized + Serialize>(
+        &mut self,
+        key: &'static str,
+        value: &T,
+    ) -> Result<(), Probe> {
+        match value.serialize(CellProbe) {
+            Err(Probe::NonFinite(v)) => {
+                *self.0 = Some((key, v));
+                Err(Probe::NonFinite(v))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    fn end(self) -> Result<(), Probe> {
+        Ok(())
+    }
 }
 
 /// Why a type is no table row.
@@ -315,9 +593,9 @@ mod tests {
             row(1e-5, Some(2.0)),
             row(1e20, None),
             row(1.0, Some(f64::NAN)),
-            row(f64::NAN, None),
             row(5e-324, Some(-0.0)),
-        ]);
+        ])
+        .unwrap();
         let tiny = format!("0.{}5", "0".repeat(323));
         assert_eq!(
             text,
@@ -326,7 +604,6 @@ mod tests {
                  \"a,b\",0.00001,1e-5,1e-5,2,0.00001,7,true\n\
                  \"a,b\",100000000000000000000,1e20,1e20,,100000000000000000000,7,true\n\
                  \"a,b\",1,1.0,1e0,,1,7,true\n\
-                 \"a,b\",NaN,NaN,NaN,,,7,true\n\
                  \"a,b\",{tiny},5e-324,5e-324,-0,{tiny},7,true\n"
             )
         );
@@ -335,9 +612,123 @@ mod tests {
     #[test]
     fn an_empty_table_is_its_header() {
         assert_eq!(
-            table_string(std::iter::empty::<Row>()),
+            table_string(std::iter::empty::<Row>()).unwrap(),
             "name,plain,shortest,exp,maybe,finite,count,flag\n"
         );
         assert_eq!(columns::<Row>().len(), 8);
+    }
+
+    #[derive(Default, Serialize)]
+    struct Raw {
+        label: &'static str,
+        x: f64,
+        y: Option<f64>,
+        z: Option<Exp>,
+    }
+
+    #[test]
+    fn a_non_finite_number_is_refused_with_its_row_and_column() {
+        let ok = |x: f64| Row {
+            plain: Plain(x),
+            shortest: Shortest(x),
+            exp: Exp(x),
+            maybe: Some(f64::NAN),
+            finite: f64::INFINITY,
+            ..Row::default()
+        };
+        for (k, bad) in [
+            Row {
+                plain: Plain(f64::NAN),
+                ..ok(1.0)
+            },
+            Row {
+                shortest: Shortest(f64::INFINITY),
+                ..ok(1.0)
+            },
+            Row {
+                exp: Exp(f64::NEG_INFINITY),
+                ..ok(1.0)
+            },
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let column = ["plain", "shortest", "exp"][k];
+            let e = table_string([ok(1.0), ok(2.0), bad]).unwrap_err();
+            match &e {
+                TableError::NonFinite { row, column: c, .. } => {
+                    assert_eq!((*row, *c), (3, column), "{e}")
+                }
+                e => panic!("{e}"),
+            }
+            let text = e.to_string();
+            assert!(
+                text.contains("data row 3") && text.contains(column),
+                "{text}"
+            );
+        }
+        // Raw f64 cells and `Some` of a cell are numbers too; `None` is an empty cell.
+        let raw = |x, y, z| Raw {
+            label: "a",
+            x,
+            y,
+            z,
+        };
+        assert!(table_string([raw(1.0, None, None)]).is_ok());
+        let e = table_string([raw(f64::NAN, None, None)]).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                TableError::NonFinite {
+                    row: 1,
+                    column: "x",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let e = table_string([raw(1.0, Some(f64::INFINITY), None)]).unwrap_err();
+        assert!(
+            matches!(e, TableError::NonFinite { column: "y", .. }),
+            "{e}"
+        );
+        let e = table_string([raw(1.0, None, Some(Exp(f64::NAN)))]).unwrap_err();
+        assert!(
+            matches!(e, TableError::NonFinite { column: "z", .. }),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_writer_writes_nothing_of_a_refused_row() {
+        let mut t = TableWriter::new(Vec::new()).unwrap();
+        t.row(&Raw {
+            label: "a",
+            x: 1.0,
+            ..Raw::default()
+        })
+        .unwrap();
+        let e = t
+            .row(&Raw {
+                label: "b",
+                x: f64::NAN,
+                ..Raw::default()
+            })
+            .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                TableError::NonFinite {
+                    row: 2,
+                    column: "x",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let io: io::Error = e.into();
+        assert_eq!(io.kind(), io::ErrorKind::InvalidData);
+        let text = String::from_utf8(t.finish().unwrap()).unwrap();
+        assert_eq!(text, "label,x,y,z\na,1.0,,\n");
     }
 }

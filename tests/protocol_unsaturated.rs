@@ -62,7 +62,7 @@ fn triaxial(suction_kpa: f64, extra: &str) -> Run {
 }
 
 fn bytes(run: &Run) -> (String, Vec<u8>) {
-    let series = unsatdem::lab::series::series_csv(&run.series);
+    let series = unsatdem::lab::series::series_csv(&run.series).unwrap();
     let state = postcard_like(run);
     (series, state)
 }

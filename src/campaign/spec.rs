@@ -185,7 +185,12 @@ fn valid_name(name: &str) -> bool {
 impl CampaignSpec {
     /// Read and check a campaign file; relative paths in it are relative to its folder.
     pub fn load(path: &Path) -> Result<CampaignSpec, CampaignError> {
-        let text = std::fs::read_to_string(path).map_err(CampaignError::io(path))?;
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            invalid(
+                &path.display().to_string(),
+                format!("cannot read the campaign file: {e}"),
+            )
+        })?;
         let dir = path.parent().unwrap_or(Path::new("."));
         Self::parse(&text, &path.display().to_string(), dir)
     }
@@ -282,7 +287,12 @@ fn read_base(top: &Table, origin: &str, dir: &Path) -> Result<(Table, PathBuf), 
         None => (Table::new(), origin.to_string(), dir.to_path_buf()),
         Some(Value::String(file)) => {
             let path = dir.join(file);
-            let text = std::fs::read_to_string(&path).map_err(CampaignError::io(&path))?;
+            let text = std::fs::read_to_string(&path).map_err(|e| {
+                invalid(
+                    origin,
+                    format!("base = {file:?}: cannot read {}: {e}", path.display()),
+                )
+            })?;
             let t: Table = toml::from_str(&text)
                 .map_err(|e| invalid(&path.display().to_string(), e.to_string()))?;
             let d = path.parent().map_or(PathBuf::from("."), Path::to_path_buf);

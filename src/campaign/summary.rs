@@ -93,7 +93,14 @@ impl PlanFile {
     /// Read `dir/plan.json`.
     pub fn read(dir: &Path) -> Result<PlanFile, CampaignError> {
         let path = dir.join(PLAN);
-        let text = std::fs::read_to_string(&path).map_err(CampaignError::io(&path))?;
+        // A folder without a readable plan is no campaign folder: the user named the wrong one.
+        let text = std::fs::read_to_string(&path).map_err(|e| CampaignError::Invalid {
+            origin: dir.display().to_string(),
+            message: format!(
+                "not a campaign folder: looked for {} ({e}); give the --out folder of `unsatdem campaign`",
+                path.display()
+            ),
+        })?;
         serde_json::from_str(&text).map_err(|e| CampaignError::Invalid {
             origin: path.display().to_string(),
             message: e.to_string(),
@@ -128,7 +135,7 @@ fn read_json(path: &Path) -> Option<Value> {
 /// The identity of what a job folder holds: its resolved scenario and the version that ran it.
 fn folder_identity(dir: &Path, version: &str, parent_identity: Option<&str>) -> Option<String> {
     let text = std::fs::read_to_string(dir.join("scenario.toml")).ok()?;
-    let scenario = Scenario::from_toml(&text, "scenario.toml").ok()?;
+    let scenario = Scenario::from_resolved(&text, "scenario.toml").ok()?;
     Some(job_identity(version, &scenario.to_toml(), parent_identity))
 }
 
@@ -297,7 +304,7 @@ fn campaign_csv(rows: &[TestRow]) -> Result<Vec<u8>, CampaignError> {
     let io = |e: std::io::Error| CampaignError::Other(format!("campaign.csv: {e}"));
     let mut table = TableWriter::new(Vec::new()).map_err(io)?;
     for r in rows {
-        table.row(r).map_err(io)?;
+        table.row(r).map_err(|e| io(e.into()))?;
     }
     table.finish().map_err(io)
 }

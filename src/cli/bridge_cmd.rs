@@ -260,7 +260,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         }
     }
     let n_rows = rows.len();
-    unsatdem::atomic::write_atomic(&a.out, table_string(rows).as_bytes())
+    unsatdem::atomic::write_atomic(&a.out, table_string(rows)?.as_bytes())
         .with_context(|| format!("writing {}", a.out.display()))?;
     if let Some(p) = &a.plot {
         let title = format!(

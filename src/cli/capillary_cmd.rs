@@ -16,7 +16,7 @@ use unsatdem::capillary::{
 };
 use unsatdem::geometry::{Aabb, Packing, read_packing};
 use unsatdem::snapshot::Snapshot;
-use unsatdem::table::{Exp, table_string};
+use unsatdem::table::{Exp, TableError, table_string};
 use unsatdem::units::{Dimension, parse_quantity};
 
 #[derive(clap::Args)]
@@ -200,10 +200,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .compute(&packing.centres, &packing.radii, suction)
         .map_err(refuse)?;
 
-    unsatdem::atomic::write_atomic(&a.out, forces_csv(&res).as_bytes())
+    unsatdem::atomic::write_atomic(&a.out, forces_csv(&res)?.as_bytes())
         .with_context(|| format!("writing {}", a.out.display()))?;
     if let Some(b) = &a.bridges {
-        unsatdem::atomic::write_atomic(b, bridges_csv(&res, opts.pendular).as_bytes())
+        unsatdem::atomic::write_atomic(b, bridges_csv(&res, opts.pendular)?.as_bytes())
             .with_context(|| format!("writing {}", b.display()))?;
     }
     if let Some(j) = &a.json {
@@ -271,7 +271,7 @@ struct BridgeRow {
 }
 
 /// `particle,Fx,…,n_line`: one row per particle in packing order, f64 in round-trip form.
-pub fn forces_csv(res: &CapillaryResult) -> String {
+pub fn forces_csv(res: &CapillaryResult) -> Result<String, TableError> {
     table_string(res.particles.iter().enumerate().map(|(k, p)| ParticleRow {
         particle: k,
         Fx: Exp(p.force.x),
@@ -296,7 +296,7 @@ pub fn forces_csv(res: &CapillaryResult) -> String {
 
 /// `i,j,gap,isolated,model,theta_i,theta_j,r1,r2,volume,pendular`: one row per bridge, sorted by (i, j);
 /// `volume` empty where the bridge has none (hemisphere and cluster caps), `pendular` the option in force.
-pub fn bridges_csv(res: &CapillaryResult, pendular: Pendular) -> String {
+pub fn bridges_csv(res: &CapillaryResult, pendular: Pendular) -> Result<String, TableError> {
     table_string(res.bridges.iter().map(|b| BridgeRow {
         i: b.i,
         j: b.j,
@@ -508,14 +508,14 @@ mod tests {
             ],
         };
         assert_eq!(
-            forces_csv(&res),
+            forces_csv(&res).unwrap(),
             "particle,Fx,Fy,Fz,Fpx,Fpy,Fpz,Ftx,Fty,Ftz,Tx,Ty,Tz,area,line_length,n_caps,n_inside,n_line\n\
              0,1e-5,-2.5e-4,3.333333333333333e-1,1e20,0e0,-0e0,1e0,1.2e1,1e-1,-7e-9,5e-324,1e300,\
              3.5e-9,2e-4,3,4001,17\n\
              1,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0e0,0,0,0\n"
         );
         assert_eq!(
-            bridges_csv(&res, Pendular::YoungLaplace),
+            bridges_csv(&res, Pendular::YoungLaplace).unwrap(),
             "i,j,gap,isolated,model,theta_i,theta_j,r1,r2,volume,pendular\n\
              0,1,-1e-6,true,hemisphere,5e-1,1e0,1e-5,-3e-6,,young_laplace\n\
              1,4,0e0,false,ruptured,1.5707963267948966e0,1e-17,1.2e1,1e21,,young_laplace\n\
@@ -523,11 +523,11 @@ mod tests {
         );
         let dry = CapillaryResult::default();
         assert_eq!(
-            forces_csv(&dry),
+            forces_csv(&dry).unwrap(),
             "particle,Fx,Fy,Fz,Fpx,Fpy,Fpz,Ftx,Fty,Ftz,Tx,Ty,Tz,area,line_length,n_caps,n_inside,n_line\n"
         );
         assert_eq!(
-            bridges_csv(&dry, Pendular::Toroidal),
+            bridges_csv(&dry, Pendular::Toroidal).unwrap(),
             "i,j,gap,isolated,model,theta_i,theta_j,r1,r2,volume,pendular\n"
         );
     }

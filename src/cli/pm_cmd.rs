@@ -13,7 +13,7 @@ use unsatdem::pore::{
     Access, FACES, FaceBoundary, Opening, PhaseImage, PmCurve, PmError, PmOptions, PmStep,
     drainage_curve, memory_estimate,
 };
-use unsatdem::table::{Plain, table_string};
+use unsatdem::table::{Plain, TableError, table_string};
 use unsatdem::units::{Angle, Length, Pressure, SurfaceTension};
 
 /// The options, boxed so that the command enum stays small.
@@ -212,9 +212,9 @@ fn sample_box(args: &PmArgs, packing: &Packing) -> Result<Aabb> {
     })
 }
 
-/// `--voxel`, or the default for the packing.
-fn voxel_size(args: &PmArgs, packing: &Packing) -> Result<f64> {
-    Ok(match &args.voxel {
+/// `--voxel`, or the default for the packing; refused when coarser than the spheres or the box.
+fn voxel_size(args: &PmArgs, packing: &Packing, bounds: &Aabb) -> Result<f64> {
+    let voxel = match &args.voxel {
         Some(text) => {
             let h = quantity::<Length>("--voxel", text, Length::si)?;
             if !(h.is_finite() && h > 0.0) {
@@ -223,7 +223,17 @@ fn voxel_size(args: &PmArgs, packing: &Packing) -> Result<f64> {
             h
         }
         None => PmOptions::default_voxel(packing),
-    })
+    };
+    // A voxel coarser than the spheres, or than the box, leaves no pore to drain: Sr would be NaN.
+    let d_min = 2.0 * packing.radii.iter().copied().fold(f64::INFINITY, f64::min);
+    let side = (bounds.hi - bounds.lo).min_element();
+    unsatdem::scenario::check_voxel("--voxel", voxel, d_min, Some(side)).map_err(|e| match e {
+        unsatdem::scenario::ScenarioError::Invalid { value, reason, .. } => {
+            bad("--voxel", &value, reason)
+        }
+        e => refuse(e),
+    })?;
+    Ok(voxel)
 }
 
 /// Refuse an output whose folder does not exist.
@@ -271,7 +281,7 @@ pub fn run(args: Args) -> Result<()> {
     let packing = read_packing(&args.packing)
         .map_err(|e| bad("--packing", &args.packing.display().to_string(), e))?;
     let bounds = sample_box(&args, &packing)?;
-    let voxel = voxel_size(&args, &packing)?;
+    let voxel = voxel_size(&args, &packing, &bounds)?;
     let suctions = parse_list::<Pressure>("--suctions", &args.suctions, Pressure::si)?;
     if let Some(s) = suctions.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
         return Err(bad(
@@ -338,7 +348,7 @@ pub fn run(args: Args) -> Result<()> {
             PmError::Invalid { .. } | PmError::TooLarge { .. } => refuse(e),
             e => anyhow::Error::new(e),
         })?;
-    write_atomic(&args.out, csv_table(&curve.steps).as_bytes())
+    write_atomic(&args.out, csv_table(&curve.steps)?.as_bytes())
         .with_context(|| format!("writing {}", args.out.display()))?;
     let json = summary_json(&args, &bounds, gamma, &opts, &curve);
     write_atomic(&json_path, serde_json::to_string_pretty(&json)?.as_bytes())
@@ -360,7 +370,7 @@ struct SwccRow {
 }
 
 /// The drainage table: one row per suction step, numbers as `Display` writes them.
-fn csv_table(steps: &[PmStep]) -> String {
+fn csv_table(steps: &[PmStep]) -> Result<String, TableError> {
     table_string(steps.iter().map(|st| SwccRow {
         suction_Pa: Plain(st.suction),
         Sr: Plain(st.sr),
@@ -479,14 +489,14 @@ mod tests {
             step(2500.5, 1.0 / 3.0, 3.25e-9, false),
         ];
         assert_eq!(
-            csv_table(&steps),
+            csv_table(&steps).unwrap(),
             "suction_Pa,Sr,interface_area_m2,interface_area_faces_m2,seconds,extrapolated\n\
              0,1,0,0,0.125,false\n\
              100000000000000000000,NaN,0.00001,0.00002,0.125,true\n\
              2500.5,0.3333333333333333,0.00000000325,0.0000000065,0.125,false\n"
         );
         assert_eq!(
-            csv_table(&[]),
+            csv_table(&[]).unwrap(),
             "suction_Pa,Sr,interface_area_m2,interface_area_faces_m2,seconds,extrapolated\n"
         );
     }

@@ -6,7 +6,7 @@ use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 use unsatdem::lab::{Run, RunError, StopAt, WithProgress};
 use unsatdem::output::run_dir::{RunDir, StartError, start_run};
-use unsatdem::scenario::Scenario;
+use unsatdem::scenario::{Scenario, ScenarioError};
 
 /// The embedded default of `unsatdem demo`: a preparation, then a desaturation test and a triaxial test
 /// that both branch from it (model.md §5.5), run in that order into sub-folders of the output folder.
@@ -41,6 +41,10 @@ pub struct RunArgs {
 pub struct ResumeArgs {
     /// Folder of an interrupted run.
     pub dir: PathBuf,
+    /// Take the edits of DIR/scenario.toml to the fields that do not change the results (output.vtk,
+    /// output.vtk_caps, output.vtk_every, output.checkpoint_every); any other edit is refused.
+    #[arg(long)]
+    pub accept_edit: bool,
     #[arg(long, hide = true)]
     pub abort_at_step: Option<u64>,
 }
@@ -59,15 +63,88 @@ pub struct DemoArgs {
 }
 
 pub fn check(a: CheckArgs) -> Result<()> {
-    let s = Scenario::load(&a.scenario).map_err(refuse)?;
+    let s = validated(&a.scenario)?;
     print!("{}", s.to_toml());
     Ok(())
 }
 
 pub fn run(a: RunArgs) -> Result<()> {
-    let s = Scenario::load(&a.scenario).map_err(refuse)?;
+    if a.out.exists() && !a.out.is_dir() {
+        return Err(refuse(format!(
+            "--out {}: is a file, not a folder",
+            a.out.display()
+        )));
+    }
+    let s = validated(&a.scenario)?;
     let base = a.scenario.parent().unwrap_or(Path::new("."));
     start(s, base, &a.out, a.force, a.abort_at_step)
+}
+
+/// The scenario of `file`, refused with every error it has: its values, its packing and the run it branches
+/// from (read relative to the file's folder), one line each.
+fn validated(file: &Path) -> Result<Scenario> {
+    let (s, mut errors) = Scenario::load_with_errors(file).map_err(refuse)?;
+    let origin = file.display().to_string();
+    let base = file.parent().unwrap_or(Path::new("."));
+    let mut found = unsatdem::lab::setup::sample_errors(&s, base);
+    if let Some(from) = &s.sample.from {
+        let reason = match RunDir::open(&base.join(from)).load() {
+            Ok(previous) if previous.finished => None,
+            Ok(_) => Some("that run has not finished".to_string()),
+            Err(e) => Some(format!("no finished run there: {e}")),
+        };
+        found.extend(reason.map(|reason| ScenarioError::Invalid {
+            origin: String::new(),
+            field: "sample.from".into(),
+            value: format!("{from:?}"),
+            reason,
+        }));
+    }
+    errors.extend(found.into_iter().map(|e| e.with_origin(&origin)));
+    ScenarioError::from_list(errors).map_err(refuse)?;
+    Ok(s)
+}
+
+/// Refuse to resume a run whose `scenario.toml` no longer describes its checkpoint, naming the fields
+/// that differ; with `--accept-edit`, take the edits of the fields that do not change the results.
+fn accept_edits(a: &ResumeArgs, run: &mut Run) -> Result<()> {
+    let file = a.dir.join("scenario.toml");
+    let origin = file.display().to_string();
+    let text = std::fs::read_to_string(&file)
+        .with_context(|| format!("reading {origin}"))
+        .map_err(|e| refuse(format!("{e:#}")))?;
+    let edited = Scenario::from_resolved(&text, &origin).map_err(refuse)?;
+    let diffs = run.scenario.differences(&edited);
+    if diffs.is_empty() {
+        return Ok(());
+    }
+    let list = |d: &[&unsatdem::scenario::Difference]| {
+        d.iter().map(|d| format!("\n  {d}")).collect::<String>()
+    };
+    let unsafe_edits: Vec<_> = diffs.iter().filter(|d| !d.is_safe()).collect();
+    if !a.accept_edit || !unsafe_edits.is_empty() {
+        let (shown, hint) = if a.accept_edit {
+            (
+                unsafe_edits,
+                "only output.vtk, output.vtk_caps, output.vtk_every and output.checkpoint_every may change on resume",
+            )
+        } else {
+            (
+                diffs.iter().collect(),
+                "restore the file, or use --accept-edit for the output settings (output.vtk, output.vtk_caps, output.vtk_every, output.checkpoint_every)",
+            )
+        };
+        return Err(refuse(format!(
+            "{origin} no longer matches the run's checkpoint (checkpoint → file):{}\n{hint}",
+            list(&shown)
+        )));
+    }
+    eprintln!(
+        "{origin}: taking the edited output settings:{}",
+        list(&diffs.iter().collect::<Vec<_>>())
+    );
+    run.scenario = edited;
+    Ok(())
 }
 
 pub fn demo(a: DemoArgs) -> Result<()> {
@@ -114,6 +191,7 @@ fn start(s: Scenario, base: &Path, out: &Path, force: bool, abort: Option<u64>) 
 pub fn resume(a: ResumeArgs) -> Result<()> {
     let dir = RunDir::open(&a.dir);
     let mut run = dir.load().map_err(refuse)?;
+    accept_edits(&a, &mut run)?;
     if run.finished {
         eprintln!("{}: the run has already finished", a.dir.display());
         return Ok(());

@@ -2,7 +2,7 @@
 //! and an optional `# box x0,y0,z0,x1,y1,z1` comment that records the sample walls.
 
 use super::{Aabb, Packing, pairs_within};
-use crate::table::{Exp, table_string};
+use crate::table::{Exp, TableError, table_string};
 use glam::DVec3;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -199,7 +199,7 @@ struct SphereRow {
 }
 
 /// Packing CSV text with full (round-trip) precision: `# ` comment lines, the box, the spheres.
-pub fn packing_csv_string(p: &Packing, comment: &str) -> String {
+pub fn packing_csv_string(p: &Packing, comment: &str) -> Result<String, TableError> {
     let mut s = String::with_capacity(p.len() * 96 + 128);
     for c in comment.lines() {
         let _ = writeln!(s, "# {c}");
@@ -218,13 +218,13 @@ pub fn packing_csv_string(p: &Packing, comment: &str) -> String {
             z: Exp(c.z),
             radius: Exp(r),
         },
-    )));
-    s
+    ))?);
+    Ok(s)
 }
 
 /// Write a packing atomically.
 pub fn write_packing(path: &Path, p: &Packing, comment: &str) -> std::io::Result<()> {
-    crate::atomic::write_atomic(path, packing_csv_string(p, comment).as_bytes())
+    crate::atomic::write_atomic(path, packing_csv_string(p, comment)?.as_bytes())
 }
 
 #[cfg(test)]
@@ -238,7 +238,7 @@ mod tests {
             radii: vec![1e-5 / 3.0, 7.1e-6],
             bounds: Some(Aabb::new(DVec3::ZERO, DVec3::splat(4.0))),
         };
-        let q = read_packing_str(&packing_csv_string(&p, "test")).unwrap();
+        let q = read_packing_str(&packing_csv_string(&p, "test").unwrap()).unwrap();
         assert_eq!(p, q);
     }
 
@@ -277,13 +277,13 @@ mod tests {
             bounds: Some(Aabb::new(DVec3::new(-1e-5, 0.0, 0.5), DVec3::splat(4.0))),
         };
         assert_eq!(
-            packing_csv_string(&p, "made by a test\nsecond line"),
+            packing_csv_string(&p, "made by a test\nsecond line").unwrap(),
             "# made by a test\n# second line\n# box -1e-5,0e0,5e-1,4e0,4e0,4e0\nx,y,z,radius\n\
              1e-1,3.333333333333333e-1,-2e-7,1e-5\n1e0,1e20,0e0,7.1e-6\n"
         );
         let bare = Packing { bounds: None, ..p };
         assert_eq!(
-            packing_csv_string(&bare, ""),
+            packing_csv_string(&bare, "").unwrap(),
             "x,y,z,radius\n1e-1,3.333333333333333e-1,-2e-7,1e-5\n1e0,1e20,0e0,7.1e-6\n"
         );
     }

@@ -9,7 +9,7 @@ use crate::geometry::{Aabb, Packing};
 use crate::pore::{Access, FaceBoundary, PmOptions, drainage_curve};
 use crate::scenario::PmWalls;
 use crate::snapshot::Snapshot;
-use crate::table::{Exp, table_string};
+use crate::table::{Exp, TableError, table_string};
 use serde::{Deserialize, Serialize};
 
 /// One equilibrated suction step of a desaturation test (`desaturation.csv`, model.md §5.3).
@@ -133,8 +133,8 @@ impl From<&DesatRow> for DesatLine {
     }
 }
 
-/// `desaturation.csv` text.
-pub fn desaturation_csv(rows: &[DesatRow]) -> String {
+/// `desaturation.csv` text; refused at a non-finite number.
+pub fn desaturation_csv(rows: &[DesatRow]) -> Result<String, TableError> {
     table_string(rows.iter().map(DesatLine::from))
 }
 

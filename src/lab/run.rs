@@ -41,6 +41,19 @@ pub enum RunError {
         /// The last step run.
         step: u64,
     },
+    /// A particle's state became NaN or infinite: the run stops there, before the state reaches a file.
+    #[error(
+        "step {step}: particle {particle} has a non-finite {what} (the run diverged: try a smaller \
+         dem.timestep_factor, more damping or a slower loading)"
+    )]
+    NonFinite {
+        /// The step at which it was found.
+        step: u64,
+        /// The first such particle (index in the run's particle order).
+        particle: usize,
+        /// Which quantity: `position`, `velocity`, `angular velocity` or `capillary force`.
+        what: &'static str,
+    },
     /// Any other failure, with its message.
     #[error("{0}")]
     Other(String),
@@ -180,7 +193,7 @@ mod scenario_as_toml {
 
     pub fn deserialize<'de, D: Deserializer<'de>>(de: D) -> Result<Scenario, D::Error> {
         let text = String::deserialize(de)?;
-        Scenario::from_toml(&text, "checkpoint").map_err(serde::de::Error::custom)
+        Scenario::from_resolved(&text, "checkpoint").map_err(serde::de::Error::custom)
     }
 }
 
@@ -218,6 +231,28 @@ pub struct Run {
 }
 
 impl Run {
+    /// Refuse a state with a non-finite particle (`RunError::NonFinite`), naming the first one; checked at
+    /// every series row, a pass over the particles every `series_every` steps.
+    pub fn check_finite(&self) -> Result<(), RunError> {
+        let p = &self.world.particles;
+        let fields: [(&'static str, &[glam::DVec3]); 4] = [
+            ("position", &p.pos),
+            ("velocity", &p.vel),
+            ("angular velocity", &p.omega),
+            ("capillary force", &p.ext_force),
+        ];
+        for (what, values) in fields {
+            if let Some(particle) = values.iter().position(|v| !v.is_finite()) {
+                return Err(RunError::NonFinite {
+                    step: self.world.step,
+                    particle,
+                    what,
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// A run of `scenario` from `world`.
     pub fn new(scenario: Scenario, world: World) -> Self {
         let coupling = Coupling::new(&scenario.capillary);

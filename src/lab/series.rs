@@ -2,7 +2,7 @@
 //! every protocol (empty where a column does not apply to the stage).
 
 use crate::scenario::StageKind;
-use crate::table::{Exp, table_string};
+use crate::table::{Exp, TableError, table_string};
 use serde::{Deserialize, Serialize};
 
 /// One row; `None` is written as an empty field.
@@ -149,7 +149,7 @@ impl<'a> From<&'a SeriesRow> for Line<'a> {
     }
 }
 
-/// The whole table as CSV text (full precision).
-pub fn series_csv(rows: &[SeriesRow]) -> String {
+/// The whole table as CSV text (full precision); refused at a non-finite number.
+pub fn series_csv(rows: &[SeriesRow]) -> Result<String, TableError> {
     table_string(rows.iter().map(Line::from))
 }

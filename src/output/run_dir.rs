@@ -54,7 +54,7 @@ impl RunDir {
     pub fn write_series(&self, run: &Run) -> std::io::Result<()> {
         write_atomic(
             &self.path.join("series.csv"),
-            series_csv(&run.series).as_bytes(),
+            series_csv(&run.series)?.as_bytes(),
         )
     }
 
@@ -159,7 +159,9 @@ impl RunIo for RunDir {
     fn desaturation(&mut self, run: &Run) -> Result<(), RunError> {
         write_atomic(
             &self.path.join("desaturation.csv"),
-            desaturation_csv(&run.desat_rows).as_bytes(),
+            desaturation_csv(&run.desat_rows)
+                .map_err(std::io::Error::from)?
+                .as_bytes(),
         )?;
         Ok(())
     }

@@ -161,6 +161,7 @@ impl Run {
 
     /// Add a row to the series and tell `io`.
     pub(crate) fn push_row(&mut self, row: SeriesRow, io: &mut dyn RunIo) -> Result<(), RunError> {
+        self.check_finite()?;
         self.series.push(row);
         io.series_row(self)
     }
