@@ -76,7 +76,7 @@ impl From<TableError> for io::Error {
     fn from(e: TableError) -> Self {
         match e {
             TableError::Io(e) => e,
-            e => io::Error::new(io::ErrorKind::InvalidData, e),
+            e => io::Error::new(io::ErrorKind::InvalidData, e.to_string()),
         }
     }
 }

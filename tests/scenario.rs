@@ -206,3 +206,67 @@ fn an_error_inside_a_stage_carries_its_field_path_as_a_field() {
     );
     assert!(err.to_string().contains("missing field `type`"), "{err}");
 }
+
+#[test]
+fn every_error_is_reported_once_each_with_its_origin() {
+    let err = parse(
+        "[sample]\ninitial_porosity = 2\n[dem]\nskin = -1\n[[stages]]\ntype = \"prepare\"\npressure = 0\n",
+    )
+    .unwrap_err();
+    let ScenarioError::Several { errors } = &err else {
+        panic!("expected several errors: {err}");
+    };
+    let fields: Vec<&str> = errors
+        .iter()
+        .map(|e| match e {
+            ScenarioError::Invalid { field, origin, .. } => {
+                assert_eq!(origin, "test.toml");
+                field.as_str()
+            }
+            e => panic!("{e}"),
+        })
+        .collect();
+    assert_eq!(
+        fields,
+        ["sample.initial_porosity", "dem.skin", "stages[0].pressure"]
+    );
+    assert_eq!(err.to_string().lines().count(), 3, "{err}");
+    // One error stays that error.
+    assert!(matches!(
+        parse("[dem]\nskin = -1\n").unwrap_err(),
+        ScenarioError::Invalid { .. }
+    ));
+}
+
+#[test]
+fn keys_that_override_each_other_conflict_only_when_both_are_written() {
+    let text = "[[stages]]\ntype = \"prepare\"\n[[stages]]\ntype = \"triaxial\"\nstrain_rate = \"0.01/s\"\n";
+    let s = parse(text).unwrap();
+    let both = format!("{text}strain_per_step = 2e-7\n");
+    let err = parse(&both).unwrap_err();
+    assert!(
+        matches!(&err, ScenarioError::Invalid { field, .. } if field == "stages[1].strain_per_step"),
+        "{err}"
+    );
+    // The resolved text reads back as a user's scenario (the overridden key is not written) and as a
+    // resolved one, to the same scenario.
+    let resolved = s.to_toml();
+    assert!(!resolved.contains("strain_per_step"), "{resolved}");
+    assert_eq!(parse(&resolved).unwrap(), s);
+    assert_eq!(Scenario::from_resolved(&resolved, "r").unwrap(), s);
+    // A resolved text that writes both keys (as this program did before) is accepted as resolved.
+    assert!(Scenario::from_resolved(&both, "r").is_ok());
+}
+
+#[test]
+fn differences_name_every_changed_field() {
+    let a = parse("[[stages]]\ntype = \"prepare\"\npressure = \"10 kPa\"\n").unwrap();
+    let b = parse("[output]\nvtk = false\n[[stages]]\ntype = \"prepare\"\npressure = \"20 kPa\"\n")
+        .unwrap();
+    let d = a.differences(&b);
+    let fields: Vec<&str> = d.iter().map(|d| d.field.as_str()).collect();
+    assert_eq!(fields, ["output.vtk", "stages[0].pressure"]);
+    assert!(d[0].is_safe() && !d[1].is_safe());
+    assert_eq!(d[1].to_string(), "`stages[0].pressure`: 10000.0 → 20000.0");
+    assert!(a.differences(&a).is_empty());
+}

@@ -4,14 +4,21 @@ use crate::input_error;
 use pyo3::prelude::*;
 use unsatdem::scenario::{Scenario, ScenarioError};
 
-/// The library's refusal as an `InputError` on the field it names.
-pub(crate) fn scenario_error(py: Python<'_>, e: ScenarioError) -> PyErr {
-    let field = match &e {
+/// The field an error names; of several errors, the first one's.
+fn error_field(e: &ScenarioError) -> Option<String> {
+    match e {
         ScenarioError::Field { field, .. } | ScenarioError::Invalid { field, .. } => {
             Some(field.clone())
         }
+        ScenarioError::Several { errors } => errors.first().and_then(error_field),
         _ => None,
-    };
+    }
+}
+
+/// The library's refusal as an `InputError` on the field it names (the first, when there are several;
+/// the message lists them all).
+pub(crate) fn scenario_error(py: Python<'_>, e: ScenarioError) -> PyErr {
+    let field = error_field(&e);
     input_error(py, field.as_deref(), e.to_string())
 }
 

@@ -102,7 +102,7 @@ struct Line<'a> {
     z: Exp,
     z_w: Exp,
     z_m: Option<Exp>,
-    ufr: Exp,
+    ufr: Option<Exp>,
     kinetic_energy: Exp,
     suction: Option<Exp>,
     axial_strain: Option<Exp>,
@@ -132,7 +132,8 @@ impl<'a> From<&'a SeriesRow> for Line<'a> {
             z: Exp(r.z),
             z_w: Exp(r.z_w),
             z_m: r.z_m.map(Exp),
-            ufr: Exp(r.ufr),
+            // Undefined (∞) while no contact carries a force: an empty cell, not `inf`.
+            ufr: r.ufr.is_finite().then_some(Exp(r.ufr)),
             kinetic_energy: Exp(r.kinetic_energy),
             suction: r.suction.map(Exp),
             axial_strain: r.axial_strain.map(Exp),

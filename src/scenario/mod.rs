@@ -140,9 +140,23 @@ impl Scenario {
         Self::from_toml(&text, &path.display().to_string())
     }
 
-    /// The fully resolved scenario as TOML (SI units, every default written out).
+    /// The fully resolved scenario as TOML (SI units, every default written out), except a key that another
+    /// key written overrides (model.md §5.5: `timestep_factor` beside `timestep`, …), so that the text reads
+    /// back as a user's scenario too.
     pub fn to_toml(&self) -> String {
-        toml::to_string(self).expect("a scenario always serialises")
+        let text = toml::to_string(self).expect("a scenario always serialises");
+        let overrides = self.dem.timestep.is_some()
+            || self.sample.packing.is_some()
+            || self.stages.iter().any(|st| match st {
+                Stage::Triaxial(t) => t.strain_rate.is_some(),
+                Stage::Prepare(p) => p.target_void_ratio.is_some(),
+                _ => false,
+            });
+        if overrides {
+            without_overridden(&text)
+        } else {
+            text
+        }
     }
 }
 
@@ -219,6 +233,37 @@ impl ScenarioError {
             other => other,
         }
     }
+}
+
+/// `text` (a serialised scenario: one `[section]` or `[[stages]]` header per table, one `key = value` per
+/// line) without the lines of the keys that a key of the same table overrides (`validate::CONFLICTS`).
+fn without_overridden(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut block: Vec<&str> = Vec::new();
+    let flush = |block: &mut Vec<&str>, out: &mut String| {
+        let header = block.first().copied().unwrap_or_default();
+        let section = header.trim_matches(|c| c == '[' || c == ']');
+        let has = |key: &str| block.iter().any(|l| l.starts_with(&format!("{key} = ")));
+        let dropped: Vec<&str> = validate::CONFLICTS
+            .iter()
+            .filter(|(sec, wins, _)| *sec == section && has(wins))
+            .map(|(_, _, loses)| *loses)
+            .collect();
+        for line in block.drain(..) {
+            if !dropped.iter().any(|k| line.starts_with(&format!("{k} = "))) {
+                out.push_str(line);
+                out.push('\n');
+            }
+        }
+    };
+    for line in text.lines() {
+        if line.starts_with('[') {
+            flush(&mut block, &mut out);
+        }
+        block.push(line);
+    }
+    flush(&mut block, &mut out);
+    out
 }
 
 /// The stage and the (field, message) of an error raised at `stages[k]` by a field inside that stage.

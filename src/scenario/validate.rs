@@ -262,7 +262,7 @@ pub fn check_voxel(field: &str, voxel: f64, d_min: f64, side: Option<f64>) -> Ch
 
 /// Keys a scenario may not give together, since one of them would be ignored: (section or stage, key that
 /// wins, key it overrides). Checked on the file as written, so that a default is no conflict.
-const CONFLICTS: [(&str, &str, &str); 6] = [
+pub(crate) const CONFLICTS: [(&str, &str, &str); 6] = [
     ("dem", "timestep", "timestep_factor"),
     ("sample", "packing", "n"),
     ("sample", "packing", "seed"),
