@@ -46,7 +46,9 @@ pub fn packing(data: &[u8]) {
         return;
     };
     if let Ok(p) = read_packing_str(text) {
-        let again: Packing = read_packing_str(&packing_csv_string(&p, "round trip"))
+        let text = packing_csv_string(&p, "round trip")
+            .unwrap_or_else(|e| panic!("a packing that reads does not write: {e}"));
+        let again: Packing = read_packing_str(&text)
             .unwrap_or_else(|e| panic!("a written packing does not read back: {e}"));
         assert_eq!(again, p, "a packing reads back as another packing");
     }

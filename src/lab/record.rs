@@ -11,7 +11,7 @@ use crate::pore::{
 };
 use crate::scenario::PmWalls;
 use crate::snapshot::Snapshot;
-use crate::table::{Exp, table_string};
+use crate::table::{Exp, TableError, table_string};
 use serde::{Deserialize, Serialize};
 
 /// One equilibrated suction step of a desaturation test (`desaturation.csv`, model.md §5.3).
@@ -166,8 +166,8 @@ impl From<&DesatRow> for DesatLine {
     }
 }
 
-/// `desaturation.csv` text.
-pub fn desaturation_csv(rows: &[DesatRow]) -> String {
+/// `desaturation.csv` text; refused at a non-finite number.
+pub fn desaturation_csv(rows: &[DesatRow]) -> Result<String, TableError> {
     table_string(rows.iter().map(DesatLine::from))
 }
 

@@ -2,7 +2,7 @@
 //! every protocol (empty where a column does not apply to the stage).
 
 use crate::scenario::StageKind;
-use crate::table::{Exp, table_string};
+use crate::table::{Exp, TableError, table_string};
 use serde::{Deserialize, Serialize};
 
 /// One row; `None` is written as an empty field.
@@ -102,7 +102,7 @@ struct Line<'a> {
     z: Exp,
     z_w: Exp,
     z_m: Option<Exp>,
-    ufr: Exp,
+    ufr: Option<Exp>,
     kinetic_energy: Exp,
     suction: Option<Exp>,
     axial_strain: Option<Exp>,
@@ -132,7 +132,8 @@ impl<'a> From<&'a SeriesRow> for Line<'a> {
             z: Exp(r.z),
             z_w: Exp(r.z_w),
             z_m: r.z_m.map(Exp),
-            ufr: Exp(r.ufr),
+            // Undefined (∞) while no contact carries a force: an empty cell, not `inf`.
+            ufr: r.ufr.is_finite().then_some(Exp(r.ufr)),
             kinetic_energy: Exp(r.kinetic_energy),
             suction: r.suction.map(Exp),
             axial_strain: r.axial_strain.map(Exp),
@@ -149,7 +150,7 @@ impl<'a> From<&'a SeriesRow> for Line<'a> {
     }
 }
 
-/// The whole table as CSV text (full precision).
-pub fn series_csv(rows: &[SeriesRow]) -> String {
+/// The whole table as CSV text (full precision); refused at a non-finite number.
+pub fn series_csv(rows: &[SeriesRow]) -> Result<String, TableError> {
     table_string(rows.iter().map(Line::from))
 }
