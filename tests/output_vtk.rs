@@ -7,7 +7,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use unsatdem::analysis::{AnalysisOptions, analyse};
 use unsatdem::output::snapshot_files::write_snapshot;
-use unsatdem::output::vtk::{CAP_ARRAYS, CONTACT_ARRAYS, CapMesh, PARTICLE_ARRAYS, read_pvd};
+use unsatdem::output::vtk::{
+    BRIDGE_ARRAYS, CAP_ARRAYS, CONTACT_ARRAYS, CapMesh, FIELD_ARRAYS, Liquid, PARTICLE_ARRAYS,
+    WALL_ARRAYS, cap_force, read_pvd,
+};
 use unsatdem::snapshot::Snapshot;
 
 /// A Python interpreter that imports `vtk`, or None (the test then says it is skipped; under CI it
@@ -53,8 +56,18 @@ def read(path):
                 "range": list(a.GetRange(-1 if a.GetNumberOfComponents() > 1 else 0)),
             }
         return out
+    def field(data):
+        out = {}
+        for k in range(data.GetNumberOfArrays()):
+            a = data.GetAbstractArray(k)
+            vals = [a.GetValue(i) for i in range(a.GetNumberOfValues())]
+            # JSON has no NaN: null stands for it.
+            out[a.GetName()] = [None if isinstance(v, float) and v != v else v for v in vals]
+        return out
     return {
         "errors": errors.n + r.GetErrorCode(),
+        "field": field(d.GetFieldData()),
+        "field_order": [d.GetFieldData().GetAbstractArray(k).GetName() for k in range(d.GetFieldData().GetNumberOfArrays())],
         "points": d.GetNumberOfPoints(),
         "bounds": list(d.GetBounds()),
         "verts": d.GetNumberOfVerts(),
@@ -72,8 +85,14 @@ for path in sys.argv[1:]:
         root = ET.parse(path).getroot()
         base = os.path.dirname(path)
         sets = root.find("Collection").findall("DataSet")
-        out[path] = {"datasets": [{"timestep": float(s.get("timestep")), "file": s.get("file"),
-                     "points": read(os.path.join(base, s.get("file")))["points"]} for s in sets]}
+        datasets = []
+        for s in sets:
+            d = read(os.path.join(base, s.get("file")))
+            datasets.append({"timestep": float(s.get("timestep")), "file": s.get("file"),
+                             "points": d["points"], "errors": d["errors"], "field": d["field"],
+                             "bounds": d["bounds"], "lines": d["lines"], "polys": d["polys"],
+                             "cell_arrays": d["cell_arrays"]})
+        out[path] = {"datasets": datasets}
     else:
         out[path] = read(path)
 print(json.dumps(out))
@@ -157,6 +176,10 @@ fn vtk_files_read_back_in_vtk() {
         dir.join("particles.pvd"),
         dir.join("contacts.pvd"),
         dir.join("caps.pvd"),
+        s0.join("walls.vtp"),
+        s0.join("bridges.vtp"),
+        dir.join("walls.pvd"),
+        dir.join("bridges.pvd"),
     ];
     let got = read_back(&py, &files);
     let key = |p: &Path| p.to_str().unwrap().to_string();
@@ -169,7 +192,8 @@ fn vtk_files_read_back_in_vtk() {
     assert_eq!(got[key(&files[3])]["points"], 0);
     assert_eq!(got[key(&files[3])]["errors"], 0);
 
-    for (pvd, points) in [(4usize, n), (5, n + nw)] {
+    check_walls_bridges_fields(&got, &files, &snap);
+    for (pvd, points) in [(4usize, n), (5, n + nw), (9, 8), (10, n)] {
         let sets = got[key(&files[pvd])]["datasets"]
             .as_array()
             .unwrap()
@@ -181,6 +205,112 @@ fn vtk_files_read_back_in_vtk() {
     let entries = read_pvd(&files[4]).unwrap();
     assert_eq!(entries[1].file, "snapshots/s1/particles.vtp");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// walls.vtp and bridges.vtp of the wetted lattice (files 7 and 8), and the field data of every file.
+fn check_walls_bridges_fields(got: &serde_json::Value, files: &[PathBuf], snap: &Snapshot) {
+    let at = |k: usize| &got[files[k].to_str().unwrap()];
+    check_walls(at(7), snap);
+    check_bridges(at(8), snap);
+    // Outside a run every file says when it was taken, with no stage and no shear.
+    for f in [0, 1, 2, 7, 8] {
+        check_fields(&at(f)["field"], snap, (-1, "none"), None);
+    }
+    for f in [2, 8] {
+        assert_eq!(
+            at(f)["field"]["model_legend"],
+            serde_json::json!([
+                "hemisphere",
+                "toroidal",
+                "ruptured",
+                "hemisphere_fallback",
+                "young_laplace",
+                "pendular_hemisphere"
+            ]),
+            "{}",
+            files[f].display()
+        );
+    }
+}
+
+/// The field data of a frame: its moment, stage and axial strain (None: NaN, read back as null).
+fn check_fields(
+    field: &serde_json::Value,
+    snap: &Snapshot,
+    stage: (i64, &str),
+    axial_strain: Option<f64>,
+) {
+    assert_eq!(field["step"][0], snap.step);
+    assert_eq!(field["time"][0].as_f64(), Some(snap.time));
+    assert_eq!(field["TimeValue"][0].as_f64(), Some(snap.time));
+    assert_eq!(field["suction"][0].as_f64(), Some(snap.suction));
+    assert_eq!(field["stage"][0], stage.0);
+    assert_eq!(field["stage_kind"][0], stage.1);
+    assert_eq!(field["axial_strain"][0].as_f64(), axial_strain);
+    for name in FIELD_ARRAYS {
+        assert_eq!(field[name].as_array().map(Vec::len), Some(1), "{name}");
+    }
+}
+
+/// walls.vtp: the box of the snapshot as six outward quads with their stresses.
+fn check_walls(w: &serde_json::Value, snap: &Snapshot) {
+    assert_eq!(w["errors"], 0);
+    assert_eq!(w["points"], 8);
+    assert_eq!(w["polys"], 6);
+    assert_eq!(names(&w["cell_order"]), WALL_ARRAYS);
+    let b = &snap.bounds;
+    let want = [b.lo.x, b.hi.x, b.lo.y, b.hi.y, b.lo.z, b.hi.z];
+    let got: Vec<f64> = w["bounds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(got, want);
+    let lo = snap
+        .wall_stress
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let hi = snap.wall_stress.iter().copied().fold(0.0, f64::max);
+    assert_eq!(range(w, "cell_arrays", "normal_stress"), (lo, hi));
+    assert_eq!(range(w, "cell_arrays", "wall"), (1.0, 6.0));
+    assert_eq!(w["cell_arrays"]["normal"]["components"], 3);
+}
+
+/// bridges.vtp: one line per bridge of the capillary result, the cap force of model.md §3.6.
+fn check_bridges(b: &serde_json::Value, snap: &Snapshot) {
+    let bridges = &snap.capillary.as_ref().unwrap().bridges;
+    assert_eq!(b["errors"], 0);
+    assert_eq!(b["points"], snap.positions.len());
+    assert_eq!(b["lines"], bridges.len());
+    assert_eq!(names(&b["cell_order"]), BRIDGE_ARRAYS);
+    assert_eq!(range(b, "cell_arrays", "model"), (0.0, 2.0));
+    assert_eq!(range(b, "cell_arrays", "isolated"), (0.0, 1.0));
+    assert_eq!(b["cell_arrays"]["force"]["components"], 3);
+    assert_eq!(b["cell_arrays"]["particles"]["components"], 2);
+    let water = Liquid {
+        surface_tension: 0.0728,
+        contact_angle: 0.0,
+    };
+    let f_max = bridges
+        .iter()
+        .filter(|b| b.model != unsatdem::capillary::BridgeModel::Ruptured)
+        .map(|b| cap_force(snap.radii[b.i as usize], b.theta_i, snap.suction, water))
+        .fold(0.0, f64::max);
+    let (lo, hi) = range(b, "cell_arrays", "force_magnitude");
+    assert_eq!(lo, 0.0, "the ruptured bridge carries no force");
+    assert!((hi - f_max).abs() <= 1e-15 * f_max, "{hi} vs {f_max}");
+    // The closed form at θ = 0, written out here: (π·R²·s + 2π·γ·R)·sin²δ at the widest cap (equal radii).
+    let delta = bridges
+        .iter()
+        .filter(|b| b.model != unsatdem::capillary::BridgeModel::Ruptured)
+        .map(|b| b.theta_i)
+        .fold(0.0, f64::max);
+    let r = snap.radii[0];
+    let pi = std::f64::consts::PI;
+    let closed = (pi * r * r * snap.suction + 2.0 * pi * 0.0728 * r) * delta.sin().powi(2);
+    assert!((hi - closed).abs() <= 1e-12 * closed, "{hi} vs {closed}");
 }
 
 /// particles.vtp of the wetted lattice, as the reader saw it: counts, arrays, bounds and value ranges.
@@ -332,4 +462,217 @@ fn collections_open_in_paraview_when_present() {
     assert_eq!(carr, cwant);
     assert!(got[files[2].to_str().unwrap()]["points"].as_u64().unwrap() > 0);
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A short wet shear whose frames span the preparation and the triaxial stage, with a checkpoint that a
+/// kill falls between.
+const FRAMES: &str = r#"
+name = "vtk frames"
+[sample]
+n = 150
+seed = 3
+initial_porosity = 0.8
+[capillary]
+update_interval = 500
+[pm]
+enabled = false
+[output]
+series_every = 250
+checkpoint_every = 1500
+vtk_every = 400
+[[stages]]
+type = "prepare"
+pressure = "10 kPa"
+ufr_tolerance = 2e-2
+[[stages]]
+type = "triaxial"
+sigma3 = "10 kPa"
+suction = "40 kPa"
+suction_path = "jump"
+strain_per_step = 5e-6
+target_axial_strain = 0.01
+snapshots = [0.01]
+ufr_tolerance = 2e-2
+"#;
+
+/// Every file under `dir` whose relative path passes `keep`, with its bytes, sorted by path.
+fn tree(dir: &Path, keep: &dyn Fn(&str) -> bool) -> Vec<(String, Vec<u8>)> {
+    fn walk(root: &Path, dir: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                walk(root, &p, out);
+            } else {
+                out.push(p.strip_prefix(root).unwrap().to_path_buf());
+            }
+        }
+    }
+    let mut paths = Vec::new();
+    walk(dir, dir, &mut paths);
+    let mut files: Vec<(String, Vec<u8>)> = paths
+        .into_iter()
+        .map(|p| p.to_string_lossy().into_owned())
+        .filter(|p| keep(p))
+        .map(|p| {
+            let bytes = std::fs::read(dir.join(&p)).unwrap();
+            (p, bytes)
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+/// The run of [`FRAMES`] into `root/<out>`: whether it succeeded, and its stderr.
+fn run_frames(root: &Path, out: &str, extra: &[&str]) -> (bool, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_unsatdem"))
+        .arg("run")
+        .arg(root.join("frames.toml"))
+        .arg("--out")
+        .arg(root.join(out))
+        .args(extra)
+        .output()
+        .unwrap();
+    (
+        o.status.success(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn is_vtk(p: &str) -> bool {
+    p.ends_with(".pvd") || p.ends_with(".vtp")
+}
+
+#[test]
+fn time_frames_of_a_run_form_one_series_and_survive_a_kill() {
+    let root = temp_dir("frames");
+    std::fs::write(root.join("frames.toml"), FRAMES).unwrap();
+    let (ok, err) = run_frames(&root, "whole", &[]);
+    assert!(ok, "{err}");
+    let whole = root.join("whole");
+    let frames: Vec<u64> = std::fs::read_dir(whole.join("frames"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().parse().unwrap())
+        .collect();
+    assert!(frames.len() >= 4, "{frames:?}");
+    assert!(frames.iter().all(|s| s % 400 == 0), "{frames:?}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(whole.join("summary.json")).unwrap()).unwrap();
+    let prepared = summary["stages"][0]["end_step"].as_u64().unwrap();
+    let end = summary["stages"][1]["end_step"].as_u64().unwrap();
+    let resolved = std::fs::read_to_string(whole.join("scenario.toml")).unwrap();
+    assert!(resolved.contains("vtk_every = 400"), "{resolved}");
+
+    // Killed mid-shear between two checkpoints and two frames: the resumed folder has the same frames,
+    // snapshots and collections, byte for byte.
+    let kill = prepared + (end - prepared) / 2 + 123;
+    let (ok, _) = run_frames(&root, "killed", &["--abort-at-step", &kill.to_string()]);
+    assert!(!ok, "not killed at step {kill}");
+    let resumed = Command::new(env!("CARGO_BIN_EXE_unsatdem"))
+        .arg("resume")
+        .arg(root.join("killed"))
+        .output()
+        .unwrap();
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    let (files, again) = (tree(&whole, &is_vtk), tree(&root.join("killed"), &is_vtk));
+    assert_eq!(
+        files.iter().map(|f| &f.0).collect::<Vec<_>>(),
+        again.iter().map(|f| &f.0).collect::<Vec<_>>()
+    );
+    for ((name, a), (_, b)) in files.iter().zip(&again) {
+        assert!(a == b, "{name} differs after resume");
+    }
+
+    let Some(py) = vtk_python() else {
+        eprintln!("VTK read-back of the frames SKIPPED: no Python with the `vtk` module");
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI must not skip this test"
+        );
+        return;
+    };
+    let pvds: Vec<PathBuf> = SERIES
+        .iter()
+        .map(|n| whole.join(format!("{n}.pvd")))
+        .collect();
+    let got = read_back(&py, &pvds);
+    let sets: Vec<Vec<serde_json::Value>> = pvds
+        .iter()
+        .map(|p| {
+            got[p.to_str().unwrap()]["datasets"]
+                .as_array()
+                .unwrap()
+                .clone()
+        })
+        .collect();
+    // The frames and the snapshot at the end of the shear, one dataset per time, in time order.
+    assert_eq!(sets[0].len(), frames.len() + 1);
+    assert_eq!(
+        sets[0].last().unwrap()["file"],
+        "snapshots/triax-01.00pct/particles.vtp"
+    );
+    check_frame_series(&sets, prepared);
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+/// The collections of a time-frame run.
+const SERIES: [&str; 4] = ["particles", "contacts", "walls", "bridges"];
+
+/// The datasets of the [`SERIES`] collections as the reader saw them: aligned in time, each naming its
+/// moment in its field data; walls closing in along the loading axis; bridges with forces under suction.
+fn check_frame_series(sets: &[Vec<serde_json::Value>], prepared: u64) {
+    for w in sets[0].windows(2) {
+        assert!(w[0]["timestep"].as_f64() < w[1]["timestep"].as_f64());
+    }
+    for (k, series) in sets.iter().enumerate() {
+        assert_eq!(series.len(), sets[0].len(), "{}", SERIES[k]);
+        for (d, p) in series.iter().zip(&sets[0]) {
+            assert_eq!(d["errors"], 0, "{}", d["file"]);
+            assert_eq!(d["timestep"], p["timestep"]);
+            let f = &d["field"];
+            assert_eq!(f["time"][0], p["timestep"], "{}", d["file"]);
+            let step = f["step"][0].as_u64().unwrap();
+            let stage = (f["stage"][0].as_i64(), f["stage_kind"][0].as_str().unwrap());
+            if step <= prepared {
+                assert_eq!(stage, (Some(0), "prepare"));
+                assert_eq!(f["suction"][0].as_f64(), Some(0.0));
+            } else {
+                assert_eq!(stage, (Some(1), "triaxial"));
+                assert_eq!(f["suction"][0].as_f64(), Some(40e3));
+            }
+            // NaN (null) outside the shear, including while the sample equilibrates at its suction.
+            if let Some(eps) = f["axial_strain"][0].as_f64() {
+                assert!(
+                    step > prepared && (0.0..=0.01 + 1e-12).contains(&eps),
+                    "{eps}"
+                );
+            }
+            if d["file"].as_str().unwrap().starts_with("frames/") {
+                assert_eq!(d["file"], format!("frames/{step:010}/{}.vtp", SERIES[k]));
+            }
+        }
+    }
+    // The walls close in as the shear goes: the last box is shorter along the loading axis (y, the
+    // default) than the first of the shear.
+    let shear: Vec<&serde_json::Value> = sets[2]
+        .iter()
+        .filter(|d| d["field"]["axial_strain"][0].is_number())
+        .collect();
+    assert!(shear.len() >= 2, "{} frames in the shear", shear.len());
+    let height =
+        |d: &serde_json::Value| d["bounds"][3].as_f64().unwrap() - d["bounds"][2].as_f64().unwrap();
+    assert!(height(shear.last().unwrap()) < height(shear[0]));
+    assert!(shear.iter().all(|d| d["polys"] == 6));
+    // Under suction the frames carry the bridges of the last capillary update, with their forces.
+    for d in sets[3].iter().filter(|d| d["field"]["stage"][0] == 1) {
+        assert!(d["lines"].as_u64().unwrap() > 0, "{}", d["file"]);
+        let hi = d["cell_arrays"]["force_magnitude"]["range"][1]
+            .as_f64()
+            .unwrap();
+        assert!(hi > 0.0 && hi < 1e-3, "{hi}");
+    }
 }

@@ -79,6 +79,16 @@ pub trait RunIo {
     ) -> Result<(), RunError> {
         Ok(())
     }
+    /// A time frame is due (`output.vtk_every`): write the state at this step, `axial_strain` that of a
+    /// triaxial shear.
+    fn frame(
+        &mut self,
+        _run: &Run,
+        _snap: &Snapshot,
+        _axial_strain: Option<f64>,
+    ) -> Result<(), RunError> {
+        Ok(())
+    }
     /// Called after every check of the stop criteria.
     fn progress(&mut self, _run: &Run) {}
     /// Called right after the DEM step `step`, before anything records it.
@@ -132,6 +142,14 @@ macro_rules! forward_writes {
             analysis: &Analysis,
         ) -> Result<(), RunError> {
             self.io.snapshot(run, label, snap, analysis)
+        }
+        fn frame(
+            &mut self,
+            run: &Run,
+            snap: &Snapshot,
+            axial_strain: Option<f64>,
+        ) -> Result<(), RunError> {
+            self.io.frame(run, snap, axial_strain)
         }
     };
 }
@@ -277,6 +295,7 @@ impl Run {
     pub fn run_to_end(&mut self, io: &mut dyn RunIo) -> Result<(), RunError> {
         let checkpoint_every = self.scenario.output.checkpoint_every;
         let check_every = self.scenario.dem.check_every;
+        let vtk_every = self.scenario.output.vtk_every;
         let started = std::time::Instant::now();
         let base_seconds = self.compute_seconds;
         // Compute time over all sittings, brought up to date before anything that records it.
@@ -287,8 +306,12 @@ impl Run {
                 Some(stage) => stage,
                 None => self.begin_stage()?,
             };
-            let flow = self.step(&mut stage, io);
+            let mut flow = self.step(&mut stage, io);
             let step = self.world.step;
+            // By the step number alone, so that a resumed run writes the frames of an uninterrupted one.
+            if vtk_every > 0 && step.is_multiple_of(vtk_every) && flow.is_ok() {
+                flow = self.frame(&stage, io).and(flow);
+            }
             match flow {
                 Ok(Flow::Continue) => self.active = Some(stage),
                 Ok(Flow::Done) => {
@@ -330,6 +353,13 @@ impl Run {
             .after_step(&mut self.world)
             .map_err(|e| RunError::Other(e.to_string()))?;
         stage.after_step(self, updated, io)
+    }
+
+    /// The time frame of this step, without analysis: the state seen from the stage, with the bridges of
+    /// the last capillary update (recomputed from its positions after a restart, as for a snapshot).
+    fn frame(&mut self, stage: &ActiveStage, io: &mut dyn RunIo) -> Result<(), RunError> {
+        let snap = self.snapshot(stage.frame(self))?;
+        io.frame(self, &snap, stage.axial_strain(self))
     }
 
     /// Whether the next step needs the monitors (a check, a series row, a possible capillary update).

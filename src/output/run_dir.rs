@@ -2,7 +2,8 @@
 //! `checkpoint.bin`, each written atomically as the run goes.
 
 use super::checkpoint::{CheckpointError, read_checkpoint, write_checkpoint};
-use super::snapshot_files::write_snapshot;
+use super::snapshot_files::{VtkFrame, write_frame, write_snapshot_frame};
+use super::vtk::{FrameInfo, Liquid};
 use crate::analysis::Analysis;
 use crate::atomic::write_atomic;
 use crate::geometry::{Aabb, Packing, write_packing};
@@ -172,12 +173,18 @@ impl RunIo for RunDir {
         analysis: &Analysis,
     ) -> Result<(), RunError> {
         if run.scenario.output.vtk {
-            write_snapshot(
+            // The protocol pushed the row of this step just before: a shear's axial strain is in it.
+            let strain = run
+                .series
+                .last()
+                .filter(|r| r.step == snap.step)
+                .and_then(|r| r.axial_strain);
+            write_snapshot_frame(
                 &self.path,
                 label,
                 snap,
                 analysis,
-                run.scenario.output.vtk_caps,
+                &vtk_frame(run, snap, strain),
             )?;
         } else {
             let dir = self.path.join("snapshots").join(label);
@@ -186,6 +193,37 @@ impl RunIo for RunDir {
             write_atomic(&dir.join("analysis.json"), text.as_bytes())?;
         }
         Ok(())
+    }
+
+    fn frame(
+        &mut self,
+        run: &Run,
+        snap: &Snapshot,
+        axial_strain: Option<f64>,
+    ) -> Result<(), RunError> {
+        write_frame(&self.path, snap, &vtk_frame(run, snap, axial_strain))?;
+        Ok(())
+    }
+}
+
+/// The VTK frame of `snap` in `run`: its moment in the current stage, the run's liquid and caps option.
+fn vtk_frame(run: &Run, snap: &Snapshot, axial_strain: Option<f64>) -> VtkFrame {
+    let o = &run.coupling.options;
+    VtkFrame {
+        info: FrameInfo {
+            stage: run
+                .scenario
+                .stages
+                .get(run.stage)
+                .map(|st| (run.stage, st.kind())),
+            axial_strain,
+            ..FrameInfo::of_snapshot(snap)
+        },
+        liquid: Liquid {
+            surface_tension: o.surface_tension,
+            contact_angle: o.contact_angle,
+        },
+        caps: run.scenario.output.vtk_caps,
     }
 }
 

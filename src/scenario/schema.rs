@@ -406,6 +406,14 @@ pub struct Output {
     pub vtk: bool,
     /// Include the wetted caps as surfaces in the VTK output.
     pub vtk_caps: bool,
+    /// Steps between VTK time frames (`DIR/frames/`, in the .pvd series); 0 = none, only snapshots.
+    /// Left out of the resolved scenario when 0, which then reads as before the key existed.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub vtk_every: u64,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 impl Default for Output {
@@ -415,6 +423,7 @@ impl Default for Output {
             checkpoint_every: 100_000,
             vtk: true,
             vtk_caps: false,
+            vtk_every: 0,
         }
     }
 }

@@ -117,6 +117,13 @@ impl Scenario {
                 "must be at least 1",
             ));
         }
+        if self.output.vtk_every > 0 && !self.output.vtk {
+            return Err(ScenarioError::invalid(
+                "output.vtk_every",
+                self.output.vtk_every,
+                "asks for VTK frames while output.vtk = false (set output.vtk = true or leave vtk_every out)",
+            ));
+        }
         Ok(())
     }
 

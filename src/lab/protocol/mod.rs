@@ -94,6 +94,15 @@ impl ActiveStage {
         }
     }
 
+    /// What a snapshot of the stage sees now: its loading axis and the reference of its displacements.
+    pub(crate) fn frame(&self, run: &Run) -> shared::Frame<'_> {
+        match self {
+            Self::Triaxial(t) => t.frame(run),
+            Self::Desaturation(d) => d.frame(run),
+            Self::Prepare(_) | Self::Consolidate(_) => shared::Frame::of_run(run),
+        }
+    }
+
     /// The axial strain of a triaxial test that is shearing (for progress displays).
     pub fn axial_strain(&self, run: &Run) -> Option<f64> {
         match self {

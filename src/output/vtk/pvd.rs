@@ -78,7 +78,9 @@ pub fn write_pvd(path: &Path, entries: &[PvdEntry]) -> io::Result<()> {
 }
 
 /// Add `file` at `timestep` to the collection at `path` (created if absent). An entry for the same file
-/// is replaced, so rewriting a snapshot after a restart does not duplicate it.
+/// is replaced, so rewriting a snapshot after a restart does not duplicate it, and the entries stay in
+/// time order (stable: equal times keep the order they came in), so that a resumed run, which rewrites the
+/// frames after its checkpoint, leaves the collection of an uninterrupted one.
 pub fn append_pvd(path: &Path, timestep: f64, file: &str) -> io::Result<()> {
     let mut entries = read_pvd(path)?;
     entries.retain(|e| e.file != file);
@@ -86,5 +88,6 @@ pub fn append_pvd(path: &Path, timestep: f64, file: &str) -> io::Result<()> {
         timestep,
         file: file.to_string(),
     });
+    entries.sort_by(|a, b| a.timestep.total_cmp(&b.timestep));
     write_pvd(path, &entries)
 }

@@ -16,6 +16,8 @@ pub enum Values {
     I32(Vec<i32>),
     /// Bytes (UInt8).
     U8(Vec<u8>),
+    /// Strings (VTK's String type: the bytes of each, each ended by a NUL).
+    Str(Vec<String>),
 }
 
 impl Values {
@@ -25,6 +27,7 @@ impl Values {
             Values::I64(_) => "Int64",
             Values::I32(_) => "Int32",
             Values::U8(_) => "UInt8",
+            Values::Str(_) => "String",
         }
     }
 
@@ -34,6 +37,7 @@ impl Values {
             Values::I64(v) => v.len(),
             Values::I32(v) => v.len(),
             Values::U8(v) => v.len(),
+            Values::Str(v) => v.len(),
         }
     }
 
@@ -43,6 +47,10 @@ impl Values {
             Values::I64(v) => v.iter().flat_map(|x| x.to_le_bytes()).collect(),
             Values::I32(v) => v.iter().flat_map(|x| x.to_le_bytes()).collect(),
             Values::U8(v) => v.clone(),
+            Values::Str(v) => v
+                .iter()
+                .flat_map(|s| s.bytes().chain(std::iter::once(0)))
+                .collect(),
         }
     }
 }
@@ -103,18 +111,36 @@ impl Array {
         }
     }
 
+    /// A scalar array of strings.
+    pub fn strings(name: &str, v: Vec<String>) -> Self {
+        Self {
+            name: name.into(),
+            components: 1,
+            values: Values::Str(v),
+        }
+    }
+
     fn write(&self, out: &mut String) {
+        self.write_tagged(out, false);
+    }
+
+    /// Field data arrays also state their tuple count: they belong to no points or cells that would give it.
+    fn write_tagged(&self, out: &mut String, with_tuples: bool) {
         let bytes = self.values.le_bytes();
         let mut block = Vec::with_capacity(8 + bytes.len());
         block.extend_from_slice(&(bytes.len() as u64).to_le_bytes());
         block.extend_from_slice(&bytes);
         let _ = write!(
             out,
-            "<DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"binary\">",
+            "<DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" ",
             self.values.type_name(),
             escape(&self.name),
             self.components
         );
+        if with_tuples {
+            let _ = write!(out, "NumberOfTuples=\"{}\" ", self.tuples());
+        }
+        out.push_str("format=\"binary\">");
         STANDARD.encode_string(&block, out);
         out.push_str("</DataArray>\n");
     }
@@ -166,6 +192,8 @@ pub struct PolyData {
     pub point_data: Vec<Array>,
     /// Arrays with one tuple per cell (verts, then lines, then polys).
     pub cell_data: Vec<Array>,
+    /// Arrays of the whole dataset (VTK FieldData: the step, time and stage of a run's frame).
+    pub field_data: Vec<Array>,
 }
 
 pub fn escape(s: &str) -> String {
@@ -192,6 +220,13 @@ impl PolyData {
         out.push_str(
             "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<PolyData>\n",
         );
+        if !self.field_data.is_empty() {
+            out.push_str("<FieldData>\n");
+            for a in &self.field_data {
+                a.write_tagged(&mut out, true);
+            }
+            out.push_str("</FieldData>\n");
+        }
         let _ = writeln!(
             out,
             "<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" NumberOfPolys=\"{}\">",
