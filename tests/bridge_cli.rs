@@ -215,3 +215,26 @@ fn bad_input_is_refused_with_exit_code_2_naming_the_flag() {
     assert!(!out.exists(), "nothing is written on refusal");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--out` and `--plot` create their folders, as `run --out` does.
+#[test]
+fn outputs_create_their_folders() {
+    let dir = scratch_dir("folders");
+    let _ = std::fs::remove_dir_all(dir.join("new"));
+    let (out, plot) = (dir.join("new/a/curves.csv"), dir.join("new/b/c/curves.png"));
+    let o = run(&[
+        "--radii",
+        "10um,10um",
+        "--suction",
+        "50kPa",
+        "--gaps",
+        "0:1um:3",
+        "--out",
+        out.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.is_file() && plot.is_file());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -371,3 +371,91 @@ fn capillary_bench_prints_the_json_it_promises() {
         assert!(t.is_finite() && t > 0.0);
     }
 }
+
+/// Every output file creates its folder (as `run --out` does); a folder that cannot be made is refused with
+/// exit code 2 naming the option, and nothing is written.
+#[test]
+fn outputs_create_their_folders() {
+    let dir = scratch_dir("folders");
+    let _ = std::fs::remove_dir_all(dir.join("a"));
+    let g = data("packing400.csv");
+    let (out, bridges, json) = (
+        dir.join("a/forces.csv"),
+        dir.join("a/b/bridges.csv"),
+        dir.join("a/c/d/summary.json"),
+    );
+    let o = run(&[
+        "--packing",
+        g.to_str().unwrap(),
+        "--suction",
+        "50kPa",
+        "--lattice",
+        "101",
+        "--out",
+        out.to_str().unwrap(),
+        "--bridges",
+        bridges.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.is_file() && bridges.is_file() && json.is_file());
+
+    // Under a file: refused before any work.
+    let blocked = out.join("x/forces.csv");
+    let o = run(&[
+        "--packing",
+        g.to_str().unwrap(),
+        "--suction",
+        "50kPa",
+        "--out",
+        blocked.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--out") && err.contains("not a directory"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `bench --box` takes the box as `pm --box` does: six lengths with units or bare metres, one comma list;
+/// anything else is refused with exit code 2 naming `--box`.
+#[test]
+fn bench_box_has_the_form_of_pm_box() {
+    let packing = data("packing400.csv");
+    let bench = |form: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_unsatdem"))
+            .args(["bench", "--packing"])
+            .arg(&packing)
+            .arg("--box")
+            .args(form)
+            .args(["--steps", "3", "--settle", "0", "--threads", "1", "--json"])
+            .output()
+            .expect("the binary runs")
+    };
+    for form in [
+        &["-20um,-20um,-20um,192um,192um,192um"][..],
+        &["-2e-5,-2e-5,-2e-5,1.92e-4,1.92e-4,1.92e-4"],
+    ] {
+        let o = bench(form);
+        assert!(
+            o.status.success(),
+            "{form:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON on stdout");
+        assert_eq!(v[0]["particles"], 404, "{form:?}");
+    }
+    for form in [
+        &["0,0,0,1um,1um"][..],
+        &["0,0,0,192um,-1um,192um"],
+        &["0,0,0,192 furlongs,192um,192um"],
+    ] {
+        let o = bench(form);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{form:?}: {err}");
+        assert!(err.contains("--box"), "{form:?}: {err}");
+    }
+}

@@ -282,6 +282,35 @@ fn cli_report_writes_the_page_and_refuses_bad_input() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("not a folder"));
 
+    // A folder that is neither a run nor a campaign is refused, saying what was looked for, and nothing
+    // is written into it.
+    let foreign = dir.join("holiday-photos");
+    std::fs::create_dir_all(&foreign).unwrap();
+    std::fs::write(foreign.join("notes.txt"), "not a run").unwrap();
+    let out = Command::new(exe)
+        .arg("report")
+        .arg(&foreign)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("not a run or campaign folder")
+            && err.contains("summary.json")
+            && err.contains("campaign.csv"),
+        "{err}"
+    );
+    let left: Vec<_> = std::fs::read_dir(&foreign).unwrap().flatten().collect();
+    assert_eq!(left.len(), 1, "report wrote into a foreign folder");
+    // One analysed snapshot is enough to be a run folder.
+    std::fs::create_dir_all(foreign.join("snapshots/s")).unwrap();
+    std::fs::write(foreign.join("snapshots/s/notes.txt"), "").unwrap();
+    assert!(matches!(
+        unsatdem::output::report::build_report(&foreign),
+        Err(unsatdem::output::report::ReportError::NotARun(_))
+    ));
+    std::fs::remove_dir_all(&foreign).unwrap();
+
     let mut bad = series_csv(10e3, 30e3);
     bad = bad.replacen(",0.7,0.4,", ",seven,0.4,", 1);
     std::fs::write(dir.join("series.csv"), bad).unwrap();

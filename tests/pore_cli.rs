@@ -77,7 +77,11 @@ fn bad_values_are_refused_with_exit_code_2() {
         (base(&[("--vti", "30kPa")]), "--vti"),
         (base(&[("--max-memory", "1kB")]), "GB"),
         (base(&[("--packing", "/nonexistent/p.csv")]), "--packing"),
-        (base(&[("--out", "/nonexistent/dir/s.csv")]), "--out"),
+        // A folder that cannot be made: its parent is a file.
+        (
+            base(&[("--out", &format!("{packing}/dir/s.csv"))]),
+            "not a directory",
+        ),
     ];
     for (args, needle) in cases {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
@@ -143,5 +147,63 @@ fn writes_table_summary_and_images() {
     let cells = &vti[start + 8..start + 8 + n as usize];
     assert!(cells.iter().all(|&c| c <= 2));
     assert!(cells.contains(&0) && cells.contains(&1) && cells.contains(&2));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `--box` takes six lengths with units or bare metres as one comma list (the form `bench --box` takes
+/// too), and `--out` creates its folder as `run --out` does.
+#[test]
+fn box_has_one_form_and_out_creates_its_folder() {
+    let dir = tmp("forms");
+    let _ = std::fs::remove_dir_all(dir.join("new"));
+    let mut boxes = Vec::new();
+    for (k, form) in [
+        vec![BOX.to_string()],
+        vec!["0,0,0,1.04e-4,8.8e-5,9.2e-5".to_string()],
+        vec!["0m,0um,0,104um,88um,92um".to_string()],
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let out = dir.join(format!("new/{k}/deeper/swcc.csv"));
+        let mut args = vec![
+            "--packing".to_string(),
+            data("cluster22.csv"),
+            "--box".into(),
+        ];
+        args.extend(form);
+        args.extend(
+            [
+                "--voxel",
+                "2um",
+                "--suctions",
+                "10kPa,20kPa",
+                "--out",
+                out.to_str().unwrap(),
+            ]
+            .map(String::from),
+        );
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = pm(&args);
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(out.is_file());
+        let json: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.with_extension("json")).unwrap()).unwrap();
+        boxes.push(json["box_m"].clone());
+    }
+    // The same box in every form (to rounding: 104um and 1.04e-4 need not be the same double).
+    for b in &boxes {
+        let corners: Vec<f64> = [&b[0], &b[1]]
+            .iter()
+            .flat_map(|c| c.as_array().unwrap().iter().map(|v| v.as_f64().unwrap()))
+            .collect();
+        for (got, want) in corners.iter().zip([0.0, 0.0, 0.0, 104e-6, 88e-6, 92e-6]) {
+            assert!((got - want).abs() <= 1e-18, "{boxes:?}");
+        }
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }

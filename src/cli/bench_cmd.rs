@@ -31,9 +31,10 @@ pub struct Args {
     /// Packing CSV (x,y,z,radius); default: a dense 10,000-sphere silt packing, generated once and cached.
     #[arg(long)]
     pub packing: Option<PathBuf>,
-    /// Walls x0,y0,z0,x1,y1,z1 (m) when the packing file has no `# box` line.
-    #[arg(long, value_delimiter = ',', num_args = 6)]
-    pub r#box: Option<Vec<f64>>,
+    /// Walls x0,y0,z0,x1,y1,z1 when the packing file has no `# box` line: six lengths with units or bare
+    /// metres, one comma list, as `pm --box`.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub r#box: Option<Vec<String>>,
     /// Timed steps.
     #[arg(long)]
     pub steps: Option<u64>,
@@ -191,7 +192,7 @@ fn capillary(a: &Args, threads: Option<usize>) -> Result<()> {
 /// The sample walls: `--box`, the packing's `# box` line, or the peers preset's box.
 fn walls_box(a: &Args, packing: &Packing) -> Result<Aabb> {
     let bounds = match (&a.r#box, packing.bounds) {
-        (Some(b), _) => Aabb::new(DVec3::new(b[0], b[1], b[2]), DVec3::new(b[3], b[4], b[5])),
+        (Some(b), _) => super::pm_cmd::box_arg("--box", b)?,
         (None, Some(b)) => b,
         (None, None) if a.peers => Aabb::new(DVec3::ZERO, DVec3::splat(peers::BOX)),
         (None, None) => {

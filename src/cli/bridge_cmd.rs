@@ -2,7 +2,9 @@
 //! at every gap the two spheres go through `CapillaryModel::compute` as a packing of two, for each pendular
 //! model and contact angle asked for, and the forces, filling angles and liquid volume are tabulated.
 
-use super::capillary_cmd::{IntegrationArg, NoRootArg, check_output, contact_angle, quantity};
+use super::capillary_cmd::{
+    IntegrationArg, NoRootArg, check_output, contact_angle, create_output_folder, quantity,
+};
 use super::refuse;
 use anyhow::Context;
 use glam::DVec3;
@@ -260,6 +262,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         }
     }
     let n_rows = rows.len();
+    create_output_folder("--out", &a.out)?;
+    if let Some(p) = &a.plot {
+        create_output_folder("--plot", p)?;
+    }
     unsatdem::atomic::write_atomic(&a.out, table_string(rows).as_bytes())
         .with_context(|| format!("writing {}", a.out.display()))?;
     if let Some(p) = &a.plot {

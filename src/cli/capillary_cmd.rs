@@ -166,19 +166,41 @@ fn options(a: &Args) -> anyhow::Result<CapillaryOptions> {
     })
 }
 
-pub(crate) fn check_output(flag: &str, path: &Path) -> anyhow::Result<()> {
-    let dir = match path.parent() {
+/// The folder an output file goes into ("." for a bare name).
+fn output_folder(path: &Path) -> &Path {
+    match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
-    };
-    if !dir.is_dir() {
-        return Err(refuse(format!(
-            "{flag} {}: directory {} does not exist",
+    }
+}
+
+/// Refuse an output file whose folder cannot be made: its nearest existing ancestor must be a folder
+/// (the folder itself is created by [`create_output_folder`] just before writing, as `run --out` does).
+pub(crate) fn check_output(flag: &str, path: &Path) -> anyhow::Result<()> {
+    let dir = output_folder(path);
+    let existing = dir
+        .ancestors()
+        .find(|d| d.exists() || d.as_os_str().is_empty());
+    match existing {
+        Some(d) if !d.as_os_str().is_empty() && !d.is_dir() => Err(refuse(format!(
+            "{flag} {}: {} is not a directory",
+            path.display(),
+            d.display()
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// Create the folder of an output file and its parents, if absent.
+pub(crate) fn create_output_folder(flag: &str, path: &Path) -> anyhow::Result<()> {
+    let dir = output_folder(path);
+    std::fs::create_dir_all(dir).map_err(|e| {
+        refuse(format!(
+            "{flag} {}: cannot create its folder {}: {e}",
             path.display(),
             dir.display()
-        )));
-    }
-    Ok(())
+        ))
+    })
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -200,6 +222,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .compute(&packing.centres, &packing.radii, suction)
         .map_err(refuse)?;
 
+    create_output_folder("--out", &a.out)?;
+    a.bridges
+        .iter()
+        .try_for_each(|b| create_output_folder("--bridges", b))?;
+    a.json
+        .iter()
+        .try_for_each(|j| create_output_folder("--json", j))?;
     unsatdem::atomic::write_atomic(&a.out, forces_csv(&res).as_bytes())
         .with_context(|| format!("writing {}", a.out.display()))?;
     if let Some(b) = &a.bridges {

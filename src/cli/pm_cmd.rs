@@ -1,6 +1,7 @@
 //! `unsatdem pm`: the pore-morphology drainage curve of a packing (model.md §4), written as a CSV table and a
 //! JSON summary with the van Genuchten fit; optional VTK images of the phases.
 
+use super::capillary_cmd::{check_output, create_output_folder};
 use super::refuse;
 use anyhow::{Context, Result};
 use glam::DVec3;
@@ -28,9 +29,10 @@ pub struct PmArgs {
     /// Packing CSV (x,y,z,radius in m).
     #[arg(long)]
     packing: PathBuf,
-    /// Sample box x0,y0,z0,x1,y1,z1 (lengths; default: the packing's `# box` line).
-    #[arg(long = "box", allow_hyphen_values = true)]
-    bounds: Option<String>,
+    /// Sample box x0,y0,z0,x1,y1,z1: six lengths with units or bare metres, one comma list (as
+    /// `bench --box`); default: the packing's `# box` line.
+    #[arg(long = "box", value_delimiter = ',', allow_hyphen_values = true)]
+    bounds: Option<Vec<String>>,
     /// Voxel size (default R_min/6), e.g. `1um`.
     #[arg(long, allow_hyphen_values = true)]
     voxel: Option<String>,
@@ -188,28 +190,36 @@ fn phase_image_path(out: &Path, suction: f64) -> PathBuf {
     out.with_file_name(format!("{stem}_phase_{suction}Pa.vti"))
 }
 
+/// A box argument `x0,y0,z0,x1,y1,z1` (`pm --box`, `bench --box`): six lengths, each with a unit or a bare
+/// number in metres, as one comma list (clap splits it at the commas).
+pub(crate) fn box_arg(flag: &str, values: &[String]) -> Result<Aabb> {
+    let text = values.join(",");
+    if values.len() != 6 {
+        return Err(bad(flag, &text, "expected six lengths x0,y0,z0,x1,y1,z1"));
+    }
+    let v = values
+        .iter()
+        .map(|p| quantity::<Length>(flag, p, Length::si).map_err(|e| bad(flag, &text, e)))
+        .collect::<Result<Vec<f64>>>()?;
+    let b = Aabb::new(DVec3::new(v[0], v[1], v[2]), DVec3::new(v[3], v[4], v[5]));
+    if !(b.lo.is_finite() && b.hi.is_finite() && b.is_valid()) {
+        return Err(bad(flag, &text, "needs x0 < x1, y0 < y1, z0 < z1"));
+    }
+    Ok(b)
+}
+
 /// `--box`, or the packing's `# box` line.
 fn sample_box(args: &PmArgs, packing: &Packing) -> Result<Aabb> {
-    Ok(match &args.bounds {
-        Some(text) => {
-            let v = parse_list::<Length>("--box", text, Length::si)?;
-            if v.len() != 6 {
-                return Err(bad("--box", text, "expected six lengths x0,y0,z0,x1,y1,z1"));
-            }
-            let b = Aabb::new(DVec3::new(v[0], v[1], v[2]), DVec3::new(v[3], v[4], v[5]));
-            if !(b.lo.is_finite() && b.hi.is_finite() && b.is_valid()) {
-                return Err(bad("--box", text, "needs x0 < x1, y0 < y1, z0 < z1"));
-            }
-            b
-        }
+    match &args.bounds {
+        Some(values) => box_arg("--box", values),
         None => packing.bounds.ok_or_else(|| {
             bad(
                 "--box",
                 "(missing)",
                 "the packing has no `# box` line; give --box",
             )
-        })?,
-    })
+        }),
+    }
 }
 
 /// `--voxel`, or the default for the packing.
@@ -226,22 +236,9 @@ fn voxel_size(args: &PmArgs, packing: &Packing) -> Result<f64> {
     })
 }
 
-/// Refuse an output whose folder does not exist.
-fn check_folders(paths: &[&PathBuf]) -> Result<()> {
-    for p in paths {
-        let dir = p
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        if !dir.is_dir() {
-            return Err(bad(
-                "--out",
-                &p.display().to_string(),
-                "its folder does not exist",
-            ));
-        }
-    }
-    Ok(())
+/// Refuse an output whose folder cannot be made.
+fn check_folders(paths: &[(&str, &PathBuf)]) -> Result<()> {
+    paths.iter().try_for_each(|(flag, p)| check_output(flag, p))
 }
 
 /// `--vti`: the phase images to write, at suctions among `--suctions`.
@@ -307,7 +304,7 @@ pub fn run(args: Args) -> Result<()> {
         .json
         .clone()
         .unwrap_or_else(|| args.out.with_extension("json"));
-    check_folders(&[&args.out, &json_path])?;
+    check_folders(&[("--out", &args.out), ("--json", &json_path)])?;
     let images = phase_images(&args, &suctions)?;
     let limit = match &args.max_memory {
         Some(t) => Some(parse_bytes(t)?),
@@ -333,6 +330,8 @@ pub fn run(args: Args) -> Result<()> {
         est.bytes as f64 / 1e9,
         rayon::current_num_threads()
     );
+    create_output_folder("--out", &args.out)?;
+    create_output_folder("--json", &json_path)?;
     let curve =
         drainage_curve(&packing, &bounds, &suctions, gamma, &opts).map_err(|e| match e {
             PmError::Invalid { .. } | PmError::TooLarge { .. } => refuse(e),

@@ -21,6 +21,13 @@ pub enum ReportError {
     /// The path given is not a folder.
     #[error("{0}: not a folder")]
     NotAFolder(PathBuf),
+    /// The folder holds none of the files a run or a campaign writes.
+    #[error(
+        "{}: not a run or campaign folder (looked for {}; none is there)",
+        .0.display(),
+        FOLDER_MARKS.join(", ")
+    )]
+    NotARun(PathBuf),
     /// A file of the folder does not parse.
     #[error("{file}: {reason}")]
     Parse {
@@ -45,7 +52,10 @@ pub enum ReportError {
 impl ReportError {
     /// True when the folder's content is at fault (bad input), not the machine.
     pub fn is_input_error(&self) -> bool {
-        matches!(self, ReportError::NotAFolder(_) | ReportError::Parse { .. })
+        matches!(
+            self,
+            ReportError::NotAFolder(_) | ReportError::NotARun(_) | ReportError::Parse { .. }
+        )
     }
 }
 
@@ -86,10 +96,43 @@ fn section(out: &mut String, id: &str, title: &str, body: &str) {
     let _ = write!(out, "<h2 id=\"{id}\">{}</h2>\n{body}", escape(title));
 }
 
+/// What makes a folder a run's or a campaign's: any one of these (`snapshots/` counts with an analysis in it).
+pub const FOLDER_MARKS: [&str; 9] = [
+    "summary.json",
+    "series.csv",
+    "desaturation.csv",
+    "scenario.toml",
+    "checkpoint.bin",
+    "snapshots/*/analysis.json",
+    "campaign.csv",
+    "campaign.toml",
+    "plan.json",
+];
+
+/// Whether `dir` holds one of [`FOLDER_MARKS`].
+fn is_run_or_campaign(dir: &Path) -> bool {
+    let snapshot = || {
+        std::fs::read_dir(dir.join("snapshots")).is_ok_and(|entries| {
+            entries
+                .flatten()
+                .any(|e| e.path().join("analysis.json").is_file())
+        })
+    };
+    FOLDER_MARKS
+        .iter()
+        .filter(|m| !m.contains('*'))
+        .any(|m| dir.join(m).is_file())
+        || snapshot()
+}
+
 /// Build the report of `dir` and write its figures to `dir/plots/`; the page is returned, not written.
+/// A folder that holds none of the files of a run or a campaign is refused (nothing written).
 pub fn build_report(dir: &Path) -> Result<Report, ReportError> {
     if !dir.is_dir() {
         return Err(ReportError::NotAFolder(dir.to_path_buf()));
+    }
+    if !is_run_or_campaign(dir) {
+        return Err(ReportError::NotARun(dir.to_path_buf()));
     }
     let summary = read_summary(dir)?;
     let mut figures = Vec::new();
