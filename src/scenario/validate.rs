@@ -136,6 +136,13 @@ impl Scenario {
             "output.series_every",
             self.output.series_every,
         ));
+        if self.output.vtk_every > 0 && !self.output.vtk {
+            f.add(Err(ScenarioError::invalid(
+                "output.vtk_every",
+                self.output.vtk_every,
+                "asks for VTK frames while output.vtk = false (set output.vtk = true or leave vtk_every out)",
+            )));
+        }
     }
 
     fn validate_dem(&self, f: &mut Found) {
