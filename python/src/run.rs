@@ -200,7 +200,7 @@ pub fn resume(
 ) -> PyResult<bool> {
     let dir = RunDir::open(&out);
     let mut run = py
-        .detach(|| dir.load())
+        .detach(|| dir.resume())
         .map_err(|e| input_error(py, Some("out"), e.to_string()))?;
     if run.finished {
         return Ok(true);

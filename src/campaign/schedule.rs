@@ -201,7 +201,7 @@ fn run_job(
     };
     // A record exists only when resuming (above).
     let resumed = match &previous {
-        Some(_) if dir.join(CHECKPOINT).is_file() => match RunDir::open(&dir).load() {
+        Some(_) if dir.join(CHECKPOINT).is_file() => match RunDir::open(&dir).resume() {
             Ok(run) if run.scenario.to_toml() == job.toml => Some(run),
             _ => None,
         },

@@ -1,7 +1,11 @@
 //! The folder of a run: `scenario.toml` (resolved), `series.csv`, `summary.json`, `packing.csv` and
-//! `checkpoint.bin`, each written atomically as the run goes.
+//! `checkpoint.bin`, each written atomically as the run goes, except the live tables (`series.csv`,
+//! `desaturation.csv`): those are appended row by row, and every checkpoint records the byte length of each,
+//! to which a resume truncates it.
 
-use super::checkpoint::{CheckpointError, read_checkpoint, write_checkpoint};
+use super::checkpoint::{
+    CheckpointError, Covered, read_checkpoint, read_checkpoint_covering, write_checkpoint_covering,
+};
 use super::snapshot_files::write_snapshot;
 use crate::analysis::Analysis;
 use crate::atomic::write_atomic;
@@ -13,10 +17,15 @@ use crate::lab::setup::initial_world;
 use crate::scenario::Scenario;
 use crate::snapshot::Snapshot;
 use serde_json::{Value, json};
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 /// The checkpoint's file name in a run folder.
 pub const CHECKPOINT: &str = "checkpoint.bin";
+/// The time series, appended row by row.
+pub const SERIES: &str = "series.csv";
+/// The desaturation test's rows, appended one per equilibrated suction step.
+pub const DESATURATION: &str = "desaturation.csv";
 
 /// Writes a run's files into its folder.
 pub struct RunDir {
@@ -50,12 +59,128 @@ impl RunDir {
         read_checkpoint(&self.path.join(CHECKPOINT))
     }
 
+    /// The run as its last checkpoint left it, to go on with it in this folder: each live table is cut back
+    /// to the length the checkpoint covers (rows written after it would be written again), or rewritten from
+    /// the checkpoint's rows where it is shorter or missing, so the resumed files are bitwise those of an
+    /// uninterrupted run.
+    pub fn resume(&self) -> Result<Run, CheckpointError> {
+        let path = self.path.join(CHECKPOINT);
+        let (run, covered) = read_checkpoint_covering::<Run>(&path)?;
+        let io = |source| CheckpointError::Io {
+            path: path.display().to_string(),
+            source,
+        };
+        for c in &covered {
+            match c.name.as_str() {
+                SERIES => self.cut_back(SERIES, c.len, || series_csv(&run.series)),
+                DESATURATION => {
+                    self.cut_back(DESATURATION, c.len, || desaturation_csv(&run.desat_rows))
+                }
+                _ => Ok(()),
+            }
+            .map_err(io)?;
+        }
+        Ok(run)
+    }
+
+    /// Truncate table `name` to `len` bytes, or write it whole from `table` if it holds fewer.
+    fn cut_back(
+        &self,
+        name: &str,
+        len: u64,
+        table: impl FnOnce() -> String,
+    ) -> std::io::Result<()> {
+        let file = self.path.join(name);
+        if len == 0 {
+            // The checkpoint came before the table's first row: that row creates it again.
+            return match std::fs::remove_file(&file) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(e),
+                _ => Ok(()),
+            };
+        }
+        let on_disk = std::fs::metadata(&file).map_or(0, |m| m.len());
+        if on_disk > len {
+            return std::fs::OpenOptions::new()
+                .write(true)
+                .open(&file)?
+                .set_len(len);
+        }
+        if on_disk == len {
+            return Ok(());
+        }
+        let text = table();
+        tracing::warn!(
+            "{}: {on_disk} bytes where the checkpoint covers {len}; rewritten from the checkpoint's rows ({} bytes)",
+            file.display(),
+            text.len()
+        );
+        write_atomic(&file, text.as_bytes())
+    }
+
     /// Write series.csv, every row recorded so far.
     pub fn write_series(&self, run: &Run) -> std::io::Result<()> {
-        write_atomic(
-            &self.path.join("series.csv"),
-            series_csv(&run.series).as_bytes(),
-        )
+        write_atomic(&self.path.join(SERIES), series_csv(&run.series).as_bytes())
+    }
+
+    /// Append the newest of `rows`' lines (`table` formats rows with their header) to table `name`: the
+    /// first row (re)creates the file with its header, so an earlier run's table is never continued; a
+    /// missing file is written whole.
+    fn append_row<R>(
+        &self,
+        name: &str,
+        rows: &[R],
+        table: fn(&[R]) -> String,
+    ) -> std::io::Result<()> {
+        let file = self.path.join(name);
+        let Some(last) = rows.last() else {
+            return Ok(());
+        };
+        if rows.len() == 1 || !file.exists() {
+            return write_atomic(&file, table(rows).as_bytes());
+        }
+        let text = table(std::slice::from_ref(last));
+        // The header is one line (no column name holds a line break).
+        let line = text.split_once('\n').map_or("", |(_, rest)| rest);
+        let mut f = std::fs::OpenOptions::new().append(true).open(&file)?;
+        // One write per row: a process killed mid-row leaves at most a partial last line, past the length
+        // the checkpoint covers.
+        f.write_all(line.as_bytes())?;
+        f.flush()
+    }
+
+    /// Make table `name` hold exactly `table` (its rows so far) if its length says otherwise, and return its
+    /// length; a table without rows that `always` is false for is left absent (length 0).
+    fn settle(&self, name: &str, table: String, always: bool) -> std::io::Result<u64> {
+        let file = self.path.join(name);
+        let on_disk = std::fs::metadata(&file).ok().map(|m| m.len());
+        if on_disk == Some(table.len() as u64) {
+            return Ok(table.len() as u64);
+        }
+        if on_disk.is_none() && !always {
+            return Ok(0);
+        }
+        write_atomic(&file, table.as_bytes())?;
+        Ok(table.len() as u64)
+    }
+
+    /// The live tables as complete as the run's rows, and the lengths a checkpoint of now covers.
+    fn settle_tables(&self, run: &Run) -> std::io::Result<[Covered; 2]> {
+        let series = self.settle(SERIES, series_csv(&run.series), true)?;
+        let desat = self.settle(
+            DESATURATION,
+            desaturation_csv(&run.desat_rows),
+            !run.desat_rows.is_empty(),
+        )?;
+        Ok([
+            Covered {
+                name: SERIES.into(),
+                len: series,
+            },
+            Covered {
+                name: DESATURATION.into(),
+                len: desat,
+            },
+        ])
     }
 
     /// Write packing.csv: the current centres, radii and wall box, in metres.
@@ -144,23 +269,25 @@ pub fn start_run(
 
 impl RunIo for RunDir {
     fn checkpoint(&mut self, run: &Run) -> Result<(), RunError> {
-        self.write_series(run)?;
-        write_checkpoint(&self.path.join(CHECKPOINT), run)
+        let covered = self.settle_tables(run)?;
+        write_checkpoint_covering(&self.path.join(CHECKPOINT), run, &covered)
             .map_err(|e| RunError::Other(e.to_string()))
     }
 
     fn stage_end(&mut self, run: &Run, _stage: usize) -> Result<(), RunError> {
         self.write_packing(run)?;
-        self.write_series(run)?;
+        self.settle_tables(run)?;
         self.write_summary(run)?;
         Ok(())
     }
 
+    fn series_row(&mut self, run: &Run) -> Result<(), RunError> {
+        self.append_row(SERIES, &run.series, series_csv)?;
+        Ok(())
+    }
+
     fn desaturation(&mut self, run: &Run) -> Result<(), RunError> {
-        write_atomic(
-            &self.path.join("desaturation.csv"),
-            desaturation_csv(&run.desat_rows).as_bytes(),
-        )?;
+        self.append_row(DESATURATION, &run.desat_rows, desaturation_csv)?;
         Ok(())
     }
 
