@@ -25,10 +25,18 @@ pub fn refuse(e: impl std::fmt::Display) -> anyhow::Error {
     anyhow::Error::new(Refused(e.to_string()))
 }
 
+/// What `unsatdem --version` prints after the name: the version and the commit it was built from.
+const VERSION_LINE: &str = concat!(
+    env!("CARGO_PKG_VERSION"),
+    " (",
+    env!("UNSATDEM_COMMIT"),
+    ")"
+);
+
 #[derive(Parser)]
 #[command(
     name = "unsatdem",
-    version,
+    version = VERSION_LINE,
     about = "DEM of unsaturated granular soil with capillary forces"
 )]
 struct Cli {

@@ -1,8 +1,8 @@
 //! Isotropic (re)consolidation to a pressure at the stage's friction, until quasi-static (model.md §5.2).
 
-use super::Flow;
 use super::settings_as_toml;
 use super::shared::Frame;
+use super::{Flow, StageProgress};
 use crate::lab::run::{Run, RunError, RunIo};
 use crate::lab::summary::StageSummary;
 use crate::scenario::{Consolidate, StageKind};
@@ -47,6 +47,10 @@ impl ConsolidateRun {
             return Ok(Flow::Done);
         }
         Ok(Flow::Continue)
+    }
+
+    pub(super) fn progress(&self, run: &Run) -> StageProgress {
+        run.equilibrium_progress("consolidation", &self.settings.stop())
     }
 
     pub(super) fn summary(&self, run: &mut Run) -> Result<StageSummary, RunError> {

@@ -1,9 +1,9 @@
 //! The desaturation test (model.md §5.3): suction steps at constant net stress, each held until equilibrium,
 //! then recorded as a row of `desaturation.csv` (and a snapshot).
 
-use super::Flow;
 use super::settings_as_toml;
 use super::shared::Frame;
+use super::{Flow, Part, StageProgress};
 use crate::lab::record::DesatRow;
 use crate::lab::run::{Run, RunError, RunIo};
 use crate::lab::summary::StageSummary;
@@ -116,6 +116,18 @@ impl DesaturationRun {
             io.snapshot(run, &label, &snap, &a)?;
         }
         Ok(())
+    }
+
+    pub(super) fn progress(&self, run: &Run) -> StageProgress {
+        StageProgress {
+            suction: Some(run.coupling.suction),
+            part: Some(Part {
+                word: "step",
+                index: self.index + 1,
+                count: self.settings.suctions.len(),
+            }),
+            ..run.equilibrium_progress("suction step", &self.settings.stop())
+        }
     }
 
     pub(super) fn summary(&self, run: &mut Run) -> Result<StageSummary, RunError> {

@@ -27,6 +27,52 @@ pub enum Flow {
     Done,
 }
 
+/// The quantity a stage drives toward its target, for progress displays.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Driven {
+    /// The axial strain of a triaxial shear (a fraction; displayed in %).
+    AxialStrain,
+    /// The mean stress of the stress-controlled wall pairs (Pa; displayed in kPa).
+    Stress,
+    /// The unbalanced force ratio, down to its tolerance.
+    Ufr,
+}
+
+/// One of a series of parts of a stage: the third of six suction steps, the second bisection trial of at most
+/// ten.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Part {
+    /// What the parts are ("step", "trial").
+    pub word: &'static str,
+    /// Which runs, from 1.
+    pub index: usize,
+    /// How many there are (at most).
+    pub count: usize,
+}
+
+/// Where a stage is on its way (read-only, for progress displays): what it drives, from where to where, and
+/// how far it is where its end is known in advance. Equilibria have no known end: their `fraction` and
+/// `steps_left` are None.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StageProgress {
+    /// What the stage does now, in words ("compression", "settling", "suction step", "shearing").
+    pub phase: &'static str,
+    /// The suction the stage holds (Pa), where it sets one.
+    pub suction: Option<f64>,
+    /// Which of a series of parts (suction steps, bisection trials) runs.
+    pub part: Option<Part>,
+    /// The quantity driven.
+    pub what: Driven,
+    /// Its value now.
+    pub now: f64,
+    /// Its target.
+    pub target: f64,
+    /// Fraction of the way to the target, where the stage's end is known (a strain target).
+    pub fraction: Option<f64>,
+    /// DEM steps to the target at the stage's prescribed rate, where known.
+    pub steps_left: Option<f64>,
+}
+
 /// The stage being run, with its settings and its progress; part of the checkpoint.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub enum ActiveStage {
@@ -91,6 +137,16 @@ impl ActiveStage {
         match self {
             Self::Triaxial(t) => t.record_every(run),
             Self::Prepare(_) | Self::Consolidate(_) | Self::Desaturation(_) => run.series_every(),
+        }
+    }
+
+    /// What the stage drives now and how far it is (for progress displays; changes nothing).
+    pub fn progress(&self, run: &Run) -> StageProgress {
+        match self {
+            Self::Prepare(p) => p.progress(run),
+            Self::Consolidate(c) => c.progress(run),
+            Self::Desaturation(d) => d.progress(run),
+            Self::Triaxial(t) => t.progress(run),
         }
     }
 

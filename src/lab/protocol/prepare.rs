@@ -2,9 +2,9 @@
 //! the final μ until quasi-static; with `target_void_ratio`, a bisection of μ_prep over trials from the same
 //! cloud.
 
-use super::Flow;
 use super::settings_as_toml;
 use super::shared::Frame;
+use super::{Flow, Part, StageProgress};
 use crate::dem::World;
 use crate::lab::run::{Run, RunError, RunIo};
 use crate::lab::summary::StageSummary;
@@ -155,6 +155,21 @@ impl PrepareRun {
         run.volume_ref = run.world.walls.volume();
         self.start_trial(run)?;
         Ok(Flow::Continue)
+    }
+
+    pub(super) fn progress(&self, run: &Run) -> StageProgress {
+        let phase = match self.phase {
+            PreparePhase::Compress => "compression",
+            PreparePhase::Settle => "settling",
+        };
+        StageProgress {
+            part: self.bisection.as_ref().map(|b| Part {
+                word: "trial",
+                index: b.trials.len() + 1,
+                count: MAX_TRIALS,
+            }),
+            ..run.equilibrium_progress(phase, &self.settings.stop())
+        }
     }
 
     pub(super) fn summary(&self, run: &mut Run) -> Result<StageSummary, RunError> {

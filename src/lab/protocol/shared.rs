@@ -1,6 +1,7 @@
 //! What every protocol uses: the material defaults of a stage, the suction, the equilibrium tests of
 //! model.md §5.2 and §3.7, the series rows and the common part of a stage's summary.
 
+use super::{Driven, StageProgress};
 use crate::dem::WallControl;
 use crate::geometry::{Aabb, sphere_box_volume};
 use crate::lab::run::{Run, RunError, RunIo};
@@ -67,6 +68,39 @@ impl Run {
             }
             _ => true,
         })
+    }
+
+    /// Progress of an equilibrium (model.md §5.2): the mean stress of the stress-controlled pairs toward
+    /// its target while a pair is outside the tolerance, then the UFR toward its tolerance. No end is known.
+    pub(crate) fn equilibrium_progress(
+        &self,
+        phase: &'static str,
+        stop: &Equilibrium,
+    ) -> StageProgress {
+        let walls = &self.world.walls;
+        let (mut now, mut target, mut n) = (0.0, 0.0, 0.0);
+        for a in 0..3 {
+            if let WallControl::Stress { target: t } = walls.control[a] {
+                now += walls.pair_stress(a);
+                target += t;
+                n += 1.0;
+            }
+        }
+        let (what, now, target) = if n > 0.0 && !self.stresses_within(stop.stress_tolerance) {
+            (Driven::Stress, now / n, target / n)
+        } else {
+            (Driven::Ufr, self.ufr(), stop.ufr_tolerance)
+        };
+        StageProgress {
+            phase,
+            suction: self.coupling.active().then_some(self.coupling.suction),
+            part: None,
+            what,
+            now,
+            target,
+            fraction: None,
+            steps_left: None,
+        }
     }
 
     /// The unbalanced force ratio of the last monitored step.

@@ -1,9 +1,9 @@
 //! The suction-controlled drained triaxial test (model.md §5.4): the suction path at σ3 on every wall, each
 //! level held until equilibrium, then shearing at a constant axial strain rate with σ3 on the lateral pairs.
 
-use super::Flow;
 use super::settings_as_toml;
 use super::shared::Frame;
+use super::{Driven, Flow, Part, StageProgress};
 use crate::dem::WallControl;
 use crate::lab::run::{Run, RunError, RunIo};
 use crate::lab::series::SeriesRow;
@@ -136,6 +136,36 @@ impl TriaxialRun {
         match &self.phase {
             TriaxialPhase::Shear(sh) => Some(sh.axial_strain(run)),
             TriaxialPhase::Path { .. } => None,
+        }
+    }
+
+    pub(super) fn progress(&self, run: &Run) -> StageProgress {
+        match &self.phase {
+            TriaxialPhase::Path { index, .. } => StageProgress {
+                suction: Some(run.coupling.suction),
+                part: Some(Part {
+                    word: "step",
+                    index: index + 1,
+                    count: self.path.len(),
+                }),
+                ..run.equilibrium_progress("suction path", &self.settings.stop())
+            },
+            TriaxialPhase::Shear(sh) => {
+                let eps = sh.axial_strain(run);
+                let target = self.settings.target_axial_strain;
+                // The strain grows by rate·dt a step (constant engineering strain rate, model.md §5.4).
+                let per_step = sh.rate * run.world.dt;
+                StageProgress {
+                    phase: "shearing",
+                    suction: run.coupling.active().then_some(run.coupling.suction),
+                    part: None,
+                    what: Driven::AxialStrain,
+                    now: eps,
+                    target,
+                    fraction: (target > 0.0).then(|| (eps / target).clamp(0.0, 1.0)),
+                    steps_left: (per_step > 0.0).then(|| ((target - eps) / per_step).max(0.0)),
+                }
+            }
         }
     }
 
