@@ -109,11 +109,12 @@ pub fn kpa(pa: f64) -> String {
     let a = v.abs();
     if !v.is_finite() {
         format!("{v}")
-    } else if a >= 1000.0 {
+    } else if a >= 999.5 {
         format!("{v:.0}")
-    } else if a >= 10.0 {
+    } else if a >= 9.995 {
+        // The thresholds are where rounding carries a digit over (9.996 is 10.0, not 10.00).
         format!("{v:.1}")
-    } else if a >= 1.0 {
+    } else if a >= 0.9995 {
         format!("{v:.2}")
     } else {
         format!("{v:.3}")
@@ -487,6 +488,8 @@ mod tests {
     fn stresses_have_sensible_precision_and_no_exponent() {
         assert_eq!(kpa(8123.0), "8.12");
         assert_eq!(kpa(10e3), "10.0");
+        assert_eq!(kpa(9999.7), "10.0");
+        assert_eq!(kpa(999.8), "1.00");
         assert_eq!(kpa(100_300.0), "100.3");
         assert_eq!(kpa(1_234_400.0), "1234");
         assert_eq!(kpa(1.5e9), "1500000");
