@@ -66,7 +66,7 @@ pub fn checkpoint(data: &[u8]) {
     } else {
         frame(rest)
     };
-    if let Ok(run) = decode_checkpoint::<Run>(&file, "fuzz checkpoint") {
+    if let Ok((run, _covered)) = decode_checkpoint::<Run>(&file, "fuzz checkpoint") {
         let _ = encode(&run);
     }
 }
@@ -131,7 +131,8 @@ fn checkpoint_seeds() -> Vec<Vec<u8>> {
     .expect("seed scenario parses");
     let world = unsatdem::lab::setup::initial_world(&s, Path::new(".")).expect("seed world");
     let file = encode(&Run::new(s, world));
-    let header = 8 + 4 + build_id().len() + 16;
+    // magic, version length, version, an empty table of covered files (its count), length, checksum
+    let header = 8 + 4 + build_id().len() + 4 + 16;
     let mut whole = vec![0u8];
     whole.extend_from_slice(&file);
     let mut payload = vec![1u8];

@@ -50,6 +50,14 @@ impl RunIo for Stoppable<'_> {
     ) -> Result<(), RunError> {
         self.io.snapshot(run, label, snap, analysis)
     }
+    fn frame(
+        &mut self,
+        run: &Run,
+        snap: &Snapshot,
+        axial_strain: Option<f64>,
+    ) -> Result<(), RunError> {
+        self.io.frame(run, snap, axial_strain)
+    }
     fn progress(&mut self, run: &Run) {
         self.io.progress(run);
         if let Ok(mut m) = self.message.try_lock() {
@@ -203,7 +211,7 @@ pub fn resume(
         e => pyo3::exceptions::PyOSError::new_err(e.to_string()),
     })?;
     let mut run = py
-        .detach(|| dir.load())
+        .detach(|| dir.load_resumed())
         .map_err(|e| input_error(py, Some("out"), e.to_string()))?;
     if run.finished {
         return Ok(true);
