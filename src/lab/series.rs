@@ -54,6 +54,8 @@ pub struct SeriesRow {
     pub capillary_force_mean: Option<f64>,
     /// Triaxial shear: inertial number I (model.md §2.4).
     pub inertial_number: Option<f64>,
+    /// Triaxial shear: the axial strain per step in force (model.md §5.4).
+    pub strain_per_step: Option<f64>,
 }
 
 impl SeriesRow {
@@ -83,6 +85,7 @@ impl SeriesRow {
             chi_cap: None,
             capillary_force_mean: None,
             inertial_number: None,
+            strain_per_step: None,
         }
     }
 }
@@ -115,6 +118,7 @@ struct Line<'a> {
     chi_cap: Option<Exp>,
     capillary_force_mean: Option<Exp>,
     inertial_number: Option<Exp>,
+    strain_per_step: Option<Exp>,
 }
 
 impl<'a> From<&'a SeriesRow> for Line<'a> {
@@ -145,6 +149,7 @@ impl<'a> From<&'a SeriesRow> for Line<'a> {
             chi_cap: r.chi_cap.map(Exp),
             capillary_force_mean: r.capillary_force_mean.map(Exp),
             inertial_number: r.inertial_number.map(Exp),
+            strain_per_step: r.strain_per_step.map(Exp),
         }
     }
 }

@@ -735,6 +735,17 @@ pub enum SuctionPath {
     Jump,
 }
 
+/// How the axial strain rate of a triaxial shear is chosen (model.md §5.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RateControl {
+    /// The rate of `strain_per_step` (or `strain_rate`) throughout, as the published study.
+    #[default]
+    Fixed,
+    /// The rate that holds the inertial number at `inertial_number`, below `max_strain_per_step`.
+    Inertial,
+}
+
 /// Suction-controlled drained triaxial compression (model.md §5.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -753,6 +764,12 @@ pub struct Triaxial {
     /// Axial strain rate instead of `strain_per_step`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub strain_rate: Option<Rate>,
+    /// `fixed` (default) or `inertial`: the rate that holds the inertial number at `inertial_number`.
+    pub rate_control: RateControl,
+    /// Target inertial number of `rate_control = "inertial"`.
+    pub inertial_number: f64,
+    /// Ceiling of the axial strain per step under `rate_control = "inertial"`.
+    pub max_strain_per_step: f64,
     /// Axial strain at which the test ends.
     pub target_axial_strain: f64,
     /// Steps between rows of `series.csv` during shear (default: `output.series_every`).
@@ -783,6 +800,9 @@ impl Default for Triaxial {
             axis: None,
             strain_per_step: 0.002 / 10_000.0,
             strain_rate: None,
+            rate_control: RateControl::Fixed,
+            inertial_number: 5e-4,
+            max_strain_per_step: 5e-6,
             target_axial_strain: 0.2,
             record_every: None,
             snapshots: vec![0.0, 0.02, 0.2],

@@ -341,6 +341,20 @@ fn validate_triaxial(p: &str, st: &Triaxial) -> Check {
         positive(&format!("{p}.strain_rate"), r.0)?;
     }
     in_range(
+        &format!("{p}.inertial_number"),
+        st.inertial_number,
+        1e-7,
+        1e-2,
+        "a quasi-static shear needs 0 < I ≤ 1e-2 (model.md §5.4)",
+    )?;
+    in_range(
+        &format!("{p}.max_strain_per_step"),
+        st.max_strain_per_step,
+        1e-12,
+        1e-3,
+        "a strain per step above 1e-3 moves a wall through a grain's overlap in a few steps",
+    )?;
+    in_range(
         &format!("{p}.target_axial_strain"),
         st.target_axial_strain,
         f64::MIN_POSITIVE,

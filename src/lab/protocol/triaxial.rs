@@ -8,7 +8,7 @@ use crate::dem::WallControl;
 use crate::lab::run::{Run, RunError, RunIo};
 use crate::lab::series::SeriesRow;
 use crate::lab::summary::StageSummary;
-use crate::scenario::{StageKind, SuctionPath, Triaxial, paper_suctions};
+use crate::scenario::{RateControl, StageKind, SuctionPath, Triaxial, paper_suctions};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -69,6 +69,10 @@ pub struct Shear {
     pub seconds0: f64,
     /// Positions at the start of shear (reference of the snapshots' displacements).
     pub displacement_ref: Vec<DVec3>,
+    /// Under `rate_control = "inertial"`: the rate has been set from the inertial number at least once
+    /// (the first setting is not limited to a 10 % change).
+    #[serde(default)]
+    pub rate_set: bool,
 }
 
 /// A running triaxial test.
@@ -188,6 +192,7 @@ impl TriaxialRun {
             sr0,
             seconds0: run.compute_seconds,
             displacement_ref: run.world.particles.pos.clone(),
+            rate_set: false,
         };
         shear.record(t, run, io)?;
         self.phase = TriaxialPhase::Shear(shear);
@@ -217,6 +222,34 @@ impl Shear {
         let rho = run.scenario.material.solid_density.0 * run.scenario.material.density_scaling;
         let p = (0..3).map(|a| w.walls.pair_stress(a)).sum::<f64>() / 3.0;
         self.rate * d_mean * (rho / p.abs().max(f64::MIN_POSITIVE)).sqrt()
+    }
+
+    /// `rate_control = "inertial"` (model.md §5.4): the axial rate that gives the target inertial number
+    /// I = ε̇·d̄·sqrt(ρ_scaled/p′) at the mean effective stress p′, changed by at most 10 % per row (the first
+    /// setting excepted) and never above `max_strain_per_step`. Without a compressive p′ the rate grows by the
+    /// 10 % step towards the ceiling.
+    fn control_rate(&mut self, t: &Triaxial, run: &mut Run, p_eff: f64) {
+        let w = &run.world;
+        let ceiling = t.max_strain_per_step / w.dt;
+        let d_mean = 2.0 * w.particles.radius.iter().sum::<f64>() / w.len() as f64;
+        let rho = run.scenario.material.solid_density.0 * run.scenario.material.density_scaling;
+        let wanted = if p_eff > 0.0 {
+            t.inertial_number * (p_eff / rho).sqrt() / d_mean
+        } else {
+            f64::INFINITY
+        };
+        let rate = if self.rate_set {
+            wanted.clamp(0.9 * self.rate, 1.1 * self.rate)
+        } else if wanted.is_finite() {
+            wanted
+        } else {
+            self.rate
+        };
+        self.rate = rate.min(ceiling);
+        self.rate_set = true;
+        if let WallControl::Strain { rate, .. } = &mut run.world.walls.control[self.axis] {
+            *rate = self.rate;
+        }
     }
 
     fn frame(&self) -> Frame<'_> {
@@ -257,7 +290,12 @@ impl Shear {
         row.sigma_3 = Some(s3);
         row.q = Some(s1 - s3);
         row.inertial_number = Some(inertial);
+        row.strain_per_step = Some(self.rate * run.world.dt);
+        let p_eff = row.mean_contact_stress;
         run.push_row(row, io)?;
+        if t.rate_control == RateControl::Inertial {
+            self.control_rate(t, run, p_eff.unwrap_or(0.0));
+        }
         if inertial > 1e-3 && !self.warned_inertia {
             tracing::warn!(
                 "inertial number {inertial:.2e} > 1e-3 at axial strain {eps:.4}: shearing is not quasi-static"
