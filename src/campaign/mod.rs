@@ -10,6 +10,7 @@ mod plan;
 mod schedule;
 mod slurm;
 mod spec;
+pub mod stats;
 mod summary;
 mod toml_path;
 

@@ -5,6 +5,7 @@
 use super::CampaignError;
 use super::identity::job_identity;
 use super::spec::{Axis, CampaignSpec, Level};
+use super::stats::REPLICATE_AXIS;
 use super::toml_path::{merge, set_path};
 use crate::scenario::{Scenario, StageKind};
 use toml::{Table, Value};
@@ -40,6 +41,10 @@ pub struct Job {
     pub suction: Option<f64>,
     /// (axis, value) choices of the extra axes that apply to this job.
     pub choices: Vec<(usize, usize)>,
+    /// Its value on the replicate axis `sample.seed` (model.md §5.6), where the campaign has one.
+    pub replicate: Option<String>,
+    /// The tags of its other extra axes: the matrix cell its replicates share.
+    pub cell: String,
     /// The validated scenario.
     pub scenario: Scenario,
     /// The resolved scenario (every default written out), as `scenario.toml` in the job folder.
@@ -170,6 +175,17 @@ impl Builder<'_> {
         let identity = job_identity(crate::VERSION, &toml, parent_identity.as_deref());
         let content = unnamed(&scenario);
         self.refuse_same_scenario(&name, density, parent, &choices, &content)?;
+        let is_replicate = |&&(a, _): &&(usize, usize)| self.axes[a].path == REPLICATE_AXIS;
+        let replicate = choices
+            .iter()
+            .find(is_replicate)
+            .map(|&(a, v)| value_text(&self.axes[a].values[v]));
+        let others: Vec<(usize, usize)> = choices
+            .iter()
+            .filter(|c| !is_replicate(c))
+            .copied()
+            .collect();
+        let cell = self.tags(&others);
         self.jobs.push(Job {
             name,
             kind,
@@ -179,6 +195,8 @@ impl Builder<'_> {
             pressure,
             suction,
             choices,
+            replicate,
+            cell,
             scenario,
             toml,
             identity,

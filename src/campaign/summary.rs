@@ -40,6 +40,12 @@ pub struct PlannedJob {
     pub suction: Option<f64>,
     /// Identity of the job.
     pub identity: String,
+    /// Its seed on the replicate axis `sample.seed` (model.md §5.6), where the campaign has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replicate: Option<String>,
+    /// With a replicate: the tags of the other extra axes, the matrix cell its replicates share.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell: Option<String>,
 }
 
 /// `plan.json`: the job tree and its estimate, written before any job runs.
@@ -77,6 +83,8 @@ impl PlanFile {
                     pressure: j.pressure,
                     suction: j.suction,
                     identity: j.identity.clone(),
+                    replicate: j.replicate.clone(),
+                    cell: j.replicate.as_ref().map(|_| j.cell.clone()),
                 })
                 .collect(),
             estimate,
@@ -246,6 +254,20 @@ pub struct TestRow {
     pub variant: String,
     /// How the job stands (`JobState::status`).
     pub status: String,
+    /// q at the final strain (Pa).
+    #[serde(serialize_with = "plain_if_finite")]
+    pub final_q: Option<f64>,
+    /// Volumetric strain at the final strain.
+    #[serde(serialize_with = "plain_if_finite")]
+    pub final_volumetric_strain: Option<f64>,
+    /// Coordination number Z at the peak.
+    #[serde(serialize_with = "plain_if_finite")]
+    pub z_peak: Option<f64>,
+    /// χ at the peak.
+    #[serde(serialize_with = "plain_if_finite")]
+    pub chi_peak: Option<f64>,
+    /// Its seed on the replicate axis `sample.seed`, where the campaign has one.
+    pub replicate: String,
 }
 
 impl TestRow {
@@ -270,6 +292,11 @@ impl TestRow {
             sr_residual: stage("sr_residual"),
             variant: job.variant.clone(),
             status: state.status.clone(),
+            final_q: stage("final_q"),
+            final_volumetric_strain: stage("final_volumetric_strain"),
+            z_peak: stage("z_peak"),
+            chi_peak: stage("chi_peak"),
+            replicate: job.replicate.clone().unwrap_or_default(),
         }
     }
 
@@ -425,6 +452,18 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
     let csv_path = dir.join("campaign.csv");
     write_atomic(&csv_path, &bytes).map_err(CampaignError::io(&csv_path))?;
 
+    let cell_tags: Vec<String> = plan
+        .jobs
+        .iter()
+        .filter(|j| j.kind == JobKind::Triaxial)
+        .map(|j| j.cell.clone().unwrap_or_default())
+        .collect();
+    let replicated = rows.iter().any(|r| !r.replicate.is_empty());
+    let stats_path = dir.join("campaign-stats.csv");
+    if replicated {
+        let text = crate::table::table_string(super::stats::cell_stats(&rows, &cell_tags));
+        write_atomic(&stats_path, text.as_bytes()).map_err(CampaignError::io(&stats_path))?;
+    }
     let groups = groups(&rows);
     let envelopes = envelopes(&rows, &groups);
     let z_curves = z_curves(&rows, &groups);
@@ -456,6 +495,11 @@ pub fn collect(dir: &Path) -> Result<Collected, CampaignError> {
             "wall_seconds": measured.iter().map(|m| m.1).sum::<f64>(),
         },
     });
+    let mut doc = doc;
+    if replicated {
+        doc["envelope_replicates"] =
+            Value::Array(super::stats::envelope_intervals(&rows, &cell_tags));
+    }
     let json_path = dir.join("campaign.json");
     let text = serde_json::to_string_pretty(&doc).expect("summary serialises");
     write_atomic(&json_path, text.as_bytes()).map_err(CampaignError::io(&json_path))?;

@@ -77,4 +77,12 @@ pub struct StageSummary {
     pub shear_seconds: Option<f64>,
     /// Steps of the shearing phase.
     pub shear_steps: Option<u64>,
+    /// Triaxial: q at the last row of the shear (Pa).
+    pub final_q: Option<f64>,
+    /// Triaxial: volumetric strain at the last row of the shear.
+    pub final_volumetric_strain: Option<f64>,
+    /// Triaxial: coordination number Z at the peak row.
+    pub z_peak: Option<f64>,
+    /// Triaxial: χ at the peak row.
+    pub chi_peak: Option<f64>,
 }

@@ -260,6 +260,10 @@ impl Run {
             seconds: self.compute_seconds - self.stage_seconds0,
             shear_seconds: None,
             shear_steps: None,
+            final_q: None,
+            final_volumetric_strain: None,
+            z_peak: None,
+            chi_peak: None,
         })
     }
 }

@@ -338,6 +338,21 @@ impl Shear {
             s.p_peak = Some(sp.p_peak);
             s.p_residual = Some(sp.p_residual);
         }
+        // The peak row as peak_and_residual picks it: the first of the largest q among complete rows.
+        let complete = |r: &&&SeriesRow| {
+            r.axial_strain.is_some_and(f64::is_finite)
+                && r.q.is_some_and(f64::is_finite)
+                && r.mean_contact_stress.is_some_and(f64::is_finite)
+        };
+        let peak_row = shear
+            .iter()
+            .filter(complete)
+            .copied()
+            .reduce(|a, b| if b.q > a.q { b } else { a });
+        s.z_peak = peak_row.map(|r| r.z);
+        s.chi_peak = peak_row.and_then(|r| r.chi);
+        s.final_q = shear.last().and_then(|r| r.q);
+        s.final_volumetric_strain = shear.last().map(|r| r.volumetric_strain);
         let end = shear.last().and_then(|r| r.axial_strain).unwrap_or(0.0);
         let window: Vec<&&SeriesRow> = shear
             .iter()

@@ -1,0 +1,331 @@
+//! Replicates (model.md §5.6): the jobs of a campaign that differ only in `sample.seed` are replicates of
+//! one matrix cell. `campaign-stats.csv` gives per cell and quantity n, the mean, the sample standard
+//! deviation and the 95 % confidence interval of the mean (Student t with n − 1 degrees of freedom).
+
+use super::summary::TestRow;
+use crate::analysis::{EnvelopeFit, fit_envelope};
+use crate::table::Plain;
+use serde::ser::{Serialize, SerializeStruct, Serializer};
+use serde_json::{Value, json};
+
+/// The campaign axis whose values are replicates rather than a variable of the test.
+pub const REPLICATE_AXIS: &str = "sample.seed";
+
+/// The two-sided 95 % quantile t₀.₉₇₅ of Student's t distribution with `dof` degrees of freedom (model.md
+/// §5.6): tabulated to 4 decimals up to 30, the Cornish–Fisher expansion in 1/ν about the normal quantile
+/// beyond (its error there is below 1e-4).
+pub fn t_975(dof: usize) -> f64 {
+    const TABLE: [f64; 30] = [
+        12.7062, 4.3027, 3.1824, 2.7764, 2.5706, 2.4469, 2.3646, 2.3060, 2.2622, 2.2281, 2.2010,
+        2.1788, 2.1604, 2.1448, 2.1314, 2.1199, 2.1098, 2.1009, 2.0930, 2.0860, 2.0796, 2.0739,
+        2.0687, 2.0639, 2.0595, 2.0555, 2.0518, 2.0484, 2.0452, 2.0423,
+    ];
+    assert!(dof >= 1, "Student t needs at least one degree of freedom");
+    if dof <= TABLE.len() {
+        return TABLE[dof - 1];
+    }
+    let z: f64 = 1.959_963_984_540_054;
+    let v = dof as f64;
+    let (z3, z5, z7) = (z.powi(3), z.powi(5), z.powi(7));
+    z + (z3 + z) / (4.0 * v)
+        + (5.0 * z5 + 16.0 * z3 + 3.0 * z) / (96.0 * v * v)
+        + (3.0 * z7 + 19.0 * z5 + 17.0 * z3 - 15.0 * z) / (384.0 * v.powi(3))
+}
+
+/// n, mean, sample standard deviation and the 95 % t-interval of the mean of some values.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Interval {
+    /// Number of values.
+    pub n: usize,
+    /// Their mean (None without values).
+    pub mean: Option<f64>,
+    /// Sample standard deviation, n − 1 in the denominator (None below two values).
+    pub std: Option<f64>,
+    /// Half-width of the 95 % interval of the mean, t₀.₉₇₅(n − 1)·std/√n (None below two values).
+    pub half_width: Option<f64>,
+}
+
+impl Interval {
+    /// The statistics of the finite values of `values`.
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Self {
+        let v: Vec<f64> = values.into_iter().filter(|x| x.is_finite()).collect();
+        let n = v.len();
+        if n == 0 {
+            return Self::default();
+        }
+        let mean = v.iter().sum::<f64>() / n as f64;
+        if n < 2 {
+            return Self {
+                n,
+                mean: Some(mean),
+                ..Self::default()
+            };
+        }
+        let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+        let std = var.sqrt();
+        Self {
+            n,
+            mean: Some(mean),
+            std: Some(std),
+            half_width: Some(t_975(n - 1) * std / (n as f64).sqrt()),
+        }
+    }
+
+    /// Lower end of the interval.
+    pub fn lo(&self) -> Option<f64> {
+        Some(self.mean? - self.half_width?)
+    }
+
+    /// Upper end of the interval.
+    pub fn hi(&self) -> Option<f64> {
+        Some(self.mean? + self.half_width?)
+    }
+}
+
+/// The quantities of `campaign-stats.csv`, in column order (the `TestRow` fields they come from).
+pub const QUANTITIES: [&str; 7] = [
+    "peak_q",
+    "peak_axial_strain",
+    "final_q",
+    "final_volumetric_strain",
+    "e0",
+    "z_peak",
+    "chi_peak",
+];
+
+/// The four columns of each quantity.
+const COLUMNS: [[&str; 4]; 7] = [
+    [
+        "peak_q_mean",
+        "peak_q_std",
+        "peak_q_ci95_lo",
+        "peak_q_ci95_hi",
+    ],
+    [
+        "peak_axial_strain_mean",
+        "peak_axial_strain_std",
+        "peak_axial_strain_ci95_lo",
+        "peak_axial_strain_ci95_hi",
+    ],
+    [
+        "final_q_mean",
+        "final_q_std",
+        "final_q_ci95_lo",
+        "final_q_ci95_hi",
+    ],
+    [
+        "final_volumetric_strain_mean",
+        "final_volumetric_strain_std",
+        "final_volumetric_strain_ci95_lo",
+        "final_volumetric_strain_ci95_hi",
+    ],
+    ["e0_mean", "e0_std", "e0_ci95_lo", "e0_ci95_hi"],
+    [
+        "z_peak_mean",
+        "z_peak_std",
+        "z_peak_ci95_lo",
+        "z_peak_ci95_hi",
+    ],
+    [
+        "chi_peak_mean",
+        "chi_peak_std",
+        "chi_peak_ci95_lo",
+        "chi_peak_ci95_hi",
+    ],
+];
+
+/// One row of `campaign-stats.csv`: a matrix cell (density, σ3, s and the other axes' tags) over its
+/// replicates.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct StatsRow {
+    /// Density preset.
+    pub density: String,
+    /// σ3 (Pa).
+    pub sigma3: f64,
+    /// Suction (Pa).
+    pub suction: f64,
+    /// Tags of the matrix axes other than the replicate axis.
+    pub variant: String,
+    /// Replicates of the cell that finished.
+    pub n: usize,
+    /// The seeds of those replicates, space-separated.
+    pub seeds: String,
+    /// The statistics of each of `QUANTITIES`.
+    pub stats: [Interval; 7],
+}
+
+impl Serialize for StatsRow {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let cell = |v: Option<f64>| v.filter(|x| x.is_finite()).map(Plain);
+        let mut st = s.serialize_struct("StatsRow", 6 + 4 * QUANTITIES.len())?;
+        st.serialize_field("density", &self.density)?;
+        st.serialize_field("sigma3", &cell(Some(self.sigma3)))?;
+        st.serialize_field("suction", &cell(Some(self.suction)))?;
+        st.serialize_field("variant", &self.variant)?;
+        st.serialize_field("n", &self.n)?;
+        st.serialize_field("seeds", &self.seeds)?;
+        for (names, i) in COLUMNS.iter().zip(&self.stats) {
+            st.serialize_field(names[0], &cell(i.mean))?;
+            st.serialize_field(names[1], &cell(i.std))?;
+            st.serialize_field(names[2], &cell(i.lo()))?;
+            st.serialize_field(names[3], &cell(i.hi()))?;
+        }
+        st.end()
+    }
+}
+
+/// The values of quantity `k` of `QUANTITIES` in a test row.
+fn quantity(r: &TestRow, k: usize) -> Option<f64> {
+    [
+        r.peak_q,
+        r.peak_axial_strain,
+        r.final_q,
+        r.final_volumetric_strain,
+        r.e0,
+        r.z_peak,
+        r.chi_peak,
+    ][k]
+}
+
+/// The matrix cells of the replicate rows, in row order: (first row, finished rows), rows grouped by
+/// density, σ3, s and `tags[k]`, the tags of the row's other extra axes.
+fn cells(rows: &[TestRow], tags: &[String]) -> Vec<(usize, Vec<usize>)> {
+    let key = |k: usize| {
+        let r = &rows[k];
+        (
+            &r.density,
+            r.sigma3.to_bits(),
+            r.suction.to_bits(),
+            &tags[k],
+        )
+    };
+    let mut out: Vec<(usize, Vec<usize>)> = Vec::new();
+    for k in (0..rows.len()).filter(|&k| !rows[k].replicate.is_empty()) {
+        let slot = match out.iter().position(|(first, _)| key(*first) == key(k)) {
+            Some(slot) => slot,
+            None => {
+                out.push((k, Vec::new()));
+                out.len() - 1
+            }
+        };
+        if rows[k].status == "finished" {
+            out[slot].1.push(k);
+        }
+    }
+    out
+}
+
+/// The rows of `campaign-stats.csv`: one per matrix cell over its finished replicates (model.md §5.6).
+pub fn cell_stats(rows: &[TestRow], tags: &[String]) -> Vec<StatsRow> {
+    cells(rows, tags)
+        .into_iter()
+        .map(|(first, members)| {
+            let r0 = &rows[first];
+            StatsRow {
+                density: r0.density.clone(),
+                sigma3: r0.sigma3,
+                suction: r0.suction,
+                variant: tags[first].clone(),
+                n: members.len(),
+                seeds: members
+                    .iter()
+                    .map(|&k| rows[k].replicate.as_str())
+                    .collect::<Vec<_>>()
+                    .join(" "),
+                stats: std::array::from_fn(|q| {
+                    Interval::of(members.iter().filter_map(|&k| quantity(&rows[k], q)))
+                }),
+            }
+        })
+        .collect()
+}
+
+/// JSON of an interval: n, mean, std and the 95 % interval.
+fn interval_json(i: &Interval) -> Value {
+    json!({"n": i.n, "mean": i.mean, "std": i.std, "ci95": i.lo().zip(i.hi()).map(|(a, b)| [a, b])})
+}
+
+/// The strength envelopes over replicates (model.md §5.6): per density, cell and state (peak, residual),
+/// one fit of model.md §6 per seed, then the t-interval of M (through the origin), of M and c (with
+/// intercept) and of R².
+pub fn envelope_intervals(rows: &[TestRow], cell_tags: &[String]) -> Vec<Value> {
+    let mut groups: Vec<(&str, &str)> = Vec::new();
+    for (r, c) in rows.iter().zip(cell_tags) {
+        if !r.replicate.is_empty() && !groups.contains(&(r.density.as_str(), c.as_str())) {
+            groups.push((&r.density, c));
+        }
+    }
+    let mut out = Vec::new();
+    for (density, cell) in groups {
+        let mut seeds: Vec<&str> = Vec::new();
+        for (r, c) in rows.iter().zip(cell_tags) {
+            if r.density == density && c == cell && !seeds.contains(&r.replicate.as_str()) {
+                seeds.push(&r.replicate);
+            }
+        }
+        for (state, p_q) in [
+            (
+                "peak",
+                (|r: &TestRow| r.p_peak.zip(r.peak_q)) as fn(&TestRow) -> _,
+            ),
+            ("residual", |r: &TestRow| r.p_residual.zip(r.residual_q)),
+        ] {
+            let fits: Vec<EnvelopeFit> = seeds
+                .iter()
+                .map(|seed| {
+                    let points: Vec<(f64, f64)> = rows
+                        .iter()
+                        .zip(cell_tags)
+                        .filter(|(r, c)| r.density == density && *c == cell)
+                        .filter(|(r, _)| r.replicate == *seed && r.status == "finished")
+                        .filter_map(|(r, _)| p_q(r))
+                        .collect();
+                    fit_envelope(&points)
+                })
+                .filter(|f| f.n > 0)
+                .collect();
+            let of = |f: &dyn Fn(&EnvelopeFit) -> Option<f64>| {
+                interval_json(&Interval::of(fits.iter().filter_map(f)))
+            };
+            out.push(json!({
+                "density": density, "variant": cell, "state": state, "seeds": fits.len(),
+                "m_origin": of(&|f| f.through_origin.as_ref().map(|l| l.m)),
+                "m": of(&|f| f.with_intercept.as_ref().map(|l| l.m)),
+                "c": of(&|f| f.with_intercept.as_ref().map(|l| l.c)),
+                "r2": of(&|f| f.with_intercept.as_ref().and_then(|l| l.r2)),
+            }));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn t_quantiles_match_the_tables() {
+        // Beyond the tabulated range, against published two-sided 95 % values (ν = 40, 60, 120).
+        for (dof, t) in [
+            (1, 12.7062),
+            (10, 2.2281),
+            (40, 2.0211),
+            (60, 2.0003),
+            (120, 1.9799),
+        ] {
+            assert!((t_975(dof) - t).abs() < 1e-4, "ν = {dof}: {}", t_975(dof));
+        }
+    }
+
+    #[test]
+    fn interval_of_three_values_by_hand() {
+        // 1, 2, 6: mean 3, s² = (4 + 1 + 9)/2 = 7, half-width t(2)·√7/√3 = 4.3027·1.527525 = 6.5725.
+        let i = Interval::of([1.0, 2.0, 6.0]);
+        assert_eq!(i.n, 3);
+        assert!((i.mean.unwrap() - 3.0).abs() < 1e-15);
+        assert!((i.std.unwrap() - 7f64.sqrt()).abs() < 1e-14);
+        assert!((i.half_width.unwrap() - 6.5725).abs() < 1e-3);
+        let one = Interval::of([5.0, f64::NAN]);
+        assert_eq!((one.n, one.mean, one.std), (1, Some(5.0), None));
+    }
+}
