@@ -574,9 +574,10 @@ mod tests {
         assert_eq!(
             String::from_utf8(bytes).unwrap(),
             "job,density,sigma3,suction,e0,peak_q,peak_axial_strain,residual_q,p_peak,p_residual,\
-             z_residual,chi_start,sr_start,chi_residual,sr_residual,variant,status\n\
-             tx_dense_s0,dense,20000,0,0.6,123456.75,0.00001,,100000000000000000000,,,,,,1,,finished\n\
-             \"tx, \"\"quoted\"\"\",loose,,0.3333333333333333,,,,,,,,,,,,mu=0.5,not run\n"
+             z_residual,chi_start,sr_start,chi_residual,sr_residual,variant,status,final_q,\
+             final_volumetric_strain,z_peak,chi_peak,replicate\n\
+             tx_dense_s0,dense,20000,0,0.6,123456.75,0.00001,,100000000000000000000,,,,,,1,,finished,,,,,\n\
+             \"tx, \"\"quoted\"\"\",loose,,0.3333333333333333,,,,,,,,,,,,mu=0.5,not run,,,,,\n"
         );
     }
 }
