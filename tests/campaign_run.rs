@@ -184,6 +184,7 @@ fn changed_jobs_are_refused_without_force_and_rerun_with_it() {
         assert!(end <= 0.02 + 1e-9, "{job} sheared to the old target");
         assert_eq!(s["scenario"]["stages"][0]["target_axial_strain"], 0.02);
     }
-    let (_, rows) = read_csv(&out.join("campaign.csv"));
-    assert!(rows.iter().all(|r| r.last().unwrap() == "finished"));
+    let (header, rows) = read_csv(&out.join("campaign.csv"));
+    let status = header.iter().position(|h| h == "status").unwrap();
+    assert!(rows.iter().all(|r| r[status] == "finished"));
 }

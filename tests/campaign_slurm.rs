@@ -1,5 +1,5 @@
-//! The Slurm export (issue 8): one valid scenario per job (each passes `unsatdem check`), a script whose job
-//! arrays follow the job tree (checked by parsing it and by submitting it to a stand-in `sbatch`), tasks
+//! The Slurm export (issue 8): one valid scenario per job (each passes `unsatdem check` once its parent
+//! ran), a script whose job arrays follow the job tree (checked by parsing it and by submitting it to a stand-in `sbatch`), tasks
 //! that run the jobs, and `--collect` building the same summary as the in-process campaign.
 
 mod campaign_support;
@@ -69,15 +69,30 @@ fn export_writes_valid_scenarios_and_a_script_in_dependency_order() {
             .collect::<Vec<_>>(),
         TINY_JOBS
     );
-    // Every job scenario is valid on its own and already resolved (check prints it unchanged).
+    // Every job scenario is valid on its own and already resolved (check prints it unchanged); a job that
+    // branches from another is refused by check, naming only its `sample.from`, until that one has run.
     for job in TINY_JOBS {
         let file = dir.join("jobs").join(job).join("job.toml");
-        let checked = ok(bin().arg("check").arg(&file).output().unwrap());
-        assert_eq!(
-            String::from_utf8_lossy(&checked.stdout),
-            std::fs::read_to_string(&file).unwrap(),
-            "{job}"
-        );
+        let checked = bin().arg("check").arg(&file).output().unwrap();
+        if job == TINY_JOBS[0] {
+            assert_eq!(
+                String::from_utf8_lossy(&ok(checked).stdout),
+                std::fs::read_to_string(&file).unwrap(),
+                "{job}"
+            );
+        } else {
+            let msg = stderr(&checked);
+            assert_eq!(checked.status.code(), Some(2), "{job}: {msg}");
+            assert!(
+                msg.contains("sample.from") && msg.contains("no finished run"),
+                "{job}: {msg}"
+            );
+            assert_eq!(
+                msg.matches("field `").count(),
+                1,
+                "{job}: one error only: {msg}"
+            );
+        }
     }
 
     let script = std::fs::read_to_string(dir.join("campaign.slurm")).unwrap();
@@ -224,6 +239,7 @@ fn exported_jobs_run_as_tasks_and_collect_like_the_in_process_campaign() {
         .arg(&dir)
         .output()
         .unwrap());
-    let (_, rows) = read_csv(&dir.join("campaign.csv"));
-    assert_eq!(rows[1].last().unwrap(), "changed");
+    let (header, rows) = read_csv(&dir.join("campaign.csv"));
+    let status = header.iter().position(|h| h == "status").unwrap();
+    assert_eq!(rows[1][status], "changed");
 }

@@ -134,7 +134,7 @@ fn drying_lowers_saturation_and_the_fully_wetted_count() {
         [capillary]
         update_interval = 2000
         [pm]
-        voxel = "1.5 um"
+        voxel = "1 um"
         [[stages]]
         type = "desaturation"
         net_stress = "10 kPa"
@@ -145,7 +145,16 @@ fn drying_lowers_saturation_and_the_fully_wetted_count() {
     );
     let rows = &run.desat_rows;
     assert_eq!(rows.len(), 4);
-    for w in rows.windows(2) {
+    // Where the voxel cannot resolve the cap radius Sr comes from the test's van Genuchten fit, which needs
+    // 5 resolved points (model.md §4): with 3 here (r < 2h only at 100 kPa) an extrapolated row has no Sr.
+    let resolved: Vec<_> = rows.iter().filter(|r| !r.sr_extrapolated).collect();
+    assert!(resolved.len() >= 3, "{} resolved rows", resolved.len());
+    assert!(
+        rows.iter()
+            .filter(|r| r.sr_extrapolated)
+            .all(|r| r.sr.is_none())
+    );
+    for w in resolved.windows(2) {
         let (a, b) = (w[0].sr.unwrap(), w[1].sr.unwrap());
         assert!(
             b <= a + 1e-12,

@@ -251,7 +251,12 @@ fn keys_that_override_each_other_conflict_only_when_both_are_written() {
     // The resolved text reads back as a user's scenario (the overridden key is not written) and as a
     // resolved one, to the same scenario.
     let resolved = s.to_toml();
-    assert!(!resolved.contains("strain_per_step"), "{resolved}");
+    assert!(
+        !resolved
+            .lines()
+            .any(|l| l.trim_start().starts_with("strain_per_step")),
+        "{resolved}"
+    );
     assert_eq!(parse(&resolved).unwrap(), s);
     assert_eq!(Scenario::from_resolved(&resolved, "r").unwrap(), s);
     // A resolved text that writes both keys (as this program did before) is accepted as resolved.

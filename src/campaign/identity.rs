@@ -138,4 +138,11 @@ mod tests {
         assert_ne!(a, job_identity("1", "x = 1\n", Some("p")));
         assert_eq!(a.len(), 32);
     }
+
+    #[test]
+    fn a_run_folder_knows_the_files_a_job_folder_starts_with() {
+        // A job folder holding only these is taken as empty by `start_run`.
+        let job_files = crate::output::run_dir::JOB_FILES;
+        assert!(job_files.contains(&RECORD) && job_files.contains(&super::super::JOB_SCENARIO));
+    }
 }

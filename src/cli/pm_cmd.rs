@@ -496,18 +496,22 @@ mod tests {
             particle_area: vec![1.0],
             seconds: 0.125,
         };
-        let steps = [
+        let mut steps = [
             step(0.0, 1.0, 0.0, false),
-            step(1e20, f64::NAN, 1e-5, true),
+            step(1e20, 0.0625, 1e-5, true),
             step(2500.5, 1.0 / 3.0, 3.25e-9, false),
         ];
         assert_eq!(
             csv_table(&steps).unwrap(),
             "suction_Pa,Sr,interface_area_m2,interface_area_faces_m2,seconds,extrapolated\n\
              0,1,0,0,0.125,false\n\
-             100000000000000000000,NaN,0.00001,0.00002,0.125,true\n\
+             100000000000000000000,0.0625,0.00001,0.00002,0.125,true\n\
              2500.5,0.3333333333333333,0.00000000325,0.0000000065,0.125,false\n"
         );
+        // A non-finite Sr is refused with its row and column, never written (model.md §7).
+        steps[1].sr = f64::NAN;
+        let err = csv_table(&steps).unwrap_err().to_string();
+        assert!(err.contains("row 2") && err.contains("Sr"), "{err}");
         assert_eq!(
             csv_table(&[]).unwrap(),
             "suction_Pa,Sr,interface_area_m2,interface_area_faces_m2,seconds,extrapolated\n"

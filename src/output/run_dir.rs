@@ -41,6 +41,10 @@ const RUN_FILES: [&str; 7] = [
     "report.html",
 ];
 
+/// Files a campaign writes into a job's folder before its run (`campaign::JOB_SCENARIO`,
+/// `campaign::RECORD`): a folder that holds only these is a job's, empty of any run.
+pub const JOB_FILES: [&str; 2] = ["job.toml", "job.json"];
+
 /// Folders a run writes: snapshots, the report's figures, VTK frames (`output.vtk_every`).
 const RUN_FOLDERS: [&str; 4] = ["snapshots", "plots", "vtk", "frames"];
 
@@ -468,7 +472,7 @@ fn earlier_files(out: &Path, force: bool) -> Result<Option<Earlier>, StartError>
         }
     }
     kept.sort();
-    if ours.is_empty() && kept.is_empty() {
+    if ours.is_empty() && kept.iter().all(|k| JOB_FILES.contains(&k.as_str())) {
         return Ok(None);
     }
     if !is_run_folder(out) {
