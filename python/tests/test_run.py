@@ -26,7 +26,9 @@ def manifest(folder):
 @pytest.fixture(scope="module")
 def cli_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("cli") / "run"
-    cli("--threads", "2", "run", SCENARIO, "--out", out)
+    # The CLI writes report.html and plots/ at the end of a run; the Python run leaves the report to
+    # unsatdem.report(), so the reference run is made without it.
+    cli("--threads", "2", "run", SCENARIO, "--out", out, "--no-report")
     return out
 
 
