@@ -142,6 +142,46 @@ fn parse_access(text: &str) -> Result<Access> {
     Ok(Access::Faces(faces))
 }
 
+/// Bytes with an optional decimal or binary suffix.
+fn parse_bytes(text: &str) -> Result<u64> {
+    let t = text.trim();
+    let split = t
+        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .unwrap_or(t.len());
+    let (num, unit) = t.split_at(split);
+    let factor = match unit.trim() {
+        "" | "B" => 1.0,
+        "kB" | "KB" => 1e3,
+        "MB" => 1e6,
+        "GB" => 1e9,
+        "KiB" => 1024.0,
+        "MiB" => 1024f64.powi(2),
+        "GiB" => 1024f64.powi(3),
+        u => {
+            return Err(bad(
+                "--max-memory",
+                text,
+                format!("unknown unit `{u}` (B, kB, MB, GB, KiB, MiB, GiB)"),
+            ));
+        }
+    };
+    let v: f64 = num
+        .parse()
+        .map_err(|_| bad("--max-memory", text, "not a number"))?;
+    if v.is_nan() || v <= 0.0 {
+        return Err(bad("--max-memory", text, "must be positive"));
+    }
+    Ok((v * factor) as u64)
+}
+
+/// MemAvailable of /proc/meminfo, if the system tells.
+fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
 fn phase_image_path(out: &Path, suction: f64) -> PathBuf {
     let stem = out
         .file_stem()
@@ -291,10 +331,8 @@ pub fn run(args: Args) -> Result<()> {
     check_paths(&args, &json_path)?;
     let images = phase_images(&args, &suctions)?;
     let limit = match &args.max_memory {
-        Some(t) => {
-            Some(unsatdem::lab::memory::parse_bytes(t).map_err(|e| bad("--max-memory", t, e))?)
-        }
-        None => unsatdem::lab::memory::available_memory(),
+        Some(t) => Some(parse_bytes(t)?),
+        None => available_memory(),
     };
     let opts = PmOptions {
         voxel,
