@@ -92,6 +92,7 @@ pub fn run(a: Args, threads: Option<usize>) -> Result<()> {
     if a.estimate {
         let est = estimate(&plan, per_job, slots)?;
         print_estimate(&plan, &est, cores, slots, per_job);
+        print_breakdown(&plan, &est);
         return Ok(());
     }
     let Some(out) = a.out.clone() else {
@@ -256,6 +257,50 @@ fn print_estimate(plan: &Plan, est: &Estimate, cores: usize, slots: usize, per_j
         cal.particles,
         cal.wall_seconds
     );
+}
+
+/// The estimate's parts, as if one job ran at a time: each kind of job, the triaxial tests' suction paths,
+/// and their shears per σ3 (a test's seconds shared between path and shear in proportion to the steps).
+fn print_breakdown(plan: &Plan, est: &Estimate) {
+    // (part, jobs, particle-steps, seconds, steps of each), in order of first appearance.
+    let mut parts: Vec<(String, usize, f64, f64, f64)> = Vec::new();
+    let mut add =
+        |part: String, ps: f64, secs: f64, steps: f64| match parts.iter_mut().find(|p| p.0 == part)
+        {
+            Some(p) => {
+                p.1 += 1;
+                p.2 += ps;
+                p.3 += secs;
+                p.4 += steps;
+            }
+            None => parts.push((part, 1, ps, secs, steps)),
+        };
+    for (job, (_, cost, secs)) in plan.jobs.iter().zip(&est.jobs) {
+        let n = cost.particles as f64;
+        if job.kind != campaign::JobKind::Triaxial {
+            let kind = format!("{:?}", job.kind).to_lowercase();
+            add(kind, cost.particle_steps(), *secs, cost.steps);
+            continue;
+        }
+        let share = if cost.steps > 0.0 {
+            cost.shear_steps / cost.steps
+        } else {
+            0.0
+        };
+        let path = cost.steps - cost.shear_steps;
+        add("suction path".into(), n * path, secs * (1.0 - share), path);
+        let s3 = job.pressure.map_or("?".into(), |p| format!("{}", p * 1e-3));
+        let part = format!("shear, σ3 = {s3} kPa");
+        add(part, n * cost.shear_steps, secs * share, cost.shear_steps);
+    }
+    eprintln!("breakdown (one job at a time):");
+    for (part, jobs, ps, secs, steps) in parts {
+        eprintln!(
+            "  {part:<24} {jobs:>3} job(s) {ps:>10.2e} particle-steps {:>10} ({:.3e} steps a job)",
+            hours(secs),
+            steps / jobs as f64
+        );
+    }
 }
 
 /// The live overview: one line for the campaign (done / running / queued, ETA) and one per running job,

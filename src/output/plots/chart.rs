@@ -14,6 +14,12 @@ pub enum Style {
     LinePoints,
     /// A dashed line (reference lines, fits).
     Dashed,
+    /// Vertical error bars with caps: the points taken two at a time, (x, low end) then (x, high end).
+    ErrorBars,
+    /// A shaded band: the points are its outline, the upper edge left to right then the lower edge back.
+    Band,
+    /// Small faint markers (individual values behind their mean).
+    Faint,
 }
 
 /// One series of an x–y or bar chart.

@@ -269,12 +269,54 @@ where
                         .legend(move |(x, y)| Circle::new((x + 11, y), 6, ring));
                 }
             }
+            Style::ErrorBars | Style::Band | Style::Faint => {
+                draw_spread(chart, s, pts, colour)?;
+            }
         }
         if s.style == Style::LinePoints {
             chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))?;
         }
     }
     Ok(any_label)
+}
+
+/// Error bars, a band or faint markers: how replicates spread about their mean (unlabelled in the
+/// legend, which their mean's series carries).
+fn draw_spread<DB: DrawingBackend, X: Ranged<ValueType = f64>>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<X, RangedCoordf64>>,
+    s: &Series,
+    pts: &[(f64, f64)],
+    colour: RGBColor,
+) -> Result<(), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    match s.style {
+        Style::ErrorBars => {
+            let style = colour.stroke_width(2);
+            let bars: Vec<((f64, f64), (f64, f64))> =
+                pts.chunks_exact(2).map(|w| (w[0], w[1])).collect();
+            chart.draw_series(
+                bars.iter()
+                    .map(|&(a, b)| PathElement::new(vec![a, (a.0, b.1)], style)),
+            )?;
+            // Caps 10 px wide at both ends, drawn in pixel offsets from the end points.
+            let cap = move |p: (f64, f64)| {
+                EmptyElement::at(p) + PathElement::new(vec![(-5, 0), (5, 0)], style)
+            };
+            chart.draw_series(bars.iter().flat_map(|&(a, b)| [cap(a), cap((a.0, b.1))]))?;
+        }
+        Style::Band if pts.len() >= 3 => {
+            let fill = colour.mix(0.2).filled();
+            chart.draw_series(std::iter::once(Polygon::new(pts.to_vec(), fill)))?;
+        }
+        Style::Faint => {
+            let fill = colour.mix(0.35).filled();
+            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, fill)))?;
+        }
+        _ => {}
+    }
+    Ok(())
 }
 
 /// The plot corner that the data crowd least (lines sampled along their segments), for the legend.

@@ -471,3 +471,87 @@ pub fn force_gap(title: &str, curves: &[ForceGapCurve]) -> Chart {
         series,
     ))
 }
+
+/// A replicate mean at one x: (x, mean, its 95 % interval (low, high) where there are two replicates or
+/// more), SI units.
+pub type MeanPoint = (f64, f64, Option<(f64, f64)>);
+
+/// One replicated quantity against an x (SI units): the mean over the replicates at each x with its 95 %
+/// interval, and each replicate's own value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReplicateSeries {
+    /// Legend label.
+    pub label: String,
+    /// The means.
+    pub means: Vec<MeanPoint>,
+    /// (x, value) of every replicate.
+    pub values: Vec<(f64, f64)>,
+}
+
+/// Replicate means with 95 % error bars against σ3 (kPa), each replicate faint behind its mean; `y_scale`
+/// turns the SI values into the units of `y_label`.
+pub fn replicate_means(
+    title: &str,
+    y_label: &str,
+    groups: &[ReplicateSeries],
+    y_scale: f64,
+) -> Chart {
+    let mut series = Vec::new();
+    for (k, g) in groups.iter().enumerate() {
+        let faint = g
+            .values
+            .iter()
+            .map(|&(x, y)| (x * KPA, y * y_scale))
+            .collect();
+        series.push(Series::new("", faint, Style::Faint).with_colour(k));
+    }
+    for (k, g) in groups.iter().enumerate() {
+        let bars = g
+            .means
+            .iter()
+            .filter_map(|&(x, _, ci)| ci.map(|(lo, hi)| (x, lo, hi)))
+            .flat_map(|(x, lo, hi)| [(x * KPA, lo * y_scale), (x * KPA, hi * y_scale)])
+            .collect();
+        series.push(Series::new("", bars, Style::ErrorBars).with_colour(k));
+        let means = g
+            .means
+            .iter()
+            .map(|&(x, m, _)| (x * KPA, m * y_scale))
+            .collect();
+        series.push(Series::new(g.label.clone(), means, Style::LinePoints).with_colour(k));
+    }
+    Chart::Xy(xy(title, "net confining stress σ3 (kPa)", y_label, series))
+}
+
+/// A replicate-mean curve: (x, mean, low, high) at each point of a common x grid (SI units).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeanBand {
+    /// Legend label.
+    pub label: String,
+    /// (x, mean, low, high) in SI units.
+    pub points: Vec<(f64, f64, f64, f64)>,
+}
+
+/// Replicate-mean curves against axial strain (%) with their bands; `y_scale` turns the SI values into the
+/// units of `y_label`.
+pub fn replicate_curves(title: &str, y_label: &str, curves: &[MeanBand], y_scale: f64) -> Chart {
+    let mut series = Vec::new();
+    for (k, c) in curves.iter().enumerate() {
+        let upper = c.points.iter().map(|p| (p.0 * PERCENT, p.3 * y_scale));
+        let lower = c
+            .points
+            .iter()
+            .rev()
+            .map(|p| (p.0 * PERCENT, p.2 * y_scale));
+        series.push(Series::new("", upper.chain(lower).collect(), Style::Band).with_colour(k));
+    }
+    for (k, c) in curves.iter().enumerate() {
+        let mean = c
+            .points
+            .iter()
+            .map(|p| (p.0 * PERCENT, p.1 * y_scale))
+            .collect();
+        series.push(Series::new(c.label.clone(), mean, Style::Line).with_colour(k));
+    }
+    Chart::Xy(xy(title, AXIAL, y_label, series))
+}

@@ -1,5 +1,8 @@
 //! Figures and tables of a campaign folder: campaign.csv (one row per test) and, where the job folders
-//! are found, the stress–strain curves of every test side by side.
+//! are found, the stress–strain curves of every test side by side; with a replicate axis, the cells'
+//! means and intervals (`replicates`).
+
+mod replicates;
 
 use super::data::Table;
 use super::html::{opt, table};
@@ -70,6 +73,10 @@ pub fn campaign_figures(dir: &Path, t: &Table) -> Result<(Vec<ReportFigure>, Str
         .collect();
     let groups = group_by(&dens);
     let (mut figs, mut html) = envelopes(t, &groups)?;
+    if let Some((f, h)) = replicates::section(dir, t)? {
+        figs.extend(f);
+        html.push_str(&h);
+    }
     figs.extend(state_figures(t, &dens)?);
     figs.extend(curves_of_jobs(dir, t, &groups)?);
     let (desat_figs, desat_html) = desaturation_jobs(dir)?;

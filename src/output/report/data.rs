@@ -205,3 +205,20 @@ pub fn read_snapshots(dir: &Path) -> Result<Vec<SnapshotAnalysis>, ReportError> 
     out.sort_by(|a, b| (a.analysis.step, &a.label).cmp(&(b.analysis.step, &b.label)));
     Ok(out)
 }
+
+/// A JSON file of the folder (e.g. campaign.json, plan.json); Ok(None) when it does not exist.
+pub fn read_json(path: &Path) -> Result<Option<serde_json::Value>, ReportError> {
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(path).map_err(|source| ReportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    serde_json::from_str(&text)
+        .map(Some)
+        .map_err(|e| ReportError::Parse {
+            file: path.to_path_buf(),
+            reason: e.to_string(),
+        })
+}
