@@ -293,6 +293,22 @@ fn print_breakdown(plan: &Plan, est: &Estimate) {
         let part = format!("shear, σ3 = {s3} kPa");
         add(part, n * cost.shear_steps, secs * share, cost.shear_steps);
     }
+    if let Some(cal) = &est.calibration {
+        let ladder: Vec<String> = cal
+            .capillary_stress
+            .iter()
+            .filter(|(s, _)| *s > 0.0)
+            .map(|(s, p)| format!("{:.0}: {:.1}", s * 1e-3, p * 1e-3))
+            .collect();
+        eprintln!(
+            "calibration sample: {} particles compressed, timed as {}³ copies; dry {:.2e}, wet {:.2e} particle-steps/s; capillary stress p_cap (kPa) at s (kPa) {}",
+            cal.prepared_particles,
+            cal.tiles,
+            1.0 / cal.seconds_per_particle_step_dry,
+            1.0 / cal.seconds_per_particle_step,
+            ladder.join(", ")
+        );
+    }
     eprintln!("breakdown (one job at a time):");
     for (part, jobs, ps, secs, steps) in parts {
         eprintln!(
