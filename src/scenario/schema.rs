@@ -593,6 +593,13 @@ pub struct Equilibrium {
     pub ufr_tolerance: f64,
     /// Give up (with an error) after this many steps.
     pub max_steps: u64,
+    /// Under suction: a capillary update as soon as the sample is at rest between scheduled updates, at which
+    /// the equilibrium is judged (model.md §3.7).
+    pub update_at_rest: bool,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 macro_rules! stop_criteria {
@@ -604,6 +611,7 @@ macro_rules! stop_criteria {
                     stress_tolerance: self.stress_tolerance,
                     ufr_tolerance: self.ufr_tolerance,
                     max_steps: self.max_steps,
+                    update_at_rest: self.update_at_rest,
                 }
             }
         }
@@ -634,6 +642,10 @@ pub struct Prepare {
     pub ufr_tolerance: f64,
     /// Give up (with an error) after this many steps.
     pub max_steps: u64,
+    /// Under suction: a capillary update as soon as the sample is at rest between scheduled updates, at which
+    /// the equilibrium is judged (model.md §3.7). Left out of the resolved scenario when false.
+    #[serde(skip_serializing_if = "is_false")]
+    pub update_at_rest: bool,
 }
 
 impl Default for Prepare {
@@ -647,6 +659,7 @@ impl Default for Prepare {
             stress_tolerance: 0.01,
             ufr_tolerance: 1e-3,
             max_steps: 5_000_000,
+            update_at_rest: false,
         }
     }
 }
@@ -669,6 +682,10 @@ pub struct Consolidate {
     pub ufr_tolerance: f64,
     /// Give up (with an error) after this many steps.
     pub max_steps: u64,
+    /// Under suction: a capillary update as soon as the sample is at rest between scheduled updates, at which
+    /// the equilibrium is judged (model.md §3.7). Left out of the resolved scenario when false.
+    #[serde(skip_serializing_if = "is_false")]
+    pub update_at_rest: bool,
 }
 
 impl Default for Consolidate {
@@ -680,6 +697,7 @@ impl Default for Consolidate {
             stress_tolerance: 0.01,
             ufr_tolerance: 1e-3,
             max_steps: 5_000_000,
+            update_at_rest: false,
         }
     }
 }
@@ -716,6 +734,10 @@ pub struct Desaturation {
     pub ufr_tolerance: f64,
     /// Give up (with an error) after this many steps.
     pub max_steps: u64,
+    /// Under suction: a capillary update as soon as the sample is at rest between scheduled updates, at which
+    /// the equilibrium is judged (model.md §3.7). Left out of the resolved scenario when false.
+    #[serde(skip_serializing_if = "is_false")]
+    pub update_at_rest: bool,
 }
 
 impl Default for Desaturation {
@@ -729,6 +751,7 @@ impl Default for Desaturation {
             stress_tolerance: 0.01,
             ufr_tolerance: 1e-3,
             max_steps: 5_000_000,
+            update_at_rest: false,
         }
     }
 }
@@ -798,6 +821,10 @@ pub struct Triaxial {
     pub ufr_tolerance: f64,
     /// Give up (with an error) after this many steps.
     pub max_steps: u64,
+    /// Under suction: a capillary update as soon as the sample is at rest between scheduled updates, at which
+    /// the equilibrium is judged (model.md §3.7). Left out of the resolved scenario when false.
+    #[serde(skip_serializing_if = "is_false")]
+    pub update_at_rest: bool,
 }
 
 impl Default for Triaxial {
@@ -820,6 +847,7 @@ impl Default for Triaxial {
             stress_tolerance: 0.01,
             ufr_tolerance: 1e-3,
             max_steps: 5_000_000,
+            update_at_rest: false,
         }
     }
 }

@@ -42,7 +42,7 @@ impl ConsolidateRun {
         if run
             .isotropic_step(self.start_step, &stop, updated, io)?
             .is_some()
-            && run.equilibrated(&stop, updated)
+            && run.equilibrium_reached(&stop, updated)?
         {
             return Ok(Flow::Done);
         }

@@ -106,7 +106,7 @@ impl PrepareRun {
                 }
                 Ok(Flow::Continue)
             }
-            PreparePhase::Settle if !run.equilibrated(&stop, updated) => Ok(Flow::Continue),
+            PreparePhase::Settle if !run.equilibrium_reached(&stop, updated)? => Ok(Flow::Continue),
             PreparePhase::Settle => match self.settings.target_void_ratio {
                 Some(target) => self.next_trial(run, target),
                 None => Ok(Flow::Done),

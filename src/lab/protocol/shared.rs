@@ -10,6 +10,11 @@ use crate::lab::summary::StageSummary;
 use crate::scenario::{Equilibrium, StageKind};
 use glam::DVec3;
 
+/// Fewest steps between a capillary update and one that `update_at_rest` adds (model.md §3.7): about ten
+/// times the time a stress wave takes to cross a 10,000-grain sample, so that the sample has answered the
+/// forces of the last update before they are judged.
+pub(crate) const REST_UPDATE_GAP: u64 = 1000;
+
 /// What a snapshot takes from the stage that records it: the loading axis from which angular distributions
 /// measure θ, and the reference positions of the displacements (None: zero displacements).
 #[derive(Debug, Clone, Copy)]
@@ -134,11 +139,16 @@ impl Run {
         })
     }
 
+    /// Quasi-static at the stress targets (model.md §5.2): UFR and every stress-controlled pair within
+    /// their tolerances.
+    fn at_rest(&self, stop: &Equilibrium) -> bool {
+        self.ufr() < stop.ufr_tolerance && self.stresses_within(stop.stress_tolerance)
+    }
+
     /// model.md §3.7 / 5.2: quasi-static at the stress targets; under suction only when judged at a capillary
     /// update that changed Σ|F_c| by < 1 % and ε_v by < 1e-5.
     pub(crate) fn equilibrated(&self, stop: &Equilibrium, at_update: bool) -> bool {
-        let mechanical =
-            self.ufr() < stop.ufr_tolerance && self.stresses_within(stop.stress_tolerance);
+        let mechanical = self.at_rest(stop);
         if !self.coupling.active() {
             return mechanical;
         }
@@ -146,6 +156,32 @@ impl Run {
             (true, Some(c)) => mechanical && c.force_change < 0.01 && c.strain_change < 1e-5,
             _ => false,
         }
+    }
+
+    /// `equilibrated` at a check or a capillary update (`updated`), with `update_at_rest` (model.md §3.7): at a
+    /// check between scheduled updates where the sample is at rest under suction, at least
+    /// `REST_UPDATE_GAP` steps after the last update, the capillary forces are recomputed at once and the
+    /// equilibrium is judged at that update.
+    pub(crate) fn equilibrium_reached(
+        &mut self,
+        stop: &Equilibrium,
+        updated: bool,
+    ) -> Result<bool, RunError> {
+        let step = self.world.step;
+        let rest_update = stop.update_at_rest
+            && !updated
+            && self.coupling.active()
+            && self
+                .coupling
+                .last_update
+                .is_some_and(|last| step - last >= REST_UPDATE_GAP)
+            && self.at_rest(stop);
+        if rest_update {
+            self.coupling
+                .update_now(&mut self.world)
+                .map_err(|e| RunError::Other(e.to_string()))?;
+        }
+        Ok(self.equilibrated(stop, updated || rest_update))
     }
 
     /// One step of an isotropic compression: a series row when due; then, at a check or a capillary update,
@@ -190,7 +226,7 @@ impl Run {
             return Ok(false);
         }
         self.not_converged(level_start, stop, what)?;
-        Ok(self.equilibrated(stop, updated))
+        self.equilibrium_reached(stop, updated)
     }
 
     /// Add a row to the series and tell `io`.
