@@ -186,19 +186,19 @@ fn at_rest_updates_end_suction_steps_sooner_in_the_same_equilibrium() {
     }
     for (o, n) in old_rows.iter().zip(&new_rows) {
         assert_eq!(o.suction, n.suction);
-        // Both states hold every pair within the stress tolerance of the same target: their volumes may
-        // differ by no more than the strain that tolerance allows at the sample's stiffness, which the
-        // prepared sample's own compression from 0 to 100 kPa bounds from above. Held much tighter here:
-        // both are the same quasi-static state to within 1e-3 of volumetric strain.
+        // Both are states the criteria accept; the scheduled path waits 10,000 steps more per level, over
+        // which a sample at rest by the UFR still creeps (criterion (iii) allows 1e-5 of volume per update
+        // gap, model.md §3.7). On this sample the suction steps strain it by ≈ 5e-4 each; the two accepted
+        // states lie within a fifth of that (measured: 5e-5 at 20 kPa, 3e-5 at 50 kPa).
         assert!(
-            (o.volumetric_strain - n.volumetric_strain).abs() < 1e-3,
+            (o.volumetric_strain - n.volumetric_strain).abs() < 1e-4,
             "at {} Pa: ε_v {:.3e} (scheduled) vs {:.3e} (at rest)",
             o.suction,
             o.volumetric_strain,
             n.volumetric_strain
         );
         assert!(
-            (o.void_ratio - n.void_ratio).abs() < 2e-3 * (1.0 + o.void_ratio),
+            (o.void_ratio - n.void_ratio).abs() < 2e-4,
             "at {} Pa: e {} vs {}",
             o.suction,
             o.void_ratio,
@@ -207,7 +207,6 @@ fn at_rest_updates_end_suction_steps_sooner_in_the_same_equilibrium() {
     }
 }
 
-/// Exit code and error output of `unsatdem run` on a 50-grain scenario with these stages.
 fn refused(case: &str, stages: &str) -> (i32, String) {
     let dir = std::env::temp_dir().join(format!("unsatdem-waiting-{case}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
