@@ -1,6 +1,7 @@
 //! The presets built on the paper's matrix (issue 15, model.md §5.4 "Rate control", §5.6 "Replicates"):
-//! `paper-fast.toml` is `paper.toml` job for job with only the shear's rate control changed, and
-//! `paper-replicates.toml` is `paper-fast.toml` once per seed 1, 2 and 3.
+//! `paper-fast.toml` is `paper.toml` job for job with only the shear's rate control and the suction
+//! levels' `update_at_rest` changed, and `paper-replicates.toml` is `paper-fast.toml` once per seed 1, 2
+//! and 3.
 
 use std::path::Path;
 use unsatdem::campaign::{JobKind, Plan};
@@ -20,8 +21,13 @@ fn as_paper(job: &unsatdem::campaign::Job) -> String {
     s.sample.seed = 0;
     s.sample.from = None;
     for st in &mut s.stages {
-        if let Stage::Triaxial(t) = st {
-            t.rate_control = RateControl::Fixed;
+        match st {
+            Stage::Triaxial(t) => {
+                t.rate_control = RateControl::Fixed;
+                t.update_at_rest = false;
+            }
+            Stage::Desaturation(d) => d.update_at_rest = false,
+            _ => {}
         }
     }
     s.to_toml()
@@ -38,6 +44,10 @@ fn paper_fast_is_the_paper_with_rate_control() {
         if let Stage::Triaxial(t) = &f.scenario.stages[0] {
             assert_eq!(t.rate_control, RateControl::Inertial, "{}", f.name);
             assert_eq!((t.inertial_number, t.max_strain_per_step), (5e-4, 5e-6));
+            assert!(t.update_at_rest, "{}", f.name);
+        }
+        if let Stage::Desaturation(d) = &f.scenario.stages[0] {
+            assert!(d.update_at_rest);
         }
         assert_eq!(as_paper(p), as_paper(f), "{}", f.name);
     }

@@ -27,6 +27,10 @@ pub const CONSOLIDATE_STEPS: f64 = 5_000.0;
 /// Capillary update intervals per suction level before it counts as equilibrated (model.md §3.7: judged at an
 /// update; measured: 2 at every level of a 1,500-particle dense path to 100 kPa), with a margin.
 pub const UPDATES_PER_SUCTION_LEVEL: f64 = 2.5;
+/// Steps per suction level with `update_at_rest` (model.md §3.7: the forces are recomputed as soon as the
+/// sample is at rest; measured on 10,000 grains at an update interval of 10,000: 4,800 steps for 0 → 10 kPa,
+/// 2,800 a level on 0 → 90 → 100 kPa and 3,500 a level on the path 0 → 40 kPa), with a margin.
+pub const AT_REST_STEPS_PER_LEVEL: f64 = 5_000.0;
 /// Steps between capillary updates assumed for `update = "adaptive"` (its interval depends on the motion).
 pub const ADAPTIVE_INTERVAL_GUESS: f64 = 1_000.0;
 /// Solid fraction assumed for the box volume of a prepared sample.
@@ -315,7 +319,11 @@ pub fn job_cost_with(job: &Job, calibration: Option<&Calibration>) -> JobCost {
         Stage::Consolidate(_) => c.steps = CONSOLIDATE_STEPS,
         Stage::Desaturation(d) => {
             let wet = d.suctions.iter().filter(|x| x.0 > 0.0).count() as f64;
-            let per = per_level.max(CONSOLIDATE_STEPS);
+            let per = if d.update_at_rest {
+                per_level.min(AT_REST_STEPS_PER_LEVEL)
+            } else {
+                per_level.max(CONSOLIDATE_STEPS)
+            };
             c.steps = d.suctions.len() as f64 * per;
             c.dry_steps = (d.suctions.len() as f64 - wet) * per;
             c.capillary_updates = wet * UPDATES_PER_SUCTION_LEVEL;
@@ -345,7 +353,9 @@ fn triaxial_cost(
     let path = crate::lab::protocol::suction_path(0.0, t.suction.0, t.suction_path);
     let wet = t.suction.0 > 0.0;
     let levels = if wet { path.len() as f64 } else { 1.0 };
-    let path_steps = if wet {
+    let path_steps = if wet && t.update_at_rest {
+        levels * per_level.min(AT_REST_STEPS_PER_LEVEL)
+    } else if wet {
         levels * per_level
     } else {
         CONSOLIDATE_STEPS
