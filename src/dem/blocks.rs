@@ -8,7 +8,8 @@
 //! of threads.
 
 use super::contacts::{PairOut, PairState, RowSum, StepArrays};
-use super::gather::{ChunkSums, ReadOnlyParticles, StepParams, gather_chunk};
+use super::gather::{ChunkSums, Incoming, ReadOnlyParticles, StepParams, gather_chunk};
+use super::lanes::{LaneWork, Lanes, run_widest};
 use super::laws::PairLaw;
 use super::pair_pass::{PassInputs, TaskOut, pair_rows};
 use super::shared_slice::SharedSlice;
@@ -272,8 +273,38 @@ unsafe fn block<L: PairLaw>(
         return;
     }
     schedule.signal(b);
+    run_widest(GatherBlock { schedule, s, b });
+}
+
+/// The gather of block b, as work for the widest lanes: nothing in it is in lanes, but compiled with the
+/// build's instruction set (three-operand AVX forms) it needs fewer register copies; the IEEE operations
+/// are the same.
+struct GatherBlock<'a, 's> {
+    schedule: &'a BlockSchedule,
+    s: &'a SharedStepData<'s>,
+    b: usize,
+}
+
+impl LaneWork for GatherBlock<'_, '_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<Q: Lanes<4>, const WIDE: bool>(self) {
+        // SAFETY: called by `block` after its pair pass, as the schedule there says.
+        unsafe { gather_block(self.schedule, self.s, self.b) }
+    }
+}
+
+/// Block b's gather (see `block`).
+///
+/// # Safety
+/// As `block`, after block b's pair pass has signalled.
+#[inline(always)]
+unsafe fn gather_block(schedule: &BlockSchedule, s: &SharedStepData, b: usize) {
+    let n = s.pos.len();
+    let (lo, hi) = (schedule.bounds[b], schedule.bounds[b + 1]);
     let chunks = lo / PARTICLE_CHUNK..hi.div_ceil(PARTICLE_CHUNK);
-    // SAFETY: see the schedule above: block b's particles, row sums and chunk sums are its own now.
+    // SAFETY: see the schedule of `block`: block b's particles, row sums and chunk sums are its own now.
     let (xs, vs, ws, rows, sums) = unsafe {
         (
             s.pos.get_mut(lo..hi),
@@ -283,6 +314,8 @@ unsafe fn block<L: PairLaw>(
             s.sums.get_mut(chunks.clone()),
         )
     };
+    // Cleared once per block; each chunk leaves it clear.
+    let mut acc: Incoming = [PairOut::default(); PARTICLE_CHUNK];
     // The chunks whose incoming pairs all come from this block's rows first; then, once the blocks before
     // have done their pair passes (usually by then), the chunks that have pairs with them.
     let own = |c: usize| s.first_row[c] as usize >= lo;
@@ -310,6 +343,7 @@ unsafe fn block<L: PairLaw>(
                 &rows[k],
                 out,
                 &s.owner[slots],
+                &mut acc,
             );
         }
     }

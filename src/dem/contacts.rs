@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 /// Persistent state of one Verlet pair i < j.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[repr(C)]
 pub struct PairState {
     /// The first particle of the pair (the lower index).
     pub i: u32,
@@ -23,6 +24,7 @@ pub struct PairState {
 /// What the pair pass leaves for particle j in the gather pass of the same step (not part of the state);
 /// zero for an open pair, so that the gather adds it without a test.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C)]
 pub struct PairOut {
     /// Total contact force on j (N).
     pub force: DVec3,
@@ -32,6 +34,7 @@ pub struct PairOut {
 
 /// What the pair pass sums for particle i over its own row (partners j > i, ascending).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C)]
 pub struct RowSum {
     /// Σ of the row's contact forces on i (N).
     pub force: DVec3,
@@ -42,6 +45,17 @@ pub struct RowSum {
     /// The number of the row's contacts with δ > 0 (monitor steps only).
     pub contacts: u32,
 }
+
+// The pair pass writes `shear` and `normal`, `force` and `torque_j`, and `force` and `torque` as six
+// consecutive f64 each (`Lanes::scatter6`, `Lanes::sub_add6`).
+const _: () = {
+    use std::mem::offset_of;
+    assert!(offset_of!(DVec3, x) == 0 && offset_of!(DVec3, y) == 8 && offset_of!(DVec3, z) == 16);
+    assert!(std::mem::size_of::<DVec3>() == 24);
+    assert!(offset_of!(PairState, normal) == offset_of!(PairState, shear) + 24);
+    assert!(offset_of!(PairOut, torque_j) == offset_of!(PairOut, force) + 24);
+    assert!(offset_of!(RowSum, torque) == offset_of!(RowSum, force) + 24);
+};
 
 /// Bit of the second index in `Contacts::ends` set while a pair may hold a history or a non-zero output.
 pub(crate) const TOUCHED: u32 = 1 << 31;

@@ -62,9 +62,13 @@ impl<'a> ReadOnlyParticles<'a> {
     }
 }
 
+/// The sums of a chunk's incoming pair outputs, one per particle of the chunk: all zero between chunks
+/// (`gather_chunk` clears each entry it reads), so that one block clears it once per step, not per chunk.
+pub(crate) type Incoming = [PairOut; PARTICLE_CHUNK];
+
 /// Gather and integrate the chunk of particles `base .. base + xs.len()` (at most PARTICLE_CHUNK): `xs`, `vs`, `ws`
 /// its positions and velocities, `f` its fixed fields (`ReadOnlyParticles::chunk`), `rows` its row sums, `out` and
-/// `owner` the pair outputs of its incoming pairs and their particles.
+/// `owner` the pair outputs of its incoming pairs and their particles; `acc` all zero, left all zero.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(crate) fn gather_chunk(
@@ -77,6 +81,7 @@ pub(crate) fn gather_chunk(
     rows: &[RowSum],
     out: &[PairOut],
     owner: &[u32],
+    acc: &mut Incoming,
 ) -> ChunkSums {
     let mut sums = ChunkSums::default();
     let m = xs.len();
@@ -86,18 +91,20 @@ pub(crate) fn gather_chunk(
     // sum of its partners above it: a fixed order for every particle, whatever the thread count. The
     // first sums run as one flat loop over the chunk's outputs (they are stored by owner), which has no
     // per-particle trip count to mispredict.
-    let mut acc = [PairOut::default(); PARTICLE_CHUNK];
     for (o, &j) in out.iter().zip(&owner[..out.len()]) {
         let a = &mut acc[j as usize - base];
         a.force += o.force;
         a.torque_j += o.torque_j;
     }
     let (lo, hi) = (g.lo, g.hi);
+    // Without local damping the damped force is the force itself (see `damping`).
+    let damped = g.alpha != 0.0;
     for k in 0..m {
         let r = f.radius[k];
         let row = &rows[k];
-        let mut force = acc[k].force + row.force;
-        let mut torque = acc[k].torque_j + row.torque;
+        let inc = std::mem::take(&mut acc[k]);
+        let mut force = inc.force + row.force;
+        let mut torque = inc.torque_j + row.torque;
         let x = xs[k];
         let kw = g.wall_law.stiffness(r);
         for a in 0..3 {
@@ -123,8 +130,14 @@ pub(crate) fn gather_chunk(
         torque += f.ext_torque[k];
         let (v, w) = (vs[k], ws[k]);
         // model.md §2.4: local damping −α·|F_i|·sign(v_i) per component, v the half-step velocity.
-        let fd = force - damping(g.alpha, force, v);
-        let td = torque - damping(g.alpha, torque, w);
+        let (fd, td) = if damped {
+            (
+                force - damping(g.alpha, force, v),
+                torque - damping(g.alpha, torque, w),
+            )
+        } else {
+            (force, torque)
+        };
         // model.md §2.4: leapfrog, v^{n+1/2} = v^{n−1/2} + Δt·F/m, x^{n+1} = x^n + Δt·v^{n+1/2} (ω alike with I).
         let v = v + g.dt * f.inv_mass[k] * fd;
         let w = w + g.dt * f.inv_inertia[k] * td;
@@ -153,6 +166,10 @@ pub(crate) fn gather_chunk(
 }
 
 /// α·|F_i|·sign(v_i) per component, sign(0) = 0: |F_i|·α with the sign of v_i, or +0 where v_i = 0.
+///
+/// At α = 0 this is ±0 for a finite force, and F − (±0) differs from F at most in the sign of a zero
+/// component whose velocity component is non-zero, where v + Δt·F/m is v either way: the gather skips it.
+/// (An infinite force would give NaN instead of ±∞ here; the particle is a runaway either way.)
 #[inline(always)]
 fn damping(alpha: f64, f: DVec3, v: DVec3) -> DVec3 {
     let m = (alpha * f.abs()).copysign(v);

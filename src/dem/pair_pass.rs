@@ -43,7 +43,9 @@ impl PassInputs<'_> {
 const BLOCK: usize = 128;
 
 /// A contact waiting for the kernel: its pair (index in the pass's slice) and its particles i and j
-/// (indices into the pass's inputs; i is also its row in the pass).
+/// (indices into the pass's inputs; i is also its row in the pass). Only `task` makes them, and only
+/// with k below its pairs' length and i, j below its inputs' length (checked there): the kernel reads
+/// through them unchecked.
 #[derive(Clone, Copy, Default)]
 struct Pending {
     k: u32,
@@ -112,6 +114,8 @@ fn task<L: PairLaw, Q: Lanes<4>, const WIDE: bool>(
     }
     let first = rows.start;
     let m = t.pairs.len();
+    // The kernel reads pairs and slots through `Pending::k` unchecked (see `Pending`).
+    assert!(t.ends.len() == m && t.slot.len() == m);
     for start in (0..m).step_by(BLOCK) {
         let block = start..(start + BLOCK).min(m);
         let mut np = 0;
@@ -121,28 +125,44 @@ fn task<L: PairLaw, Q: Lanes<4>, const WIDE: bool>(
             let d = pos[j] - pos[i];
             let reach = radius[i] + radius[j];
             let touching = d.length_squared() < reach * reach;
-            pending[np] = Pending {
+            // np ≤ k − start < BLOCK: the remainder only shows the compiler that no check is needed.
+            pending[np % BLOCK] = Pending {
                 k: k as u32,
                 i: i as u32,
                 j: j as u32,
             };
             np += touching as usize;
             if touching != (pj & TOUCHED != 0) {
-                if touching {
-                    e[1] = pj | TOUCHED;
-                } else {
-                    // A liquid bridge is not a contact; the history of an open contact is dropped (model.md
-                    // §2.2). Only what changed is written: most open pairs stay open for many steps.
-                    e[1] = pj & !TOUCHED;
-                    let st = &mut t.pairs[k];
-                    st.shear = DVec3::ZERO;
-                    st.normal = DVec3::ZERO;
-                    // SAFETY: `slot[k]` belongs to pair k of this pass (see `TaskOut`).
-                    unsafe { t.out.set(t.slot[k] as usize, PairOut::default()) };
-                }
+                changed(t.pairs, t.slot, t.out, k, e, touching);
             }
         }
         flush::<L, Q, WIDE>(law, inp, &pending[..np], &mut t);
+    }
+}
+
+/// Pair k (ends `e`) has just closed (`touching`) or opened. Out of the loop: few pairs change in a step,
+/// and the test loop keeps its registers.
+#[cold]
+#[inline(never)]
+fn changed(
+    pairs: &mut [PairState],
+    slot: &[u32],
+    out: &SharedSlice<PairOut>,
+    k: usize,
+    e: &mut [u32; 2],
+    touching: bool,
+) {
+    if touching {
+        e[1] |= TOUCHED;
+    } else {
+        // A liquid bridge is not a contact; the history of an open contact is dropped (model.md §2.2).
+        // Only what changed is written: most open pairs stay open for many steps.
+        e[1] &= !TOUCHED;
+        let st = &mut pairs[k];
+        st.shear = DVec3::ZERO;
+        st.normal = DVec3::ZERO;
+        // SAFETY: `slot[k]` belongs to pair k of this pass (see `TaskOut`).
+        unsafe { out.set(slot[k] as usize, PairOut::default()) };
     }
 }
 
@@ -174,12 +194,26 @@ fn eval<const N: usize, T: Lanes<N>, L: PairLaw>(
     ps: &[Pending],
     t: &mut TaskOut,
 ) {
-    let g = |a: &[f64], at: [usize; N]| T::gather(at.map(|x| a[x]));
-    let g3 = |a: &[DVec3], at: [usize; N]| T::gather3(at.map(|x| &a[x]));
+    let g = |a: &[f64], at: [usize; N]| {
+        T::gather(at.map(|x| {
+            // SAFETY: a `Pending` particle index, in bounds of the pass's inputs, all of one length
+            // (`same_length`).
+            unsafe { *a.get_unchecked(x) }
+        }))
+    };
+    let g3 = |a: &[DVec3], at: [usize; N]| {
+        T::gather3(at.map(|x| {
+            // SAFETY: as in `g`.
+            unsafe { a.get_unchecked(x) }
+        }))
+    };
     for b in ps.chunks_exact(N) {
         let b: [Pending; N] = std::array::from_fn(|l| b[l]);
         let (i, j) = (b.map(|p| p.i as usize), b.map(|p| p.j as usize));
-        let st = b.map(|p| &t.pairs[p.k as usize]);
+        let st = b.map(|p| {
+            // SAFETY: a `Pending` pair index, in bounds of the pass's pairs.
+            unsafe { t.pairs.get_unchecked(p.k as usize) }
+        });
         let c = ContactIn {
             d: g3(inp.pos, j) - g3(inp.pos, i),
             ra: g(inp.radius, i),
@@ -193,42 +227,50 @@ fn eval<const N: usize, T: Lanes<N>, L: PairLaw>(
             normal: T::gather3(st.map(|s| &s.normal)),
         };
         let res: ContactOut<T> = contact(law, inp.dt, &c);
-        let (shear, normal, force) = (
-            T::scatter3(res.shear),
-            T::scatter3(res.normal),
-            T::scatter3(res.force),
-        );
-        let (ti, tj) = (T::scatter3(res.torque_i), T::scatter3(res.torque_j));
-        for l in 0..N {
-            store(t, b[l], shear[l], normal[l], force[l], ti[l], tj[l]);
-        }
+        store::<N, T>(t, &b, &res);
     }
 }
 
+/// Write the results of `b`'s contacts, lane by lane: the new histories, the outputs for j, and the row
+/// sums of i (lanes of one row add in lane order, the order of the pairs).
 #[inline(always)]
-fn store(
-    t: &mut TaskOut,
-    p: Pending,
-    shear: DVec3,
-    normal: DVec3,
-    force: DVec3,
-    torque_i: DVec3,
-    torque_j: DVec3,
-) {
-    let st = &mut t.pairs[p.k as usize];
-    st.shear = shear;
-    st.normal = normal;
-    // SAFETY: the slot of pair k of this pass (see `TaskOut`).
+fn store<const N: usize, T: Lanes<N>>(t: &mut TaskOut, b: &[Pending; N], res: &ContactOut<T>) {
+    let (pairs, rows) = (t.pairs.as_mut_ptr(), t.sums.as_mut_ptr());
+    let rows_len = t.sums.len();
+    // SAFETY: the pairs k of the lanes are distinct pairs of this pass (see `Pending`), their slots in `out`
+    // distinct and this pass's own (see `TaskOut`), and each row i is checked to be one of the pass's; all
+    // pointers come from the slices' own, and `shear`–`normal`, `force`–`torque_j` and `force`–`torque`
+    // are six consecutive f64 (see `contacts`).
     unsafe {
-        t.out
-            .set(t.slot[p.k as usize] as usize, PairOut { force, torque_j })
-    };
-    let s = &mut t.sums[p.i as usize];
-    s.force -= force;
-    s.torque += torque_i;
+        T::scatter6(
+            res.shear,
+            res.normal,
+            b.map(|p| (&raw mut (*pairs.add(p.k as usize)).shear).cast::<f64>()),
+        );
+        T::scatter6(
+            res.force,
+            res.torque_j,
+            b.map(|p| {
+                let slot = *t.slot.get_unchecked(p.k as usize) as usize;
+                (&raw mut (*t.out.ptr(slot)).force).cast::<f64>()
+            }),
+        );
+        T::sub_add6(
+            res.force,
+            res.torque_i,
+            b.map(|p| {
+                assert!((p.i as usize) < rows_len);
+                (&raw mut (*rows.add(p.i as usize)).force).cast::<f64>()
+            }),
+        );
+    }
     if t.monitor {
-        s.contact_force += force.length();
-        s.contacts += 1;
+        let force = T::scatter3(res.force);
+        for (p, f) in b.iter().zip(force) {
+            let s = &mut t.sums[p.i as usize];
+            s.contact_force += f.length();
+            s.contacts += 1;
+        }
     }
 }
 

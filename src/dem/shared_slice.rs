@@ -59,6 +59,17 @@ impl<'a, T> SharedSlice<'a, T> {
         unsafe { std::slice::from_raw_parts_mut(self.ptr.add(r.start), r.len()) }
     }
 
+    /// A pointer to element `k`, for writes through it.
+    ///
+    /// # Safety
+    /// As `set`, while the pointer is used.
+    #[inline(always)]
+    pub(crate) unsafe fn ptr(&self, k: usize) -> *mut T {
+        assert!(k < self.len);
+        // SAFETY: in bounds (checked).
+        unsafe { self.ptr.add(k) }
+    }
+
     /// Set element `k`.
     ///
     /// # Safety

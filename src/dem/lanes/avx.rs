@@ -140,9 +140,23 @@ impl Lanes<4> for F4 {
     }
     #[inline(always)]
     fn gather3(v: [&DVec3; 4]) -> V3<Self> {
+        // (x, y) of each vector in one load, transposed in registers: two fewer moves per component pair.
+        let xy = v.map(|p| (p as *const DVec3).cast::<f64>());
+        // SAFETY: as `avx!`; each load reads x and y of one `DVec3` (x, y, z in order, see `contacts`).
+        let (x, y) = unsafe {
+            let lo = _mm256_insertf128_pd::<1>(
+                _mm256_castpd128_pd256(_mm_loadu_pd(xy[0])),
+                _mm_loadu_pd(xy[2]),
+            );
+            let hi = _mm256_insertf128_pd::<1>(
+                _mm256_castpd128_pd256(_mm_loadu_pd(xy[1])),
+                _mm_loadu_pd(xy[3]),
+            );
+            (_mm256_unpacklo_pd(lo, hi), _mm256_unpackhi_pd(lo, hi))
+        };
         V3 {
-            x: F4::gather(v.map(|p| p.x)),
-            y: F4::gather(v.map(|p| p.y)),
+            x: F4(x),
+            y: F4(y),
             z: F4::gather(v.map(|p| p.z)),
         }
     }
@@ -151,4 +165,61 @@ impl Lanes<4> for F4 {
         let (x, y, z) = (v.x.lanes(), v.y.lanes(), v.z.lanes());
         std::array::from_fn(|l| DVec3::new(x[l], y[l], z[l]))
     }
+    #[inline(always)]
+    unsafe fn scatter6(a: V3<Self>, b: V3<Self>, dst: [*mut f64; 4]) {
+        let (head, tail) = six(a, b);
+        for l in 0..4 {
+            // SAFETY: as `avx!`; `dst[l]` holds six f64 (the caller's contract).
+            unsafe {
+                _mm256_storeu_pd(dst[l], head[l]);
+                _mm_storeu_pd(dst[l].add(4), tail[l]);
+            }
+        }
+    }
+    #[inline(always)]
+    unsafe fn sub_add6(a: V3<Self>, b: V3<Self>, dst: [*mut f64; 4]) {
+        let (head, tail) = six(a, b);
+        for l in 0..4 {
+            // SAFETY: as `avx!`; `dst[l]` holds six f64 (the caller's contract). Lane by lane, so that a lane
+            // reads what an earlier lane wrote to the same place.
+            unsafe {
+                let s = _mm256_loadu_pd(dst[l]);
+                // a.x, a.y, a.z subtracted, b.x added: the same IEEE operations as the scalar code.
+                let s =
+                    _mm256_blend_pd::<0b1000>(_mm256_sub_pd(s, head[l]), _mm256_add_pd(s, head[l]));
+                _mm256_storeu_pd(dst[l], s);
+                let t = _mm_add_pd(_mm_loadu_pd(dst[l].add(4)), tail[l]);
+                _mm_storeu_pd(dst[l].add(4), t);
+            }
+        }
+    }
+}
+
+/// Lane l of `a` and `b` as the six f64 a.x, a.y, a.z, b.x (`head[l]`), b.y, b.z (`tail[l]`): a 4 × 4
+/// transpose and a 2 × 4 one in registers, instead of a trip through memory per component.
+#[inline(always)]
+fn six(a: V3<F4>, b: V3<F4>) -> ([__m256d; 4], [__m128d; 4]) {
+    avx!({
+        // [a.x0, a.y0, a.x2, a.y2], [a.x1, a.y1, a.x3, a.y3], [a.z0, b.x0, a.z2, b.x2], [a.z1, b.x1, …].
+        let t0 = _mm256_unpacklo_pd(a.x.0, a.y.0);
+        let t1 = _mm256_unpackhi_pd(a.x.0, a.y.0);
+        let t2 = _mm256_unpacklo_pd(a.z.0, b.x.0);
+        let t3 = _mm256_unpackhi_pd(a.z.0, b.x.0);
+        let u0 = _mm256_unpacklo_pd(b.y.0, b.z.0);
+        let u1 = _mm256_unpackhi_pd(b.y.0, b.z.0);
+        (
+            [
+                _mm256_permute2f128_pd::<0x20>(t0, t2),
+                _mm256_permute2f128_pd::<0x20>(t1, t3),
+                _mm256_permute2f128_pd::<0x31>(t0, t2),
+                _mm256_permute2f128_pd::<0x31>(t1, t3),
+            ],
+            [
+                _mm256_castpd256_pd128(u0),
+                _mm256_castpd256_pd128(u1),
+                _mm256_extractf128_pd::<1>(u0),
+                _mm256_extractf128_pd::<1>(u1),
+            ],
+        )
+    })
 }

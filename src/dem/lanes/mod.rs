@@ -209,6 +209,37 @@ pub trait Lanes<const N: usize>: Real {
     fn gather3(v: [&DVec3; N]) -> V3<Self>;
     /// Lane l of each component into the l-th vector.
     fn scatter3(v: V3<Self>) -> [DVec3; N];
+    /// Writes lane l of `a`, then of `b`, as six consecutive f64 at `dst[l]`, lane after lane.
+    ///
+    /// # Safety
+    /// Each `dst[l]` is valid for writes of six f64 (eight-byte aligned), and no other reference reaches them.
+    #[inline(always)]
+    unsafe fn scatter6(a: V3<Self>, b: V3<Self>, dst: [*mut f64; N]) {
+        let (a, b) = (Self::scatter3(a), Self::scatter3(b));
+        for l in 0..N {
+            // SAFETY: the caller's contract.
+            unsafe {
+                dst[l].cast::<DVec3>().write(a[l]);
+                dst[l].add(3).cast::<DVec3>().write(b[l]);
+            }
+        }
+    }
+    /// At `dst[l]`, lane after lane (two lanes may share a place): the first three f64 minus lane l of
+    /// `a`, the next three plus lane l of `b`.
+    ///
+    /// # Safety
+    /// As `scatter6`, for reads and writes.
+    #[inline(always)]
+    unsafe fn sub_add6(a: V3<Self>, b: V3<Self>, dst: [*mut f64; N]) {
+        let (a, b) = (Self::scatter3(a), Self::scatter3(b));
+        for l in 0..N {
+            // SAFETY: the caller's contract.
+            unsafe {
+                *dst[l].cast::<DVec3>() -= a[l];
+                *dst[l].add(3).cast::<DVec3>() += b[l];
+            }
+        }
+    }
 }
 
 impl Lanes<1> for f64 {
@@ -323,6 +354,34 @@ mod tests {
             check(p.sin_cos_small().1, &|x, _| x.sin_cos_small().1);
             let v: [DVec3; N] = std::array::from_fn(|l| DVec3::new(a[l], b[l], a[l] * b[l]));
             assert_eq!(T::scatter3(T::gather3(v.each_ref())), v);
+            let w: [DVec3; N] = std::array::from_fn(|l| DVec3::new(b[l], -a[l], a[l] - b[l]));
+            let (va, vw) = (T::gather3(v.each_ref()), T::gather3(w.each_ref()));
+            let mut six = [[0.0f64; 6]; N];
+            // SAFETY: six f64 at each pointer.
+            unsafe { T::scatter6(va, vw, six.each_mut().map(|s| s.as_mut_ptr())) };
+            for l in 0..N {
+                let (p, q) = (v[l].to_array(), w[l].to_array());
+                assert_eq!(
+                    six[l],
+                    [p[0], p[1], p[2], q[0], q[1], q[2]],
+                    "lane {l} of {N}"
+                );
+            }
+            // Every lane on one place: each lane sees the earlier lanes' sums.
+            let mut got = [1.5f64, -2.0, 0.0, 3.0, -0.0, 7.0];
+            let mut want = [DVec3::new(1.5, -2.0, 0.0), DVec3::new(3.0, -0.0, 7.0)];
+            let at = got.as_mut_ptr();
+            // SAFETY: six f64 at the pointer, reached by no reference meanwhile.
+            unsafe { T::sub_add6(va, vw, [at; N]) };
+            for l in 0..N {
+                want[0] -= v[l];
+                want[1] += w[l];
+            }
+            let want = [want[0].to_array(), want[1].to_array()].concat();
+            assert_eq!(
+                got.map(f64::to_bits).to_vec(),
+                want.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+            );
         }
     }
 
