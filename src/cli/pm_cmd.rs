@@ -1,5 +1,6 @@
-//! `unsatdem pm`: the pore-morphology drainage curve of a packing (model.md §4), written as a CSV table and a
-//! JSON summary with the van Genuchten fit; optional VTK images of the phases.
+//! `unsatdem pm`: the pore-morphology water-retention curve of a packing (model.md §4): the drying
+//! (drainage) curve, the wetting (imbibition) curve or a drying–wetting loop, written as a CSV table and a
+//! JSON summary with the van Genuchten fit of each branch; optional VTK images of the phases.
 
 use super::capillary_cmd::{check_output, create_output_folder};
 use super::refuse;
@@ -11,8 +12,8 @@ use unsatdem::atomic::write_atomic;
 use unsatdem::capillary::MAX_CONTACT_ANGLE;
 use unsatdem::geometry::{Aabb, Packing, read_packing};
 use unsatdem::pore::{
-    Access, FACES, FaceBoundary, Opening, PhaseImage, PmCurve, PmError, PmOptions, PmStep,
-    drainage_curve, memory_estimate,
+    Access, FACES, FaceBoundary, Opening, PhaseImage, PmCurve, PmError, PmOptions, PmPath, PmStep,
+    Trapping, drainage_curve, loop_curves, memory_estimate, wetting_curve,
 };
 use unsatdem::table::{Plain, TableError, table_string};
 use unsatdem::units::{Angle, Length, Pressure, SurfaceTension};
@@ -48,9 +49,17 @@ pub struct PmArgs {
     /// `balls` (default: the opening per suction) or `thickness` (one local-thickness map).
     #[arg(long, default_value = "balls")]
     opening: String,
-    /// Print the van Genuchten fit (it is always in the JSON).
+    /// Print the van Genuchten fit of each branch (it is always in the JSON).
     #[arg(long)]
     fit: bool,
+    /// `drying` (default: the drainage curve from saturation), `wetting` (the imbibition curve from the
+    /// dry state, liquid entering through --access) or `loop` (drying over --suctions, then wetting back).
+    #[arg(long, default_value = "drying")]
+    path: String,
+    /// Air cut off from its reservoir on wetting: `none` (default) or `air` (it stays: residual air; the
+    /// air leaves through the faces opposite the --access faces).
+    #[arg(long, default_value = "none")]
+    trapping: String,
     /// Surface tension (default 0.0728 N/m).
     #[arg(long, default_value = "0.0728 N/m", allow_hyphen_values = true)]
     gamma: String,
@@ -306,17 +315,9 @@ pub fn run(args: Args) -> Result<()> {
         return Err(bad("--gamma", &args.gamma, "must be positive"));
     }
     let contact_angle = parse_contact_angle(&args.contact_angle)?;
-    let walls = match args.walls.as_str() {
-        "solid" => FaceBoundary::Solid,
-        "open" => FaceBoundary::Open,
-        w => return Err(bad("--walls", w, "expected `solid` or `open`")),
-    };
-    let opening = match args.opening.as_str() {
-        "balls" => Opening::Balls,
-        "thickness" => Opening::Thickness,
-        o => return Err(bad("--opening", o, "expected `balls` or `thickness`")),
-    };
+    let (walls, opening) = walls_and_opening(&args)?;
     let access = parse_access(&args.access)?;
+    let (path, trapping) = parse_path(&args, &suctions)?;
     if !(args.sample_spacing.is_finite() && args.sample_spacing > 0.0) {
         return Err(bad(
             "--sample-spacing",
@@ -356,18 +357,186 @@ pub fn run(args: Args) -> Result<()> {
     );
     create_output_folder("--out", &args.out)?;
     create_output_folder("--json", &json_path)?;
-    let curve =
-        drainage_curve(&packing, &bounds, &suctions, gamma, &opts).map_err(|e| match e {
-            PmError::Invalid { .. } | PmError::TooLarge { .. } => refuse(e),
-            e => anyhow::Error::new(e),
-        })?;
-    write_atomic(&args.out, csv_table(&curve.steps)?.as_bytes())
+    let (table, json) = compute(
+        &args,
+        (&packing, &bounds),
+        &suctions,
+        gamma,
+        &opts,
+        (path, trapping),
+    )?;
+    write_atomic(&args.out, table.as_bytes())
         .with_context(|| format!("writing {}", args.out.display()))?;
-    let json = summary_json(&args, &bounds, gamma, &opts, &curve);
     write_atomic(&json_path, serde_json::to_string_pretty(&json)?.as_bytes())
         .with_context(|| format!("writing {}", json_path.display()))?;
-    print_summary(&curve, args.fit);
     Ok(())
+}
+
+/// The branch or branches of `path`: the table (--out) and the summary (--json); prints the summary.
+fn compute(
+    args: &PmArgs,
+    (packing, bounds): (&Packing, &Aabb),
+    suctions: &[f64],
+    gamma: f64,
+    opts: &PmOptions,
+    (path, trapping): (PmPath, Trapping),
+) -> Result<(String, serde_json::Value)> {
+    let pm_err = |e: PmError| match e {
+        PmError::Invalid { .. } | PmError::TooLarge { .. } => refuse(e),
+        e => anyhow::Error::new(e),
+    };
+    Ok(match path {
+        PmPath::Drying => {
+            let curve = drainage_curve(packing, bounds, suctions, gamma, opts).map_err(pm_err)?;
+            print_summary(&curve, args.fit);
+            let json = summary_json(args, bounds, gamma, opts, &curve);
+            (csv_table(&curve.steps)?, json)
+        }
+        PmPath::Wetting => {
+            let curve =
+                wetting_curve(packing, bounds, suctions, gamma, opts, trapping).map_err(pm_err)?;
+            print_summary(&curve, args.fit);
+            let mut json = summary_json(args, bounds, gamma, opts, &curve);
+            mark_branch(&mut json, "wetting", trapping);
+            (branch_table(&[("wetting", &curve.steps)])?, json)
+        }
+        PmPath::Loop => {
+            let lp =
+                loop_curves(packing, bounds, suctions, gamma, opts, trapping).map_err(pm_err)?;
+            let (dry, wet) = loop_order(&lp.drying.steps, &lp.wetting.steps);
+            println!("drying:");
+            print_summary(&lp.drying, args.fit);
+            println!("wetting:");
+            print_summary(&lp.wetting, args.fit);
+            let json = loop_json(args, bounds, gamma, opts, (&lp, trapping));
+            (branch_table(&[("drying", &dry), ("wetting", &wet)])?, json)
+        }
+    })
+}
+
+/// `--walls` and `--opening`.
+fn walls_and_opening(args: &PmArgs) -> Result<(FaceBoundary, Opening)> {
+    let walls = match args.walls.as_str() {
+        "solid" => FaceBoundary::Solid,
+        "open" => FaceBoundary::Open,
+        w => return Err(bad("--walls", w, "expected `solid` or `open`")),
+    };
+    let opening = match args.opening.as_str() {
+        "balls" => Opening::Balls,
+        "thickness" => Opening::Thickness,
+        o => return Err(bad("--opening", o, "expected `balls` or `thickness`")),
+    };
+    Ok((walls, opening))
+}
+
+/// `--path` and `--trapping`, refusing a combination that has no meaning.
+fn parse_path(args: &PmArgs, suctions: &[f64]) -> Result<(PmPath, Trapping)> {
+    let path = match args.path.as_str() {
+        "drying" => PmPath::Drying,
+        "wetting" => PmPath::Wetting,
+        "loop" => PmPath::Loop,
+        p => return Err(bad("--path", p, "expected `drying`, `wetting` or `loop`")),
+    };
+    let trapping = match args.trapping.as_str() {
+        "none" => Trapping::None,
+        "air" => Trapping::Air,
+        t => return Err(bad("--trapping", t, "expected `none` or `air`")),
+    };
+    if path == PmPath::Drying && trapping == Trapping::Air {
+        return Err(bad(
+            "--trapping",
+            "air",
+            "air is trapped on wetting: use --path wetting or loop",
+        ));
+    }
+    if trapping == Trapping::Air && !args.access.starts_with("faces=") {
+        return Err(bad(
+            "--trapping",
+            "air",
+            "needs --access faces=...: the liquid enters there and the air leaves by the opposite faces",
+        ));
+    }
+    if path == PmPath::Loop {
+        let mut distinct = suctions.to_vec();
+        distinct.sort_by(f64::total_cmp);
+        distinct.dedup();
+        if distinct.len() < 2 {
+            return Err(bad(
+                "--suctions",
+                &args.suctions,
+                "--path loop needs at least two different suctions (it dries up to the largest and wets back)",
+            ));
+        }
+        if args.vti.is_some() {
+            return Err(bad(
+                "--vti",
+                args.vti.as_deref().unwrap_or(""),
+                "--path loop has two states at each suction; write phase images with --path drying or wetting",
+            ));
+        }
+    }
+    Ok((path, trapping))
+}
+
+/// The loop's rows in the order of the path: drying by ascending suction, wetting by descending.
+fn loop_order(drying: &[PmStep], wetting: &[PmStep]) -> (Vec<PmStep>, Vec<PmStep>) {
+    let sorted = |steps: &[PmStep], up: bool| {
+        let mut v = steps.to_vec();
+        v.sort_by(|a, b| {
+            let o = a.suction.total_cmp(&b.suction);
+            if up { o } else { o.reverse() }
+        });
+        v
+    };
+    (sorted(drying, true), sorted(wetting, false))
+}
+
+/// Adds the branch and the trapping to a one-branch summary, and the branch to each step.
+fn mark_branch(json: &mut serde_json::Value, branch: &str, trapping: Trapping) {
+    json["path"] = serde_json::json!(branch);
+    json["trapping"] = serde_json::json!(trapping);
+    if let Some(steps) = json["steps"].as_array_mut() {
+        for s in steps {
+            s["path"] = serde_json::json!(branch);
+        }
+    }
+}
+
+/// The summary of a loop: the grid and options once, then per branch its fit and its steps (in the order
+/// of the path, each with its `path`).
+fn loop_json(
+    args: &PmArgs,
+    bounds: &Aabb,
+    gamma: f64,
+    opts: &PmOptions,
+    (lp, trapping): (&unsatdem::pore::PmLoop, Trapping),
+) -> serde_json::Value {
+    let mut json = summary_json(args, bounds, gamma, opts, &lp.drying);
+    let wet = summary_json(args, bounds, gamma, opts, &lp.wetting);
+    json["path"] = serde_json::json!("loop");
+    json["trapping"] = serde_json::json!(trapping);
+    for key in ["fit", "fit_error", "fit_points"] {
+        json[key] = serde_json::json!({ "drying": json[key].clone(), "wetting": wet[key].clone() });
+    }
+    let ordered = |v: &serde_json::Value, branch: &str, up: bool| {
+        let mut steps = v["steps"].as_array().cloned().unwrap_or_default();
+        steps.sort_by(|a, b| {
+            let (x, y) = (
+                a["suction_Pa"].as_f64().unwrap_or(0.0),
+                b["suction_Pa"].as_f64().unwrap_or(0.0),
+            );
+            if up { x.total_cmp(&y) } else { y.total_cmp(&x) }
+        });
+        for s in &mut steps {
+            s["path"] = serde_json::json!(branch);
+        }
+        steps
+    };
+    let mut steps = ordered(&json, "drying", true);
+    steps.extend(ordered(&wet, "wetting", false));
+    json["steps"] = serde_json::Value::Array(steps);
+    json["seconds"] = wet["seconds"].clone();
+    json
 }
 
 /// A row of the drainage table (--out); the field names are the published column names.
@@ -380,6 +549,34 @@ struct SwccRow {
     interface_area_faces_m2: Plain,
     seconds: Plain,
     extrapolated: bool,
+}
+
+/// A row of a wetting or loop table: the drying table's columns and the branch.
+#[derive(Default, Serialize)]
+#[allow(non_snake_case)]
+struct BranchRow {
+    suction_Pa: Plain,
+    Sr: Plain,
+    interface_area_m2: Plain,
+    interface_area_faces_m2: Plain,
+    seconds: Plain,
+    extrapolated: bool,
+    path: &'static str,
+}
+
+/// The table of one or more branches (`path` = `drying` or `wetting`), rows in the order given.
+fn branch_table(branches: &[(&'static str, &[PmStep])]) -> Result<String, TableError> {
+    table_string(branches.iter().flat_map(|&(path, steps)| {
+        steps.iter().map(move |st| BranchRow {
+            suction_Pa: Plain(st.suction),
+            Sr: Plain(st.sr),
+            interface_area_m2: Plain(st.interface_area),
+            interface_area_faces_m2: Plain(st.interface_area_faces),
+            seconds: Plain(st.seconds),
+            extrapolated: st.extrapolated,
+            path,
+        })
+    }))
 }
 
 /// The drainage table: one row per suction step, numbers as `Display` writes them.

@@ -95,4 +95,30 @@ impl BitGrid {
             .zip(&other.data)
             .for_each(|(a, b)| *a &= b);
     }
+
+    /// self ∪= other.
+    pub fn or_assign(&mut self, other: &BitGrid) {
+        self.data
+            .par_iter_mut()
+            .zip(&other.data)
+            .for_each(|(a, b)| *a |= b);
+    }
+
+    /// self ∖= other.
+    pub fn and_not_assign(&mut self, other: &BitGrid) {
+        self.data
+            .par_iter_mut()
+            .zip(&other.data)
+            .for_each(|(a, b)| *a &= !b);
+    }
+
+    /// |self|.
+    pub fn count(&self) -> u64 {
+        self.data.par_iter().map(|a| a.count_ones() as u64).sum()
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(&self) -> bool {
+        self.data.iter().all(|&a| a == 0)
+    }
 }

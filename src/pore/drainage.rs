@@ -26,7 +26,7 @@ const SUPPORT: usize = 8;
 /// ...and fewer requested suctions than this are resolved.
 const MIN_RESOLVED: usize = 6;
 
-fn invalid(field: &'static str, value: impl std::fmt::Display, reason: &str) -> PmError {
+pub(super) fn invalid(field: &'static str, value: impl std::fmt::Display, reason: &str) -> PmError {
     PmError::Invalid {
         field,
         value: value.to_string(),
@@ -35,7 +35,7 @@ fn invalid(field: &'static str, value: impl std::fmt::Display, reason: &str) -> 
 }
 
 /// Check every input before any work.
-fn validate(
+pub(super) fn validate(
     packing: &Packing,
     bounds: &Aabb,
     suctions: &[f64],
@@ -139,7 +139,7 @@ fn validate_packing(packing: &Packing, bounds: &Aabb, h: f64) -> Result<(), PmEr
 }
 
 /// Meniscus radius r = 2γ/s (model.md §4), infinite at s = 0; `gamma` is γ·cos θ for a contact angle θ.
-fn meniscus_radius(suction: f64, gamma: f64) -> f64 {
+pub(super) fn meniscus_radius(suction: f64, gamma: f64) -> f64 {
     if suction > 0.0 {
         2.0 * gamma / suction
     } else {
@@ -197,61 +197,36 @@ pub fn drainage_curve(
         (Access::Faces(f), _) => stepper.opening(&map, Some(f))?,
     };
 
-    let pore = surface.pore;
-    let face_area = h * h;
-    let radii = &packing.radii;
-    let point_area: Vec<f64> = (0..radii.len())
-        .map(|sphere| samples.point_area(sphere, radii[sphere]))
-        .collect();
-    let fit_points: Vec<(f64, f64)> = levels
-        .iter()
-        .zip(&counts)
-        .filter(|(s, _)| **s > 0.0 && resolved(**s, gamma, h))
-        .map(|(&s, c)| (s, sr_voxel(c, pore)))
-        .collect();
-    let (fit, fit_error) = match fit_van_genuchten(&fit_points) {
-        Ok(f) => (Some(f), None),
-        Err(e) => (None, Some(e.to_string())),
-    };
-    let steps = stepper.curve_steps(suctions, (&counts, &step_seconds), &point_area, fit, gamma);
-    let solid_area: f64 = (0..radii.len())
-        .map(|sphere| samples.points(sphere) as f64 * point_area[sphere])
-        .sum();
-    Ok(PmCurve {
-        steps,
-        dims: grid.dims,
-        origin: grid.origin.to_array(),
-        voxel: h,
-        pore_voxels: pore,
-        porosity: pore as f64 / grid.len() as f64,
-        max_pore_radius,
-        solid_area,
-        solid_area_faces: surface.faces_total as f64 * face_area,
-        surface_samples: samples.total(),
-        fit,
-        fit_error,
-        fit_points,
+    let setup = Setup {
+        t0,
         setup_seconds,
-        seconds: t0.elapsed().as_secs_f64(),
         memory,
-    })
+        max_pore_radius,
+    };
+    Ok(stepper.assemble(
+        suctions,
+        (&counts, &step_seconds),
+        &packing.radii,
+        gamma,
+        setup,
+    ))
 }
 
 /// The voxel images of a packing and what is derived from them once for every step.
-struct Voxels {
-    memory: MemoryEstimate,
-    grid: Grid,
+pub(super) struct Voxels {
+    pub(super) memory: MemoryEstimate,
+    pub(super) grid: Grid,
     /// Phase (solid or pore) per voxel; the local-thickness opening writes drainage levels into it.
-    map: Vec<u8>,
+    pub(super) map: Vec<u8>,
     /// Squared distance to the solid per voxel (voxels²).
-    d2: Vec<i32>,
-    samples: Samples,
-    surface: SurfaceIndex,
+    pub(super) d2: Vec<i32>,
+    pub(super) samples: Samples,
+    pub(super) surface: SurfaceIndex,
 }
 
 /// Voxelises the packing for a curve of `n_suctions` suctions, refusing a grid over the memory limit or
 /// of more than 2³² voxels.
-fn voxelised(
+pub(super) fn voxelised(
     packing: &Packing,
     bounds: &Aabb,
     n_suctions: usize,
@@ -297,12 +272,12 @@ fn voxelised(
 }
 
 /// Whether the grid of voxel size `h` resolves suction `suction`: r = 2γ/s ≥ 2h (model.md §4).
-fn resolved(suction: f64, gamma: f64, h: f64) -> bool {
+pub(super) fn resolved(suction: f64, gamma: f64, h: f64) -> bool {
     meniscus_radius(suction, gamma) >= 2.0 * h
 }
 
 /// Liquid voxels / pore voxels of a step (0 without pore).
-fn sr_voxel(c: &StepCounts, pore: u64) -> f64 {
+pub(super) fn sr_voxel(c: &StepCounts, pore: u64) -> f64 {
     if pore == 0 {
         0.0
     } else {
@@ -313,7 +288,7 @@ fn sr_voxel(c: &StepCounts, pore: u64) -> f64 {
 /// The suction levels of the steps: the distinct suctions ascending (radii descending), with support points
 /// for the fit when some requested suction is beyond the resolution (r < 2h) and few requested ones are
 /// resolved. `d2_max` is the largest squared distance to the solid (voxels²).
-fn suction_levels(suctions: &[f64], gamma: f64, h: f64, d2_max: i32) -> Vec<f64> {
+pub(super) fn suction_levels(suctions: &[f64], gamma: f64, h: f64, d2_max: i32) -> Vec<f64> {
     let mut levels: Vec<f64> = suctions.to_vec();
     let beyond = suctions
         .iter()
@@ -337,25 +312,95 @@ fn suction_levels(suctions: &[f64], gamma: f64, h: f64, d2_max: i32) -> Vec<f64>
 }
 
 /// What the drainage steps share: the grid and its distance map, surface indices, the levels.
-struct Stepper<'a> {
-    grid: &'a Grid,
+pub(super) struct Stepper<'a> {
+    pub(super) grid: &'a Grid,
     /// Squared distance to the solid per voxel (voxels²).
-    d2: &'a [i32],
-    surface: &'a SurfaceIndex,
-    samples: &'a Samples,
+    pub(super) d2: &'a [i32],
+    pub(super) surface: &'a SurfaceIndex,
+    pub(super) samples: &'a Samples,
     /// Suctions of the steps (Pa), ascending.
-    levels: &'a [f64],
+    pub(super) levels: &'a [f64],
     /// Squared meniscus radius per level (voxels²).
-    r2: &'a [f64],
-    opts: &'a PmOptions,
+    pub(super) r2: &'a [f64],
+    pub(super) opts: &'a PmOptions,
 }
 
 /// Counts and seconds per level.
-type StepRows = (Vec<StepCounts>, Vec<f64>);
+pub(super) type StepRows = (Vec<StepCounts>, Vec<f64>);
+
+impl Stepper<'_> {
+    /// The curve from the counts and seconds per level: the fit of the resolved levels, the steps at the
+    /// requested `suctions`, the solid area and what the curve was computed on.
+    pub(super) fn assemble(
+        &self,
+        suctions: &[f64],
+        (counts, step_seconds): (&[StepCounts], &[f64]),
+        radii: &[f64],
+        gamma: f64,
+        setup: Setup,
+    ) -> PmCurve {
+        let (grid, samples, surface) = (self.grid, self.samples, self.surface);
+        let h = self.opts.voxel;
+        let pore = surface.pore;
+        let face_area = h * h;
+        let point_area: Vec<f64> = (0..radii.len())
+            .map(|sphere| samples.point_area(sphere, radii[sphere]))
+            .collect();
+        let fit_points: Vec<(f64, f64)> = self
+            .levels
+            .iter()
+            .zip(counts)
+            .filter(|(s, _)| **s > 0.0 && resolved(**s, gamma, h))
+            .map(|(&s, c)| (s, sr_voxel(c, pore)))
+            .collect();
+        let (fit, fit_error) = match fit_van_genuchten(&fit_points) {
+            Ok(f) => (Some(f), None),
+            Err(e) => (None, Some(e.to_string())),
+        };
+        let steps = self.curve_steps(suctions, (counts, step_seconds), &point_area, fit, gamma);
+        let solid_area: f64 = (0..radii.len())
+            .map(|sphere| samples.points(sphere) as f64 * point_area[sphere])
+            .sum();
+        PmCurve {
+            steps,
+            dims: grid.dims,
+            origin: grid.origin.to_array(),
+            voxel: h,
+            pore_voxels: pore,
+            porosity: pore as f64 / grid.len() as f64,
+            max_pore_radius: setup.max_pore_radius,
+            solid_area,
+            solid_area_faces: surface.faces_total as f64 * face_area,
+            surface_samples: samples.total(),
+            fit,
+            fit_error,
+            fit_points,
+            setup_seconds: setup.setup_seconds,
+            seconds: setup.t0.elapsed().as_secs_f64(),
+            memory: setup.memory,
+        }
+    }
+}
+
+/// What a curve was computed on besides its steps (for [`Stepper::assemble`]).
+pub(super) struct Setup {
+    /// When the curve's work began.
+    pub(super) t0: Instant,
+    /// Voxelisation, distance transform and surface sampling (s).
+    pub(super) setup_seconds: f64,
+    /// The memory estimate.
+    pub(super) memory: MemoryEstimate,
+    /// D_max·h (m).
+    pub(super) max_pore_radius: f64,
+}
 
 impl Stepper<'_> {
     /// Writes the phase images asked for at suction `suction`, `phase(v)` the phase of voxel v.
-    fn write_images(&self, suction: f64, phase: &dyn Fn(usize) -> u8) -> Result<(), PmError> {
+    pub(super) fn write_images(
+        &self,
+        suction: f64,
+        phase: &dyn Fn(usize) -> u8,
+    ) -> Result<(), PmError> {
         for img in self.opts.images.iter().filter(|i| i.suction == suction) {
             write_phase_vti(&img.path, self.grid, phase, suction).map_err(|source| {
                 PmError::Io {
@@ -396,7 +441,7 @@ impl Stepper<'_> {
 
     /// The curve's steps at the requested `suctions` from the counts and seconds per level; Sr from the
     /// van Genuchten `fit` where the grid does not resolve the suction.
-    fn curve_steps(
+    pub(super) fn curve_steps(
         &self,
         suctions: &[f64],
         (counts, step_seconds): (&[StepCounts], &[f64]),

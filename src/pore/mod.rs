@@ -1,5 +1,7 @@
 //! The pore-morphology method (model.md §4): voxelised pore space, exact Euclidean distance transform,
-//! morphological drainage per suction, degree of saturation, interface area and the van Genuchten fit.
+//! morphological drainage per suction, the wetting (imbibition) branch with trapped air, drying–wetting
+//! loops and scanning paths ([`PmHistory`]), degree of saturation, interface area and the van Genuchten
+//! fit.
 //!
 //! Pure: it takes spheres, a box, a voxel size and suctions, and never imports the DEM.
 //!
@@ -23,9 +25,11 @@ mod drainage;
 mod edt;
 mod envelope;
 mod grid;
+mod imbibition;
 mod memory;
 mod opening;
 mod paint;
+mod scanning;
 mod stats;
 mod thickness;
 mod van_genuchten;
@@ -36,7 +40,9 @@ pub use area::{fibonacci_point, lattice_size};
 pub use drainage::drainage_curve;
 pub use edt::MAX_DIM;
 pub use grid::Grid;
+pub use imbibition::{PmLoop, PmPath, loop_curves, wetting_curve};
 pub use memory::{MemoryEstimate, estimate as memory_estimate_for};
+pub use scanning::{Direction, PmHistory, Start, Trapping, air_outlets};
 pub use van_genuchten::{FitError, VgFit, fit_van_genuchten, vg_saturation};
 pub use vti::{PHASE_GAS, PHASE_LIQUID, PHASE_SOLID};
 

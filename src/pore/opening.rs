@@ -87,7 +87,7 @@ fn fill_down(mut x: u64, mut s: u64) -> u64 {
 /// The seeds 6-connected to a seed on an inlet face. A breadth-first fill over words: each queue entry
 /// is a word of a line with the bits that reached it, spread along the line's runs 64 voxels at a time.
 /// The set reached does not depend on the visiting order.
-fn flood_from_inlets(seeds: &BitGrid, grid: &Grid, inlets: [bool; 6]) -> BitGrid {
+pub(super) fn flood_from_inlets(seeds: &BitGrid, grid: &Grid, inlets: [bool; 6]) -> BitGrid {
     let [nx, ny, nz] = grid.dims;
     let w = seeds.words;
     let mut kept = BitGrid::empty(grid);
