@@ -8,11 +8,18 @@ half-width sqrt(h_fixed² + h_inertial²); the difference "holds" when it lies w
 half-width. Then the shear's steps and wall time per cell from campaign.json.
 
     python3 scripts/rate_validation.py CAMPAIGN_DIR > tables.md
+    python3 scripts/rate_validation.py --jobs CAMPAIGN_DIR > tables.md
+
+With `--jobs` the statistics are computed here from the finished jobs' summary.json (for a campaign that is
+still running, before campaign-stats.csv exists): the same n, mean and Student-t half-width
+t_0.975(n − 1)·std/√n, with the quantile from Python's statistics module (no code shared with the
+program's campaign::stats).
 """
 
 import csv
 import json
 import math
+import statistics
 import sys
 from pathlib import Path
 
@@ -129,13 +136,88 @@ def time_table(campaign):
     return lines
 
 
+def t_975(dof):
+    """The two-sided 95 % Student t quantile: bisection on the CDF, integrated from the density by
+    Simpson's rule (the normal quantile brackets it from below)."""
+    def cdf(t):
+        # P(T <= t) for t >= 0 by Simpson's rule on the density.
+        c = math.gamma((dof + 1) / 2) / (math.sqrt(dof * math.pi) * math.gamma(dof / 2))
+        f = lambda x: c * (1 + x * x / dof) ** (-(dof + 1) / 2)
+        n = 2000
+        h = t / n
+        acc = f(0) + f(t) + sum((4 if k % 2 else 2) * f(k * h) for k in range(1, n))
+        return 0.5 + acc * h / 3
+    lo, hi = statistics.NormalDist().inv_cdf(0.975), 20.0
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if cdf(mid) < 0.975 else (lo, mid)
+    return (lo + hi) / 2
+
+
+def stats_from_jobs(folder):
+    """campaign-stats.csv's rows, computed from the finished triaxial jobs of a campaign folder."""
+    groups = {}
+    for sub in sorted((folder / "jobs").iterdir()):
+        job = json.loads((sub / "job.json").read_text()) if (sub / "job.json").exists() else {}
+        if job.get("kind") != "triaxial" or job.get("status") != "finished":
+            continue
+        summary = json.loads((sub / "summary.json").read_text())
+        stage = summary["scenario"]["stages"][0]
+        density = sub.name.split("-")[1]
+        key = (density, stage["sigma3"], stage["suction"], f"rate_control{stage['rate_control']}")
+        st = summary["stages"][0]
+        values = dict(st)
+        values["e0"] = st["void_ratio_start_of_shear"]
+        groups.setdefault(key, []).append(values)
+    rows = []
+    for (density, s3, s, variant), jobs in sorted(groups.items()):
+        row = {"density": density, "sigma3": s3, "suction": s, "variant": variant, "n": len(jobs)}
+        for stem, *_ in QUANTITIES:
+            v = [j[stem] for j in jobs if j.get(stem) is not None]
+            mean = sum(v) / len(v) if v else None
+            row[f"{stem}_mean"] = "" if mean is None else repr(mean)
+            if len(v) >= 2:
+                hw = t_975(len(v) - 1) * statistics.stdev(v) / math.sqrt(len(v))
+                row[f"{stem}_ci95_lo"], row[f"{stem}_ci95_hi"] = repr(mean - hw), repr(mean + hw)
+            else:
+                row[f"{stem}_ci95_lo"] = row[f"{stem}_ci95_hi"] = ""
+        rows.append(row)
+    return rows
+
+
+def jobs_json(folder):
+    """campaign.json's job list, from the job folders."""
+    out = []
+    for sub in sorted((folder / "jobs").iterdir()):
+        if not (sub / "job.json").exists():
+            continue
+        job = json.loads((sub / "job.json").read_text())
+        if job.get("kind") != "triaxial" or job.get("status") != "finished":
+            continue
+        stage = json.loads((sub / "summary.json").read_text())["scenario"]["stages"][0]
+        out.append({
+            "kind": "triaxial", "status": "finished", "density": sub.name.split("-")[1],
+            "pressure": stage["sigma3"], "suction": stage["suction"],
+            "variant": f"rate_control{stage['rate_control']}",
+            "steps": job["steps"], "wall_seconds": job["wall_seconds"],
+        })
+    return {"name": folder.name, "jobs": out}
+
+
 def main():
-    if len(sys.argv) != 2:
+    args = sys.argv[1:]
+    from_jobs = args[:1] == ["--jobs"]
+    args = args[1:] if from_jobs else args
+    if len(args) != 1:
         raise SystemExit(__doc__)
-    folder = Path(sys.argv[1])
-    with open(folder / "campaign-stats.csv", newline="") as fh:
-        by_cell = cells(list(csv.DictReader(fh)))
-    campaign = json.loads((folder / "campaign.json").read_text())
+    folder = Path(args[0])
+    if from_jobs:
+        by_cell = cells(stats_from_jobs(folder))
+        campaign = jobs_json(folder)
+    else:
+        with open(folder / "campaign-stats.csv", newline="") as fh:
+            by_cell = cells(list(csv.DictReader(fh)))
+        campaign = json.loads((folder / "campaign.json").read_text())
     out = [f"Campaign `{campaign.get('name', folder.name)}` ({folder}).", ""]
     held = total = 0
     for stem, head, f, d in QUANTITIES:
