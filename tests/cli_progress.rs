@@ -140,7 +140,7 @@ fn a_redirected_run_prints_progress_lines_and_its_report() {
         .arg(&scenario)
         .arg("--out")
         .arg(&out)
-        .args(["--progress-every", "1s"])
+        .args(["--progress-every", "0.25s"])
         .stderr(Stdio::piped())
         .output()
         .unwrap());
@@ -150,9 +150,10 @@ fn a_redirected_run_prints_progress_lines_and_its_report() {
         .lines()
         .filter(|l| l.starts_with("stage ") && !l.contains(" done at step "))
         .collect();
-    // One line a second, give or take the first and the last.
+    // One line every 0.25 s, give or take the first and the last (a quarter second, so that even a run
+    // of a second on a fast machine prints several).
     assert!(
-        lines.len() as f64 >= (seconds - 3.0).floor(),
+        lines.len() as f64 >= (seconds / 0.25 - 3.0).floor(),
         "{} progress lines in {seconds:.1} s:\n{err}",
         lines.len()
     );
