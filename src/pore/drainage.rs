@@ -138,6 +138,41 @@ fn validate_packing(packing: &Packing, bounds: &Aabb, h: f64) -> Result<(), PmEr
     Ok(())
 }
 
+/// γ·cos θ: with it for γ, the curve at a contact angle θ is the perfectly wetting one (model.md §4:
+/// r = 2γ·cos θ/s).
+pub(super) fn wetting_gamma(gamma: f64, opts: &PmOptions) -> f64 {
+    if opts.contact_angle == 0.0 {
+        gamma
+    } else {
+        gamma * opts.contact_angle.cos()
+    }
+}
+
+/// The steps of a curve over a distance map: its suction levels and their squared meniscus radii.
+pub(super) struct Levels {
+    /// The largest inscribed radius (m).
+    pub(super) max_pore_radius: f64,
+    /// [`suction_levels`].
+    pub(super) levels: Vec<f64>,
+    /// (r/h)² of each level (voxels²).
+    pub(super) r2: Vec<f64>,
+}
+
+/// The levels of `suctions` over the squared distances `d2` (voxels²) at voxel `h`; `gamma` is γ·cos θ.
+pub(super) fn levels_of(d2: &[i32], suctions: &[f64], gamma: f64, h: f64) -> Levels {
+    let d2_max = d2.par_iter().copied().max().unwrap_or(0);
+    let levels = suction_levels(suctions, gamma, h, d2_max);
+    let r2 = levels
+        .iter()
+        .map(|&s| (meniscus_radius(s, gamma) / h).powi(2))
+        .collect();
+    Levels {
+        max_pore_radius: (d2_max as f64).sqrt() * h,
+        levels,
+        r2,
+    }
+}
+
 /// Meniscus radius r = 2γ/s (model.md §4), infinite at s = 0; `gamma` is γ·cos θ for a contact angle θ.
 pub(super) fn meniscus_radius(suction: f64, gamma: f64) -> f64 {
     if suction > 0.0 {
@@ -158,12 +193,7 @@ pub fn drainage_curve(
 ) -> Result<PmCurve, PmError> {
     let t0 = Instant::now();
     validate(packing, bounds, suctions, gamma, opts)?;
-    // model.md §4: r = 2γ·cos θ/s, so the whole curve is the perfectly wetting one with γ·cos θ for γ.
-    let gamma = if opts.contact_angle == 0.0 {
-        gamma
-    } else {
-        gamma * opts.contact_angle.cos()
-    };
+    let gamma = wetting_gamma(gamma, opts);
     let h = opts.voxel;
     let Voxels {
         memory,
@@ -173,13 +203,11 @@ pub fn drainage_curve(
         samples,
         surface,
     } = voxelised(packing, bounds, suctions.len(), opts)?;
-    let d2_max = d2.par_iter().copied().max().unwrap_or(0);
-    let max_pore_radius = (d2_max as f64).sqrt() * h;
-    let levels = suction_levels(suctions, gamma, h, d2_max);
-    let r2: Vec<f64> = levels
-        .iter()
-        .map(|&s| (meniscus_radius(s, gamma) / h).powi(2))
-        .collect();
+    let Levels {
+        max_pore_radius,
+        levels,
+        r2,
+    } = levels_of(&d2, suctions, gamma, h);
     let setup_seconds = t0.elapsed().as_secs_f64();
 
     let stepper = Stepper {

@@ -10,7 +10,8 @@
 
 use super::area::Samples;
 use super::drainage::{
-    Setup, StepRows, Stepper, Voxels, invalid, meniscus_radius, suction_levels, validate, voxelised,
+    Levels, Setup, StepRows, Stepper, Voxels, invalid, levels_of, validate, voxelised,
+    wetting_gamma,
 };
 use super::scanning::{PmHistory, Start, Trapping, reservoirs};
 use super::stats::{SurfaceIndex, step_counts};
@@ -18,7 +19,6 @@ use super::voxel::SOLID;
 use super::vti::{PHASE_GAS, PHASE_LIQUID, PHASE_SOLID};
 use super::{Opening, PmCurve, PmError, PmOptions};
 use crate::geometry::{Aabb, Packing};
-use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -121,12 +121,7 @@ fn branches(
 ) -> Result<(Option<PmCurve>, PmCurve), PmError> {
     let t0 = Instant::now();
     validate_wetting(packing, bounds, suctions, gamma, (opts, trapping))?;
-    // model.md §4: r = 2γ·cos θ/s.
-    let gamma_eff = if opts.contact_angle == 0.0 {
-        gamma
-    } else {
-        gamma * opts.contact_angle.cos()
-    };
+    let gamma_eff = wetting_gamma(gamma, opts);
     let h = opts.voxel;
     let Voxels {
         memory,
@@ -136,13 +131,11 @@ fn branches(
         samples,
         surface,
     } = voxelised(packing, bounds, suctions.len(), opts)?;
-    let d2_max = d2.par_iter().copied().max().unwrap_or(0);
-    let max_pore_radius = (d2_max as f64).sqrt() * h;
-    let levels = suction_levels(suctions, gamma_eff, h, d2_max);
-    let r2: Vec<f64> = levels
-        .iter()
-        .map(|&s| (meniscus_radius(s, gamma_eff) / h).powi(2))
-        .collect();
+    let Levels {
+        max_pore_radius,
+        levels,
+        r2,
+    } = levels_of(&d2, suctions, gamma_eff, h);
     let start = if is_loop {
         Start::Saturated
     } else {

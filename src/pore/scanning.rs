@@ -158,8 +158,7 @@ impl PmHistory {
             Start::Saturated => (pore.clone(), 0.0),
             Start::Dry => (BitGrid::empty(&grid), f64::INFINITY),
         };
-        // model.md §4: r = 2γ·cos θ/s.
-        let gamma = gamma * opts.contact_angle.cos();
+        let gamma = super::drainage::wetting_gamma(gamma, opts);
         Ok(Self {
             trapped: BitGrid::empty(&grid),
             pore_count: pore.count(),
